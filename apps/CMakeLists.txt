@@ -1,0 +1,11 @@
+# The `pavetwin` command.
+configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/apps/version.h" @ONLY)
+find_package(nlohmann_json REQUIRED)
+add_executable(pavetwin
+  main.cpp
+  planned_commands.cpp
+  tables_command.cpp
+)
+pavetwin_target(pavetwin)
+target_include_directories(pavetwin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(pavetwin PRIVATE twin_common CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)

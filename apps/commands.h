@@ -1,0 +1,26 @@
+// The `pavetwin` subcommands: each registers its options on the CLI11 app and returns the exit code
+// through the callback it installs. Thin: the work is in the libraries.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace pavetwin::app {
+
+// Set by the subcommand's callback; main() returns it.
+struct Outcome {
+  int exit_code = 0;
+};
+
+// Global options every subcommand sees.
+struct GlobalOptions {
+  int verbosity = 0;  // -v: debug, -vv: trace
+  bool quiet = false;  // -q: warnings and errors only, no progress line
+};
+
+void add_tables_command(CLI::App& app, const GlobalOptions& global, Outcome& outcome);
+// Subcommands whose stage is not built yet: they say so and exit 2.
+void add_planned_commands(CLI::App& app, Outcome& outcome);
+
+}  // namespace pavetwin::app

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Configures and builds pavetwin (Release) in ./build with every core. Extra arguments go to CMake's
+# configure step, e.g. scripts/build.sh -DPAVETWIN_BUILD_BENCH=ON
+set -euo pipefail
+cd "$(dirname "$0")/.."
+generator=()
+command -v ninja >/dev/null && [[ ! -f build/CMakeCache.txt || -f build/build.ninja ]] && generator=(-G Ninja)
+cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build build -j"$(nproc)"

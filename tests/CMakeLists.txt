@@ -1,0 +1,23 @@
+# Catch2 tests. Every TEST_CASE becomes one CTest test; those tagged [slow] get the label `slow`,
+# all others the label `fast` (the default suite: ctest -L fast).
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+add_executable(pavetwin_tests
+  main.cpp
+  test_units.cpp
+  test_config.cpp
+  test_csv_table.cpp
+  test_paper_tables.cpp
+  test_progress.cpp
+  test_cli.cpp
+)
+pavetwin_target(pavetwin_tests)
+target_link_libraries(pavetwin_tests PRIVATE twin_common Catch2::Catch2)
+target_compile_definitions(pavetwin_tests PRIVATE
+  PAVETWIN_TEST_DATA_DIR="${PAVETWIN_DATA_DIR}"
+  PAVETWIN_EXE="$<TARGET_FILE:pavetwin>")
+add_dependencies(pavetwin_tests pavetwin)
+
+catch_discover_tests(pavetwin_tests TEST_SPEC "~[slow]" PROPERTIES LABELS fast)
+catch_discover_tests(pavetwin_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)

@@ -1,0 +1,71 @@
+// The `pavetwin` command: help, version, exit codes, and that stages not built yet refuse to run.
+#include <array>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+
+using Catch::Matchers::Contains;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;
+};
+Result run(const std::string& args) {
+  const std::string cmd = std::string(PAVETWIN_EXE) + " " + args + " 2>&1";
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+}  // namespace
+
+TEST_CASE("cli: --version and --help", "[cli]") {
+  const auto v = run("--version");
+  CHECK(v.code == 0);
+  CHECK_THAT(v.output, Contains("pavetwin 0."));
+  const auto h = run("--help");
+  CHECK(h.code == 0);
+  for (const char* sub : {"segment", "grains", "reconstruct", "generate", "simulate", "compare", "report", "run", "phantom", "tables"}) {
+    CHECK_THAT(h.output, Contains(sub));
+  }
+}
+
+TEST_CASE("cli: every subcommand has --help", "[cli]") {
+  for (const char* sub : {"segment", "grains", "reconstruct", "generate", "simulate", "compare", "report", "run", "phantom", "tables"}) {
+    const auto r = run(std::string(sub) + " --help");
+    INFO(sub << ": " << r.output);
+    CHECK(r.code == 0);
+    CHECK_THAT(r.output, Contains(sub));
+  }
+}
+
+TEST_CASE("cli: stages not built yet say so and exit 2", "[cli]") {
+  const auto r = run("segment some/folder");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.output, Contains("not implemented"));
+}
+
+TEST_CASE("cli: bad options and missing subcommand exit 1", "[cli]") {
+  CHECK(run("--no-such-option").code == 1);
+  CHECK(run("").code == 1);
+  const auto r = run("tables --data /nonexistent");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("/nonexistent"));
+}
+
+TEST_CASE("cli: tables writes the derived sizes", "[cli]") {
+  const std::string out = "/tmp/pavetwin_test_cli_tables";
+  const auto r = run("-q tables --out " + out);
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Contains("1.0957"));
+  std::FILE* f = std::fopen((out + "/table5_band_sizes.csv").c_str(), "r");
+  CHECK(f != nullptr);
+  if (f) std::fclose(f);
+}
