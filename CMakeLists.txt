@@ -24,7 +24,7 @@ find_package(CLI11 REQUIRED)
 set(PAVETWIN_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "pavetwin data directory")
 
 add_subdirectory(common)
-#add_subdirectory(dem)
+add_subdirectory(dem)
 add_subdirectory(apps)
 
 if(PAVETWIN_BUILD_TESTS)

@@ -11,9 +11,10 @@ add_executable(pavetwin_tests
   test_paper_tables.cpp
   test_progress.cpp
   test_cli.cpp
+  test_dem_hertz.cpp
 )
 pavetwin_target(pavetwin_tests)
-target_link_libraries(pavetwin_tests PRIVATE twin_common Catch2::Catch2)
+target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem Catch2::Catch2)
 target_compile_definitions(pavetwin_tests PRIVATE
   PAVETWIN_TEST_DATA_DIR="${PAVETWIN_DATA_DIR}"
   PAVETWIN_EXE="$<TARGET_FILE:pavetwin>")

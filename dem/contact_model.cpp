@@ -1,0 +1,135 @@
+// Registry of contact laws and the per-material-pair table.
+#include "dem/contact_model.h"
+
+#include <array>
+#include <string_view>
+
+#include <fmt/format.h>
+
+#include "common/config.h"
+#include "common/errors.h"
+
+namespace pavetwin::dem {
+namespace {
+
+double eta_from(const InteractionSpec& s, const std::string& where) {
+  if (s.damping == "exact") return hertz_eta_for_restitution(s.restitution);
+  if (s.damping == "liggghts") return liggghts_eta_for_restitution(s.restitution);
+  throw InputError(fmt::format("{}: damping '{}' is not exact or liggghts", where, s.damping));
+}
+
+PairLaw make_hertz(const InteractionSpec& s, const Material& a, const Material& b) {
+  PairLaw law;
+  law.normal = NormalLaw::hertz;
+  law.hertz.E_eff_Pa = effective_youngs_modulus(a, b);
+  law.hertz.G_eff_Pa = effective_shear_modulus(a, b);
+  law.hertz.eta_n = eta_from(s, a.name + "-" + b.name);
+  law.hertz.eta_t = law.hertz.eta_n;
+  law.hertz.tangential = s.tangential == "mindlin";
+  law.hertz.friction = s.friction;
+  return law;
+}
+
+PairLaw make_linear(const InteractionSpec& s, const Material&, const Material&) {
+  PairLaw law;
+  law.normal = NormalLaw::linear;
+  law.linear.k_n_N_m = s.k_n_N_m;
+  law.linear.k_t_N_m = s.k_t_N_m;
+  law.linear.zeta = linear_zeta_for_restitution(s.restitution);
+  law.linear.tangential = s.tangential == "linear";
+  law.linear.friction = s.friction;
+  return law;
+}
+
+}  // namespace
+
+const std::map<std::string, NormalLawFactory>& normal_law_registry() {
+  static const std::map<std::string, NormalLawFactory> registry{{"hertz", make_hertz}, {"linear", make_linear}};
+  return registry;
+}
+
+PairLaw make_pair_law(const InteractionSpec& spec, const Material& a, const Material& b, const std::string& where) {
+  const auto& reg = normal_law_registry();
+  const auto it = reg.find(spec.normal);
+  if (it == reg.end()) throw InputError(fmt::format("{}: normal law '{}' is not hertz or linear", where, spec.normal));
+  // Incompatible combinations, rejected at set-up.
+  if (spec.normal == "hertz" && spec.tangential == "linear") {
+    throw InputError(fmt::format("{}: tangential 'linear' goes with normal 'linear'; with hertz use 'mindlin' or 'none'", where));
+  }
+  if (spec.normal == "linear" && spec.tangential == "mindlin") {
+    throw InputError(fmt::format("{}: tangential 'mindlin' goes with normal 'hertz'; with linear use 'linear' or 'none'", where));
+  }
+  if (spec.normal == "hertz" && (a.youngs_modulus_Pa <= 0.0 || b.youngs_modulus_Pa <= 0.0)) {
+    throw InputError(fmt::format("{}: hertz needs a Young's modulus for both '{}' and '{}'", where, a.name, b.name));
+  }
+  if (spec.normal == "linear" && spec.k_n_N_m <= 0.0) {
+    throw InputError(fmt::format("{}: the linear law needs normal_stiffness > 0 (e.g. 1e5 N/m)", where));
+  }
+  if (spec.normal == "linear" && spec.tangential == "linear" && spec.k_t_N_m <= 0.0) {
+    throw InputError(fmt::format("{}: tangential 'linear' needs tangential_stiffness > 0", where));
+  }
+  PairLaw law = it->second(spec, a, b);
+  if (spec.rolling == "constant_torque") {
+    law.rolling_friction = spec.rolling_friction;
+  } else if (spec.rolling != "none") {
+    throw InputError(fmt::format("{}: rolling '{}' is not constant_torque or none", where, spec.rolling));
+  }
+  return law;
+}
+
+ContactModel::ContactModel(std::vector<Material> materials)
+    : materials_(std::move(materials)), n_(materials_.size()), table_(n_ * n_) {}
+
+void ContactModel::set(std::uint16_t a, std::uint16_t b, const PairLaw& law) {
+  table_[a * n_ + b] = law;
+  table_[b * n_ + a] = law;
+}
+
+std::uint16_t ContactModel::material_index(const std::string& name) const {
+  std::string known;
+  for (std::size_t i = 0; i < materials_.size(); ++i) {
+    if (materials_[i].name == name) return static_cast<std::uint16_t>(i);
+    known += (known.empty() ? "" : ", ") + materials_[i].name;
+  }
+  throw InputError(fmt::format("no material '{}'; the scene defines: {}", name, known));
+}
+
+bool ContactModel::any_tangential() const {
+  for (const auto& l : table_) {
+    if (l.tangential()) return true;
+  }
+  return false;
+}
+
+bool ContactModel::any_rolling() const {
+  for (const auto& l : table_) {
+    if (l.rolling_friction > 0.0) return true;
+  }
+  return false;
+}
+
+InteractionSpec read_interaction(const config::Section& s) {
+  namespace dims = units::dims;
+  static constexpr std::array<std::string_view, 2> kNormal{"hertz", "linear"};
+  static constexpr std::array<std::string_view, 2> kDamping{"exact", "liggghts"};
+  static constexpr std::array<std::string_view, 3> kTangential{"mindlin", "linear", "none"};
+  static constexpr std::array<std::string_view, 2> kRolling{"constant_torque", "none"};
+  InteractionSpec spec;
+  spec.normal = s.choice_or("normal", kNormal, "hertz");
+  spec.damping = s.choice_or("damping", kDamping, "exact");
+  spec.restitution = s.number_or("restitution", 1.0, config::Range{0.0, 1.0, true, false});
+  spec.tangential = s.choice_or("tangential", kTangential, spec.normal == "hertz" ? "mindlin" : "linear");
+  spec.friction = s.number_or("friction", 0.0, config::Range::non_negative());
+  spec.rolling = s.choice_or("rolling", kRolling, "none");
+  spec.rolling_friction = s.number_or("rolling_friction", 0.0, config::Range::non_negative());
+  if (spec.normal == "linear") {
+    spec.k_n_N_m = s.quantity("normal_stiffness", dims::stiffness, config::Range::positive());
+    if (spec.tangential == "linear") {
+      spec.k_t_N_m = s.quantity_or("tangential_stiffness", dims::stiffness, fmt::format("{} N/m", spec.k_n_N_m * 2.0 / 7.0),
+                                   config::Range::positive());
+    }
+  }
+  return spec;
+}
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,32 @@
+// What a contact law sees of one contact and what it returns. Plain structs, no behaviour: the laws
+// are stateless free functions over these (the per-contact history they need is passed to them).
+#pragma once
+
+#include "dem/vec.h"
+
+namespace pavetwin::dem {
+
+// Kinematics of a contact between body i and body j (j may be a wall: infinite mass and radius).
+struct ContactState {
+  double overlap_m = 0.0;           // delta = reach_i + reach_j - distance, > 0 in contact [m]
+  Vec3 normal = Vec3::UnitZ();      // unit vector from i towards j
+  Vec3 v_rel = Vec3::Zero();        // velocity of i relative to j at the contact point [m/s]
+  Vec3 omega_rel = Vec3::Zero();    // omega_i - omega_j [rad/s]
+  double r_eff_m = 0.0;             // R* = (1/R_i + 1/R_j)^-1 [m]
+  double m_eff_kg = 0.0;            // m* = (1/m_i + 1/m_j)^-1 [kg]
+  double inv_inertia_sum = 0.0;     // 1/I_i + 1/I_j [1/(kg m^2)], for the rolling-torque limit
+  double dt_s = 0.0;                // time step [s]
+};
+
+// The law's result: force on i (j receives the opposite), split into its elastic and dissipative
+// parts so that energy can be accounted, and an extra torque on i (j receives the opposite).
+struct ContactForce {
+  Vec3 elastic = Vec3::Zero();      // [N]
+  Vec3 dissipative = Vec3::Zero();  // [N]
+  Vec3 torque = Vec3::Zero();       // rolling resistance etc. [N m]
+  double normal_force_N = 0.0;      // magnitude of the repulsive normal force
+  double stored_energy_J = 0.0;     // elastic energy held by the contact's springs
+  Vec3 force() const { return elastic + dissipative; }
+};
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,198 @@
+// Cell-grid construction of Verlet lists, and Morton ordering.
+#include "dem/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "common/errors.h"
+
+namespace pavetwin::dem {
+namespace {
+
+struct Grid {
+  Vec3 lo;
+  double h;
+  long nx, ny, nz;
+  long index(long cx, long cy, long cz) const { return (cz * ny + cy) * nx + cx; }
+  long coord(double v, double lo_v, long n) const {
+    return std::clamp(static_cast<long>(std::floor((v - lo_v) / h)), 0L, n - 1);
+  }
+};
+
+Grid make_grid(std::span<const Vec3> x, double h, std::size_t max_cells) {
+  Vec3 lo = x[0], hi = x[0];
+  for (const auto& p : x) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  Grid g{lo, h, 1, 1, 1};
+  for (;;) {
+    g.nx = static_cast<long>((hi.x() - lo.x()) / g.h) + 1;
+    g.ny = static_cast<long>((hi.y() - lo.y()) / g.h) + 1;
+    g.nz = static_cast<long>((hi.z() - lo.z()) / g.h) + 1;
+    if (static_cast<double>(g.nx) * g.ny * g.nz <= static_cast<double>(max_cells)) return g;
+    g.h *= 1.5;  // sparse or runaway particles: coarser cells, bounded memory
+  }
+}
+
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach, double skin_m) {
+  const std::size_t n = x.size();
+  skin_m_ = skin_m;
+  ++builds_;
+  x_at_build_.assign(x.begin(), x.end());
+  first_.clear();
+  second_.clear();
+  row_begin_.assign(n + 1, 0);
+  col_begin_.assign(n + 1, 0);
+  col_pairs_.clear();
+  if (n == 0) return;
+
+  // Cell size from the small spheres (20th percentile of reach), so they search 27 cells.
+  std::vector<double> sorted(reach.begin(), reach.end());
+  const std::size_t k20 = sorted.size() / 5;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(k20), sorted.end());
+  cell_m_ = std::max(2.0 * sorted[k20] + skin_m, 1e-12);
+  const Grid g = make_grid(x, cell_m_, std::max<std::size_t>(64, 4 * n));
+  cell_m_ = g.h;
+  const long ncells = g.nx * g.ny * g.nz;
+
+  // Counting sort of the spheres into cells.
+  cell_of_.resize(n);
+  cell_start_.assign(static_cast<std::size_t>(ncells) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = g.index(g.coord(x[i].x(), g.lo.x(), g.nx), g.coord(x[i].y(), g.lo.y(), g.ny),
+                           g.coord(x[i].z(), g.lo.z(), g.nz));
+    cell_of_[i] = static_cast<std::uint32_t>(c);
+    ++cell_start_[static_cast<std::size_t>(c) + 1];
+  }
+  std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Each sphere i finds partners j with reach_j <= reach_i (ties: j > i) within its own stencil.
+  const int threads = omp_get_max_threads();
+  thread_pairs_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    auto& local = thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())];
+    local.clear();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ri = reach[i];
+      const long s = static_cast<long>(std::ceil((2.0 * ri + skin_m) / g.h));
+      const long cx = g.coord(x[i].x(), g.lo.x(), g.nx), cy = g.coord(x[i].y(), g.lo.y(), g.ny),
+                 cz = g.coord(x[i].z(), g.lo.z(), g.nz);
+      for (long z = std::max(0L, cz - s); z <= std::min(g.nz - 1, cz + s); ++z) {
+        for (long y = std::max(0L, cy - s); y <= std::min(g.ny - 1, cy + s); ++y) {
+          for (long xx = std::max(0L, cx - s); xx <= std::min(g.nx - 1, cx + s); ++xx) {
+            const long c = g.index(xx, y, z);
+            for (std::uint32_t q = cell_start_[static_cast<std::size_t>(c)]; q < cell_start_[static_cast<std::size_t>(c) + 1]; ++q) {
+              const std::uint32_t j = cell_items_[q];
+              const double rj = reach[j];
+              if (rj > ri || (rj == ri && j <= i)) continue;
+              const double cut = ri + rj + skin_m;
+              if ((x[j] - x[i]).squaredNorm() < cut * cut) {
+                local.push_back(static_cast<std::uint32_t>(std::min<std::size_t>(i, j)));
+                local.push_back(static_cast<std::uint32_t>(std::max<std::size_t>(i, j)));
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+
+  // Group by the first index (counting sort), then sort each row by the second: the order is
+  // independent of the thread count.
+  std::size_t total = 0;
+  for (const auto& t : thread_pairs_) {
+    for (std::size_t q = 0; q < t.size(); q += 2) ++row_begin_[t[q] + 1];
+    total += t.size() / 2;
+  }
+  std::partial_sum(row_begin_.begin(), row_begin_.end(), row_begin_.begin());
+  first_.resize(total);
+  second_.resize(total);
+  {
+    std::vector<std::uint32_t> fill(row_begin_.begin(), row_begin_.end() - 1);
+    for (const auto& t : thread_pairs_) {
+      for (std::size_t q = 0; q < t.size(); q += 2) {
+        const std::uint32_t k = fill[t[q]]++;
+        first_[k] = t[q];
+        second_[k] = t[q + 1];
+      }
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    std::sort(second_.begin() + row_begin_[a], second_.begin() + row_begin_[a + 1]);
+  }
+  for (std::size_t k = 0; k < total; ++k) ++col_begin_[second_[k] + 1];
+  std::partial_sum(col_begin_.begin(), col_begin_.end(), col_begin_.begin());
+  col_pairs_.resize(total);
+  {
+    std::vector<std::uint32_t> fill(col_begin_.begin(), col_begin_.end() - 1);
+    for (std::size_t k = 0; k < total; ++k) col_pairs_[fill[second_[k]]++] = static_cast<std::uint32_t>(k);
+  }
+}
+
+bool NeighborList::needs_rebuild(std::span<const Vec3> x, std::span<const std::int64_t> ids, long long step) const {
+  if (x.size() != x_at_build_.size()) return true;
+  const double limit2 = 0.25 * skin_m_ * skin_m_;
+  bool rebuild = false;
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(|| : rebuild, bad)
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double d2 = (x[i] - x_at_build_[i]).squaredNorm();
+    if (!std::isfinite(d2)) bad = true;
+    if (d2 > limit2) rebuild = true;
+  }
+  if (bad) {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (!x[i].allFinite()) {
+        throw InputError(fmt::format("particle {} has a non-finite position at step {}: the run blew up; "
+                                     "reduce the time step below the critical one (or the stiffness)",
+                                     ids[i], step));
+      }
+    }
+  }
+  return rebuild;
+}
+
+void NeighborList::morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order) {
+  const std::size_t n = x.size();
+  order.resize(n);
+  if (n == 0) return;
+  Vec3 lo = x[0];
+  for (const auto& p : x) lo = lo.cwiseMin(p);
+  std::vector<std::uint64_t> code(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 c = ((x[i] - lo) / cell_m).cwiseMin(2097151.0);  // 21 bits per axis
+    code[i] = spread_bits(static_cast<std::uint64_t>(c.x())) | spread_bits(static_cast<std::uint64_t>(c.y())) << 1 |
+              spread_bits(static_cast<std::uint64_t>(c.z())) << 2;
+  }
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return code[a] != code[b] ? code[a] < code[b] : a < b;
+  });
+}
+
+}  // namespace pavetwin::dem

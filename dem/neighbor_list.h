@@ -1,0 +1,54 @@
+// Verlet neighbour lists for polydisperse spheres, built from a cell grid.
+//
+// A pair (a, b) is listed when the gap between the spheres' reaches is below the skin. Each sphere
+// searches only the neighbourhood its own size needs (2 reach + skin) and keeps partners no larger
+// than itself, so a bed with a size ratio of 10 costs small stencils for the many small spheres and
+// large ones only for the few large spheres. The list is rebuilt when any sphere has moved more than
+// half the skin since the last build. Pairs are stored with a < b, grouped by a (CSR), each group
+// sorted by b, with the reverse index (pairs by b) for a race-free, deterministic gather of forces.
+// The grid also gives the space-filling-curve (Morton) order used to reorder particles.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "dem/vec.h"
+
+namespace pavetwin::dem {
+
+class NeighborList {
+ public:
+  // Builds the list for centres `x` and reaches `reach` [m] with Verlet skin `skin` [m].
+  void build(std::span<const Vec3> x, std::span<const double> reach, double skin_m);
+  // True when some centre moved more than skin/2 since the last build; throws InputError naming the
+  // particle when a position is not finite (a blown-up run).
+  bool needs_rebuild(std::span<const Vec3> x, std::span<const std::int64_t> ids, long long step) const;
+  // Morton order of the centres on a grid of cell `cell_m`: order[s] = old slot of new slot s.
+  static void morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order);
+
+  std::size_t pair_count() const { return first_.size(); }
+  const std::vector<std::uint32_t>& first() const { return first_; }
+  const std::vector<std::uint32_t>& second() const { return second_; }
+  // Pairs k in [row_begin(a), row_begin(a+1)) have first == a.
+  const std::vector<std::uint32_t>& row_begin() const { return row_begin_; }
+  // Pairs with second == b: col_pairs()[col_begin()[b] .. col_begin()[b+1]).
+  const std::vector<std::uint32_t>& col_begin() const { return col_begin_; }
+  const std::vector<std::uint32_t>& col_pairs() const { return col_pairs_; }
+  double cell_size() const { return cell_m_; }
+  double skin() const { return skin_m_; }
+  long long builds() const { return builds_; }
+
+ private:
+  std::vector<std::uint32_t> first_, second_;
+  std::vector<std::uint32_t> row_begin_, col_begin_, col_pairs_;
+  std::vector<Vec3> x_at_build_;
+  // Grid scratch, kept between builds so a rebuild does not allocate once sizes settle.
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
+  std::vector<std::vector<std::uint32_t>> thread_pairs_;
+  double cell_m_ = 0.0;
+  double skin_m_ = 0.0;
+  long long builds_ = 0;
+};
+
+}  // namespace pavetwin::dem

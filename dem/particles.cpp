@@ -1,0 +1,52 @@
+// Sphere storage: adding and reordering.
+#include "dem/particles.h"
+
+#include <numbers>
+
+namespace pavetwin::dem {
+
+std::size_t Particles::add(const Vec3& centre, double radius_m, double density_kg_m3, std::uint16_t material_index,
+                           const Vec3& velocity) {
+  const double m = density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * radius_m * radius_m * radius_m;
+  x.push_back(centre);
+  v.push_back(velocity);
+  omega.push_back(Vec3::Zero());
+  force.push_back(Vec3::Zero());
+  torque.push_back(Vec3::Zero());
+  radius.push_back(radius_m);
+  mass.push_back(m);
+  inv_mass.push_back(1.0 / m);
+  inv_inertia.push_back(1.0 / (0.4 * m * radius_m * radius_m));
+  material.push_back(material_index);
+  id.push_back(static_cast<std::int64_t>(id.size()));
+  return x.size() - 1;
+}
+
+namespace {
+template <class T>
+void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+  scratch.resize(a.size());
+  for (std::size_t s = 0; s < order.size(); ++s) scratch[s] = a[order[s]];
+  a.swap(scratch);
+}
+}  // namespace
+
+void Particles::permute(const std::vector<std::uint32_t>& order) {
+  std::vector<Vec3> sv;
+  std::vector<double> sd;
+  apply(x, order, sv);
+  apply(v, order, sv);
+  apply(omega, order, sv);
+  apply(force, order, sv);
+  apply(torque, order, sv);
+  apply(radius, order, sd);
+  apply(mass, order, sd);
+  apply(inv_mass, order, sd);
+  apply(inv_inertia, order, sd);
+  std::vector<std::uint16_t> s16;
+  apply(material, order, s16);
+  std::vector<std::int64_t> s64;
+  apply(id, order, s64);
+}
+
+}  // namespace pavetwin::dem

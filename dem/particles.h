@@ -1,0 +1,34 @@
+// Spheres in structure-of-arrays form: one array per property, indexed by the particle's current
+// slot. Slots change when the engine reorders particles along a space-filling curve; `id` is the
+// stable name of a particle (input order). All quantities SI.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/vec.h"
+
+namespace pavetwin::dem {
+
+struct Particles {
+  std::vector<Vec3> x;            // centre [m]
+  std::vector<Vec3> v;            // velocity [m/s]
+  std::vector<Vec3> omega;        // angular velocity [rad/s]
+  std::vector<Vec3> force;        // total force of the current step [N]
+  std::vector<Vec3> torque;       // total torque of the current step [N m]
+  std::vector<double> radius;     // contact radius [m]
+  std::vector<double> mass;       // [kg]
+  std::vector<double> inv_mass;   // [1/kg]
+  std::vector<double> inv_inertia;  // 1 / (2/5 m r^2) [1/(kg m^2)]
+  std::vector<std::uint16_t> material;
+  std::vector<std::int64_t> id;
+
+  std::size_t size() const { return x.size(); }
+  // Appends a solid sphere of the given density [kg/m^3]; returns its slot.
+  std::size_t add(const Vec3& centre, double radius_m, double density_kg_m3, std::uint16_t material_index,
+                  const Vec3& velocity = Vec3::Zero());
+  // Reorders every array: new slot s holds what old slot order[s] held.
+  void permute(const std::vector<std::uint32_t>& order);
+};
+
+}  // namespace pavetwin::dem

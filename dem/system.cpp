@@ -1,0 +1,324 @@
+// Time integration, neighbour-list maintenance and force computation of the DEM system.
+#include "dem/system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "common/errors.h"
+#include "dem/laws/rolling_resistance.h"
+
+namespace pavetwin::dem {
+namespace {
+
+// Evaluates the pair law chosen for the two materials.
+inline ContactForce evaluate(const PairLaw& law, const ContactState& c, Vec3& shear) {
+  ContactForce f;
+  switch (law.normal) {
+    case NormalLaw::hertz:
+      f = hertz_mindlin(law.hertz, c, shear);
+      break;
+    case NormalLaw::linear:
+      f = linear_spring_dashpot(law.linear, c, shear);
+      break;
+    case NormalLaw::none:
+      return f;
+  }
+  if (law.rolling_friction > 0.0) f.torque += rolling_resistance_torque(law.rolling_friction, f.normal_force_N, c);
+  return f;
+}
+
+}  // namespace
+
+System::System(ContactModel model, Particles particles, std::vector<Wall> walls, SystemOptions options)
+    : model_(std::move(model)), particles_(std::move(particles)), walls_(std::move(walls)), options_(options) {
+  if (!(options_.dt_s > 0.0) || !std::isfinite(options_.dt_s)) {
+    throw InputError(fmt::format("time step {} s is not positive; give a time step such as 1e-6 s", options_.dt_s));
+  }
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (!(particles_.radius[i] > 0.0) || !std::isfinite(particles_.radius[i])) {
+      throw InputError(fmt::format("particle {} has radius {} m; radii must be positive and finite", particles_.id[i],
+                                   particles_.radius[i]));
+    }
+    if (!particles_.x[i].allFinite() || !particles_.v[i].allFinite()) {
+      throw InputError(fmt::format("particle {} has a non-finite position or velocity", particles_.id[i]));
+    }
+  }
+  if (options_.skin_m <= 0.0) {
+    double rmin = std::numeric_limits<double>::infinity();
+    for (double r : particles_.radius) rmin = std::min(rmin, r);
+    options_.skin_m = std::isfinite(rmin) ? 0.2 * rmin : 1e-3;
+  }
+  history_ = model_.any_tangential();
+  const int threads = omp_get_max_threads();
+  thread_wall_force_.assign(static_cast<std::size_t>(threads) * walls_.size(), Vec3::Zero());
+  thread_wall_torque_.assign(static_cast<std::size_t>(threads) * walls_.size(), Vec3::Zero());
+  if (history_) wall_shear_.assign(particles_.size() * walls_.size(), Vec3::Zero());
+  rebuild();
+  if (options_.track_energy) {
+    compute_forces<true>();
+  } else {
+    compute_forces<false>();
+  }
+}
+
+void System::rebuild() {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const bool reorder = options_.reorder_every_builds > 0 && neighbors_.builds() % options_.reorder_every_builds == 0;
+
+  // Keep the touching pairs' springs, in the slots the particles will have after reordering.
+  old_first_.clear();
+  old_second_.clear();
+  old_shear_.clear();
+  if (history_) {
+    for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
+      if (!touching_[k]) continue;
+      old_first_.push_back(neighbors_.first()[k]);
+      old_second_.push_back(neighbors_.second()[k]);
+      old_shear_.push_back(shear_[k]);
+    }
+  }
+  if (reorder && n > 1) {
+    const double cell = neighbors_.builds() > 0 ? neighbors_.cell_size() : 2.0 * p.radius[0];
+    NeighborList::morton_order(p.x, cell, order_);
+    p.permute(order_);
+    inverse_.resize(n);
+    for (std::size_t s = 0; s < n; ++s) inverse_[order_[s]] = static_cast<std::uint32_t>(s);
+    for (std::size_t q = 0; q < old_first_.size(); ++q) {
+      std::uint32_t a = inverse_[old_first_[q]], b = inverse_[old_second_[q]];
+      if (a > b) {
+        std::swap(a, b);
+        old_shear_[q] = -old_shear_[q];  // the spring of b relative to a
+      }
+      old_first_[q] = a;
+      old_second_[q] = b;
+    }
+    if (history_ && !walls_.empty()) {
+      const std::size_t w = walls_.size();
+      wall_scratch_.resize(wall_shear_.size());
+      for (std::size_t s = 0; s < n; ++s) {
+        std::copy_n(wall_shear_.begin() + static_cast<long>(order_[s] * w), w, wall_scratch_.begin() + static_cast<long>(s * w));
+      }
+      wall_shear_.swap(wall_scratch_);
+    }
+  }
+
+  neighbors_.build(p.x, p.radius, options_.skin_m);
+  const std::size_t np = neighbors_.pair_count();
+  pair_force_.resize(np);
+  pair_torque_first_.resize(np);
+  pair_torque_second_.resize(np);
+  touching_.assign(np, 0);
+  if (!history_) return;
+  shear_.assign(np, Vec3::Zero());
+
+  // Hand the kept springs to the new pairs: both lists sorted by (first, second).
+  old_sorted_.resize(old_first_.size());
+  std::iota(old_sorted_.begin(), old_sorted_.end(), 0u);
+  if (reorder) {
+    std::sort(old_sorted_.begin(), old_sorted_.end(), [this](std::uint32_t a, std::uint32_t b) {
+      return old_first_[a] != old_first_[b] ? old_first_[a] < old_first_[b] : old_second_[a] < old_second_[b];
+    });
+  }
+  const auto& first = neighbors_.first();
+  const auto& second = neighbors_.second();
+  std::size_t k = 0;
+  for (const std::uint32_t q : old_sorted_) {
+    while (k < np && (first[k] < old_first_[q] || (first[k] == old_first_[q] && second[k] < old_second_[q]))) ++k;
+    if (k < np && first[k] == old_first_[q] && second[k] == old_second_[q]) {
+      shear_[k] = old_shear_[q];
+      touching_[k] = 1;
+    }
+  }
+}
+
+template <bool kEnergy>
+void System::compute_forces() {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const std::size_t np = neighbors_.pair_count();
+  const auto& first = neighbors_.first();
+  const auto& second = neighbors_.second();
+  const double dt = options_.dt_s;
+  double stored = 0.0, dissipated = 0.0, wall_work = 0.0;
+
+#pragma omp parallel for schedule(static) reduction(+ : stored, dissipated)
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::uint32_t a = first[k], b = second[k];
+    const Vec3 d = p.x[b] - p.x[a];
+    const double ra = p.radius[a], rb = p.radius[b];
+    const double touch = ra + rb;
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= touch * touch) {
+      pair_force_[k].setZero();
+      pair_torque_first_[k].setZero();
+      pair_torque_second_[k].setZero();
+      touching_[k] = 0;
+      if (history_) shear_[k].setZero();
+      continue;
+    }
+    touching_[k] = 1;
+    const double dist = std::sqrt(dist2);
+    ContactState c;
+    c.normal = d / dist;
+    c.overlap_m = touch - dist;
+    const double la = ra - 0.5 * c.overlap_m, lb = rb - 0.5 * c.overlap_m;
+    c.v_rel = p.v[a] - p.v[b] + (la * p.omega[a] + lb * p.omega[b]).cross(c.normal);
+    c.omega_rel = p.omega[a] - p.omega[b];
+    c.r_eff_m = ra * rb / touch;
+    c.m_eff_kg = p.mass[a] * p.mass[b] / (p.mass[a] + p.mass[b]);
+    c.inv_inertia_sum = p.inv_inertia[a] + p.inv_inertia[b];
+    c.dt_s = dt;
+    Vec3 no_history = Vec3::Zero();
+    const ContactForce cf = evaluate(model_.law(p.material[a], p.material[b]), c, history_ ? shear_[k] : no_history);
+    const Vec3 f = cf.force();
+    const Vec3 nxf = c.normal.cross(f);
+    pair_force_[k] = f;
+    pair_torque_first_[k] = la * nxf + cf.torque;
+    pair_torque_second_[k] = lb * nxf - cf.torque;
+    if constexpr (kEnergy) {
+      stored += cf.stored_energy_J;
+      dissipated -= (cf.dissipative.dot(c.v_rel) + cf.torque.dot(c.omega_rel)) * dt;
+    }
+  }
+
+  const std::size_t nw = walls_.size();
+  const auto& row = neighbors_.row_begin();
+  const auto& col = neighbors_.col_begin();
+  const auto& col_pairs = neighbors_.col_pairs();
+  const Vec3 g = options_.gravity;
+#pragma omp parallel reduction(+ : stored, dissipated, wall_work)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    Vec3* wf = thread_wall_force_.data() + t * nw;
+    Vec3* wt = thread_wall_torque_.data() + t * nw;
+    for (std::size_t w = 0; w < nw; ++w) {
+      wf[w].setZero();
+      wt[w].setZero();
+    }
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 f = p.mass[i] * g;
+      Vec3 tq = Vec3::Zero();
+      for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
+        f += pair_force_[k];
+        tq += pair_torque_first_[k];
+      }
+      for (std::uint32_t q = col[i]; q < col[i + 1]; ++q) {
+        const std::uint32_t k = col_pairs[q];
+        f -= pair_force_[k];
+        tq += pair_torque_second_[k];
+      }
+      for (std::size_t w = 0; w < nw; ++w) {
+        const Wall& wall = walls_[w];
+        WallTouch touch;
+        if (!touch_wall(wall, p.x[i], p.radius[i], 0.0, touch) || touch.overlap_m <= 0.0) {
+          if (history_) wall_shear_[i * nw + w].setZero();
+          continue;
+        }
+        ContactState c;
+        c.normal = touch.normal;
+        c.overlap_m = touch.overlap_m;
+        const double l = p.radius[i] - 0.5 * c.overlap_m;
+        const Vec3 cp = p.x[i] + l * c.normal;
+        const Vec3 vw = wall_velocity_at(wall, cp);
+        c.v_rel = p.v[i] + p.omega[i].cross(l * c.normal) - vw;
+        c.omega_rel = p.omega[i] - wall.omega;
+        c.r_eff_m = p.radius[i];
+        c.m_eff_kg = p.mass[i];
+        c.inv_inertia_sum = p.inv_inertia[i];
+        c.dt_s = dt;
+        Vec3 no_history = Vec3::Zero();
+        const ContactForce cf =
+            evaluate(model_.law(p.material[i], wall.material), c, history_ ? wall_shear_[i * nw + w] : no_history);
+        const Vec3 fc = cf.force();
+        f += fc;
+        tq += l * c.normal.cross(fc) + cf.torque;
+        wf[w] -= fc;
+        wt[w] += (cp - wall.point).cross(-fc) - cf.torque;
+        if constexpr (kEnergy) {
+          stored += cf.stored_energy_J;
+          dissipated -= (cf.dissipative.dot(c.v_rel) + cf.torque.dot(c.omega_rel)) * dt;
+          wall_work += fc.dot(vw) * dt;
+        }
+      }
+      p.force[i] = f;
+      p.torque[i] = tq;
+    }
+  }
+  for (std::size_t w = 0; w < nw; ++w) {
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+    for (std::size_t t = 0; t * nw < thread_wall_force_.size(); ++t) {
+      f += thread_wall_force_[t * nw + w];
+      tq += thread_wall_torque_[t * nw + w];
+    }
+    walls_[w].force = f;
+    walls_[w].torque = tq;
+  }
+  if constexpr (kEnergy) {
+    stored_J_ = stored;
+    dissipated_J_ += dissipated;
+    wall_work_J_ += wall_work;
+  }
+}
+
+void System::step() {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const double dt = options_.dt_s;
+  const double half = 0.5 * dt;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += half * p.inv_mass[i] * p.force[i];
+    p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+    p.x[i] += dt * p.v[i];
+  }
+  for (Wall& w : walls_) advance_wall(w, dt);
+  if (neighbors_.needs_rebuild(p.x, p.id, step_)) rebuild();
+  if (options_.track_energy) {
+    compute_forces<true>();
+  } else {
+    compute_forces<false>();
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.v[i] += half * p.inv_mass[i] * p.force[i];
+    p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+  }
+  time_s_ += dt;
+  ++step_;
+}
+
+void System::run(long long steps) {
+  for (long long s = 0; s < steps; ++s) step();
+}
+
+EnergyBalance System::energy() const {
+  EnergyBalance e;
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    e.kinetic += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+    e.rotational += 0.5 * p.omega[i].squaredNorm() / p.inv_inertia[i];
+    e.potential -= p.mass[i] * options_.gravity.dot(p.x[i]);
+  }
+  e.stored = stored_J_;
+  e.dissipated = dissipated_J_;
+  e.wall_work = wall_work_J_;
+  return e;
+}
+
+std::size_t System::contact_count() const {
+  return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), std::uint8_t{1}));
+}
+
+std::size_t System::slot_of(std::int64_t id) const {
+  const auto it = std::find(particles_.id.begin(), particles_.id.end(), id);
+  if (it == particles_.id.end()) throw InputError(fmt::format("no particle with id {}", id));
+  return static_cast<std::size_t>(it - particles_.id.begin());
+}
+
+}  // namespace pavetwin::dem

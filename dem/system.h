@@ -1,0 +1,94 @@
+// The DEM system: particles, walls and the contact model, advanced in time by velocity Verlet.
+//
+// One step: half kick, drift, wall motion, neighbour-list check (rebuild, with Morton reordering
+// every few rebuilds), forces, half kick. Forces are computed per pair into the pair's own slot and
+// then gathered per particle in a fixed order, so the result does not depend on the number of OpenMP
+// threads and no atomics are needed; wall totals are summed per thread in a fixed order, so they are
+// deterministic for a given thread count. Contact history (tangential springs) lives in the pair
+// table and follows pairs across rebuilds and reorderings; it exists only when a law needs it.
+// Nothing is allocated in the time loop once the neighbour list has reached its size.
+#pragma once
+
+#include <vector>
+
+#include "dem/contact_model.h"
+#include "dem/neighbor_list.h"
+#include "dem/particles.h"
+#include "dem/walls.h"
+
+namespace pavetwin::dem {
+
+struct SystemOptions {
+  double dt_s = 0.0;
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // [m/s^2]
+  double skin_m = 0.0;                   // Verlet skin; 0 picks 0.2 x the smallest radius
+  int reorder_every_builds = 10;         // Morton reordering every N list builds; 0 never
+  bool track_energy = false;             // energy balance terms (costs a little per contact)
+};
+
+// Energy terms [J]. With track_energy: stored, dissipated and wall_work are filled; then
+// kinetic + rotational + stored + potential + dissipated - wall_work is conserved.
+struct EnergyBalance {
+  double kinetic = 0.0;
+  double rotational = 0.0;
+  double stored = 0.0;       // in the contact springs at the last force computation
+  double potential = 0.0;    // gravity, relative to the origin
+  double dissipated = 0.0;   // cumulative, by damping and rolling resistance
+  double wall_work = 0.0;    // cumulative work of moving walls on the particles
+  double total() const { return kinetic + rotational + stored + potential + dissipated - wall_work; }
+};
+
+class System {
+ public:
+  System(ContactModel model, Particles particles, std::vector<Wall> walls, SystemOptions options);
+
+  void step();
+  void run(long long steps);
+
+  double time_s() const { return time_s_; }
+  long long step_count() const { return step_; }
+  const Particles& particles() const { return particles_; }
+  Particles& particles() { return particles_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const ContactModel& model() const { return model_; }
+  const SystemOptions& options() const { return options_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  EnergyBalance energy() const;
+  // Pairs whose spheres touched in the last force computation.
+  std::size_t contact_count() const;
+  // Slot of the particle with stable id `id` (linear search).
+  std::size_t slot_of(std::int64_t id) const;
+
+ private:
+  void rebuild();
+  template <bool kEnergy>
+  void compute_forces();
+
+  ContactModel model_;
+  Particles particles_;
+  std::vector<Wall> walls_;
+  SystemOptions options_;
+  NeighborList neighbors_;
+  double time_s_ = 0.0;
+  long long step_ = 0;
+
+  bool history_ = false;                // some law keeps tangential springs
+  std::vector<Vec3> pair_force_;        // on `first` [N]
+  std::vector<Vec3> pair_torque_first_, pair_torque_second_;
+  std::vector<Vec3> shear_;             // per pair, when history_
+  std::vector<Vec3> wall_shear_;        // per particle x wall, when history_
+  std::vector<std::uint8_t> touching_;  // per pair
+  // Rebuild scratch.
+  std::vector<std::uint32_t> order_, inverse_;
+  std::vector<std::uint32_t> old_first_, old_second_;
+  std::vector<Vec3> old_shear_;
+  std::vector<std::uint32_t> old_sorted_;
+  std::vector<Vec3> wall_scratch_;
+  // Per-thread wall sums.
+  std::vector<Vec3> thread_wall_force_, thread_wall_torque_;
+  // Energy bookkeeping.
+  double stored_J_ = 0.0, dissipated_J_ = 0.0, wall_work_J_ = 0.0;
+};
+
+}  // namespace pavetwin::dem

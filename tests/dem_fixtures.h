@@ -1,0 +1,37 @@
+// Small DEM systems for the tests: two materials (glass-like spheres, steel walls) and helpers.
+#pragma once
+
+#include <vector>
+
+#include "dem/contact_model.h"
+#include "dem/system.h"
+
+namespace pavetwin::test {
+
+inline dem::Material sphere_material() { return {"glass", 2500.0, 70e9, 0.25}; }
+inline dem::Material wall_material() { return {"steel", 7800.0, 200e9, 0.3}; }
+
+// Contact model with material 0 = spheres, 1 = walls, the same spec for both pairs.
+inline dem::ContactModel model_with(const dem::InteractionSpec& spec) {
+  dem::ContactModel m({sphere_material(), wall_material()});
+  m.set(0, 0, dem::make_pair_law(spec, m.materials()[0], m.materials()[0], "test"));
+  m.set(0, 1, dem::make_pair_law(spec, m.materials()[0], m.materials()[1], "test"));
+  return m;
+}
+
+inline dem::InteractionSpec elastic_frictionless() {
+  dem::InteractionSpec s;
+  s.restitution = 1.0;
+  s.tangential = "none";
+  return s;
+}
+
+inline dem::SystemOptions options(double dt, bool gravity = false) {
+  dem::SystemOptions o;
+  o.dt_s = dt;
+  o.gravity = gravity ? dem::Vec3(0, 0, -9.81) : dem::Vec3::Zero();
+  o.track_energy = true;
+  return o;
+}
+
+}  // namespace pavetwin::test
