@@ -91,10 +91,10 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   // Each sphere i finds partners j with reach_j <= reach_i (ties: j > i) within its own stencil.
   const int threads = omp_get_max_threads();
   thread_pairs_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
+  for (auto& t : thread_pairs_) t.clear();  // a serial region fills only the first
+#pragma omp parallel num_threads(threads) if (n > 512)
   {
     auto& local = thread_pairs_[static_cast<std::size_t>(omp_get_thread_num())];
-    local.clear();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const double ri = reach[i];
@@ -141,7 +141,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
       }
     }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > 512)
   for (std::size_t a = 0; a < n; ++a) {
     std::sort(second_.begin() + row_begin_[a], second_.begin() + row_begin_[a + 1]);
   }
@@ -159,7 +159,7 @@ bool NeighborList::needs_rebuild(std::span<const Vec3> x, std::span<const std::i
   const double limit2 = 0.25 * skin_m_ * skin_m_;
   bool rebuild = false;
   bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : rebuild, bad)
+#pragma omp parallel for schedule(static) reduction(|| : rebuild, bad) if (x.size() > 512)
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double d2 = (x[i] - x_at_build_[i]).squaredNorm();
     if (!std::isfinite(d2)) bad = true;

@@ -14,6 +14,9 @@
 namespace pavetwin::dem {
 namespace {
 
+// Below this many items a loop runs on one thread: starting threads would cost more than it saves.
+constexpr std::size_t kParallelMin = 512;
+
 // Evaluates the pair law chosen for the two materials.
 inline ContactForce evaluate(const PairLaw& law, const ContactState& c, Vec3& shear) {
   ContactForce f;
@@ -146,7 +149,7 @@ void System::compute_forces() {
   const double dt = options_.dt_s;
   double stored = 0.0, dissipated = 0.0, wall_work = 0.0;
 
-#pragma omp parallel for schedule(static) reduction(+ : stored, dissipated)
+#pragma omp parallel for schedule(static) reduction(+ : stored, dissipated) if (np > kParallelMin)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t a = first[k], b = second[k];
     const Vec3 d = p.x[b] - p.x[a];
@@ -191,7 +194,7 @@ void System::compute_forces() {
   const auto& col = neighbors_.col_begin();
   const auto& col_pairs = neighbors_.col_pairs();
   const Vec3 g = options_.gravity;
-#pragma omp parallel reduction(+ : stored, dissipated, wall_work)
+#pragma omp parallel reduction(+ : stored, dissipated, wall_work) if (n > kParallelMin)
   {
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     Vec3* wf = thread_wall_force_.data() + t * nw;
@@ -271,7 +274,7 @@ void System::step() {
   const std::size_t n = p.size();
   const double dt = options_.dt_s;
   const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.v[i] += half * p.inv_mass[i] * p.force[i];
     p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
@@ -284,7 +287,7 @@ void System::step() {
   } else {
     compute_forces<false>();
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.v[i] += half * p.inv_mass[i] * p.force[i];
     p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
