@@ -2,12 +2,14 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(twin_dem
   contact_model.cpp
+  insertion.cpp
   laws/restitution.cpp
   material.cpp
   neighbor_list.cpp
   particles.cpp
   system.cpp
+  time_step.cpp
   walls.cpp
 )
 pavetwin_target(twin_dem)
-target_link_libraries(twin_dem PUBLIC twin_common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE yaml-cpp)
+target_link_libraries(twin_dem PUBLIC twin_common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE yaml-cpp spdlog::spdlog)
