@@ -4,8 +4,9 @@ find_package(nlohmann_json REQUIRED)
 add_executable(pavetwin
   main.cpp
   planned_commands.cpp
+  simulate_command.cpp
   tables_command.cpp
 )
 pavetwin_target(pavetwin)
 target_include_directories(pavetwin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(pavetwin PRIVATE twin_common CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(pavetwin PRIVATE twin_common twin_dem CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&global] { configure_logging(global); });
 
   app::add_tables_command(app, global, outcome);
+  app::add_simulate_command(app, global, outcome);
   app::add_planned_commands(app, outcome);
 
   install_interrupt_handler();

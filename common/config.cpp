@@ -3,6 +3,7 @@
 #include "common/config.h"
 
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <set>
 
@@ -26,7 +27,7 @@ struct Section::State {
   std::string name;
   YAML::Node root;
   YAML::Node resolved;
-  std::vector<Visited> sections;
+  std::deque<Visited> sections;  // a deque: adding a section keeps references to the others valid
 
   std::string at(const YAML::Mark& mark) const {
     if (mark.is_null()) return name;
@@ -219,6 +220,39 @@ std::vector<double> Section::quantity_list(std::string_view key, const Dimension
     if (!range.contains(q)) fail(key, fmt::format("item {} '{}' is out of range: it must be {}", i + 1, text, range.describe(dim)));
     out.push_back(q);
     resolved.push_back(text);
+  }
+  v.resolved[std::string(key)] = resolved;
+  return out;
+}
+
+std::vector<double> Section::quantity_list_or(std::string_view key, const Dimension& dim, std::string_view default_text,
+                                             const Range& range) const {
+  if (has(key)) return quantity_list(key, dim, range);
+  auto& v = state_->sections[index_];
+  v.read.emplace_back(key);
+  const YAML::Node def = YAML::Load(std::string(default_text));
+  std::vector<double> out;
+  YAML::Node resolved(YAML::NodeType::Sequence);
+  for (const auto& item : def) {
+    out.push_back(units::parse_quantity(item.Scalar(), dim));
+    resolved.push_back(item.Scalar());
+  }
+  v.resolved[std::string(key)] = resolved;
+  return out;
+}
+
+std::vector<std::string> Section::string_list(std::string_view key) const {
+  auto& v = state_->sections[index_];
+  v.read.emplace_back(key);
+  const YAML::Node n = static_cast<const YAML::Node&>(v.node)[std::string(key)];
+  if (!n.IsDefined()) fail(key, "is required: give a list of words such as [a, b]");
+  if (!n.IsSequence()) fail(key, "must be a list of words such as [a, b]");
+  std::vector<std::string> out;
+  YAML::Node resolved(YAML::NodeType::Sequence);
+  for (const auto& item : n) {
+    if (!item.IsScalar()) fail(key, "must be a list of words such as [a, b]");
+    out.push_back(item.Scalar());
+    resolved.push_back(item.Scalar());
   }
   v.resolved[std::string(key)] = resolved;
   return out;

@@ -61,6 +61,11 @@ class Section {
   // A list of quantities: "[150 C, 100 C]".
   std::vector<double> quantity_list(std::string_view key, const units::Dimension& dim,
                                     const Range& range = {}) const;
+  // As quantity_list; the default is a list written as text ("[0 m/s^2, 0 m/s^2, -9.81 m/s^2]").
+  std::vector<double> quantity_list_or(std::string_view key, const units::Dimension& dim, std::string_view default_text,
+                                       const Range& range = {}) const;
+  // A list of words: "[aggregate, steel]".
+  std::vector<std::string> string_list(std::string_view key) const;
   // Dimensionless numbers (a bare number or a percentage).
   double number(std::string_view key, const Range& range = {}) const;
   double number_or(std::string_view key, double default_value, const Range& range = {}) const;

@@ -1,15 +1,22 @@
 # twin_dem: the DEM engine (particles, contact laws, walls, neighbour lists, integration).
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(twin_dem
+  checkpoint.cpp
   contact_model.cpp
   insertion.cpp
   laws/restitution.cpp
   material.cpp
   neighbor_list.cpp
+  scene.cpp
+  simulation.cpp
   particles.cpp
   system.cpp
   time_step.cpp
+  vtk_output.cpp
   walls.cpp
 )
 pavetwin_target(twin_dem)
 target_link_libraries(twin_dem PUBLIC twin_common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE yaml-cpp spdlog::spdlog)
+find_package(ZLIB REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+target_link_libraries(twin_dem PRIVATE ZLIB::ZLIB ${VTK_LIBRARIES})

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "common/errors.h"
+#include "dem/binary_io.h"
 
 namespace pavetwin::dem {
 namespace {
@@ -193,6 +194,30 @@ void NeighborList::morton_order(std::span<const Vec3> x, double cell_m, std::vec
   std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
     return code[a] != code[b] ? code[a] < code[b] : a < b;
   });
+}
+
+void NeighborList::save(BinaryWriter& w) const {
+  w.put(first_);
+  w.put(second_);
+  w.put(row_begin_);
+  w.put(col_begin_);
+  w.put(col_pairs_);
+  w.put(x_at_build_);
+  w.put(cell_m_);
+  w.put(skin_m_);
+  w.put(builds_);
+}
+
+void NeighborList::restore(BinaryReader& r) {
+  r.get(first_);
+  r.get(second_);
+  r.get(row_begin_);
+  r.get(col_begin_);
+  r.get(col_pairs_);
+  r.get(x_at_build_);
+  cell_m_ = r.get<double>();
+  skin_m_ = r.get<double>();
+  builds_ = r.get<long long>();
 }
 
 }  // namespace pavetwin::dem

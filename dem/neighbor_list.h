@@ -36,6 +36,9 @@ class NeighborList {
   const std::vector<std::uint32_t>& col_begin() const { return col_begin_; }
   const std::vector<std::uint32_t>& col_pairs() const { return col_pairs_; }
   double cell_size() const { return cell_m_; }
+  // Checkpoint support: the list exactly as built, so a restart continues bit for bit.
+  void save(class BinaryWriter& w) const;
+  void restore(class BinaryReader& r);
   double skin() const { return skin_m_; }
   long long builds() const { return builds_; }
 

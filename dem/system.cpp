@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include "common/errors.h"
+#include "dem/binary_io.h"
 #include "dem/laws/rolling_resistance.h"
 
 namespace pavetwin::dem {
@@ -322,6 +323,103 @@ std::size_t System::slot_of(std::int64_t id) const {
   const auto it = std::find(particles_.id.begin(), particles_.id.end(), id);
   if (it == particles_.id.end()) throw InputError(fmt::format("no particle with id {}", id));
   return static_cast<std::size_t>(it - particles_.id.begin());
+}
+
+namespace {
+constexpr std::uint32_t kStateVersion = 1;
+}
+
+std::string System::save_state() const {
+  BinaryWriter w;
+  w.put(kStateVersion);
+  w.put<std::uint64_t>(particles_.size());
+  w.put<std::uint64_t>(walls_.size());
+  w.put(options_.dt_s);
+  w.put(time_s_);
+  w.put(step_);
+  const Particles& p = particles_;
+  w.put(p.x);
+  w.put(p.v);
+  w.put(p.omega);
+  w.put(p.force);
+  w.put(p.torque);
+  w.put(p.radius);
+  w.put(p.mass);
+  w.put(p.inv_mass);
+  w.put(p.inv_inertia);
+  w.put(p.material);
+  w.put(p.id);
+  for (const Wall& wall : walls_) {
+    w.put(wall.point);
+    w.put(wall.axis);
+    w.put(wall.velocity);
+    w.put(wall.omega);
+    w.put(wall.servo);
+    w.put(wall.servo_target_N);
+    w.put(wall.servo_gain_m_per_Ns);
+    w.put(wall.servo_max_speed_m_s);
+    w.put(wall.force);
+    w.put(wall.torque);
+  }
+  neighbors_.save(w);
+  w.put(shear_);
+  w.put(wall_shear_);
+  w.put(touching_);
+  w.put(stored_J_);
+  w.put(dissipated_J_);
+  w.put(wall_work_J_);
+  return w.bytes();
+}
+
+void System::restore_state(std::string_view bytes, const std::string& name) {
+  BinaryReader r(bytes, name);
+  if (r.get<std::uint32_t>() != kStateVersion) throw InputError(fmt::format("{}: checkpoint of another version", name));
+  const auto n = r.get<std::uint64_t>();
+  const auto nw = r.get<std::uint64_t>();
+  const double dt = r.get<double>();
+  if (n != particles_.size() || nw != walls_.size() || dt != options_.dt_s) {
+    throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, {} walls, step {} s; this scene has {}, {}, {} s); "
+                                 "delete it or use the scene it was written for",
+                                 name, n, nw, dt, particles_.size(), walls_.size(), options_.dt_s));
+  }
+  time_s_ = r.get<double>();
+  step_ = r.get<long long>();
+  Particles& p = particles_;
+  r.get(p.x);
+  r.get(p.v);
+  r.get(p.omega);
+  r.get(p.force);
+  r.get(p.torque);
+  r.get(p.radius);
+  r.get(p.mass);
+  r.get(p.inv_mass);
+  r.get(p.inv_inertia);
+  r.get(p.material);
+  r.get(p.id);
+  for (Wall& wall : walls_) {
+    wall.point = r.get<Vec3>();
+    wall.axis = r.get<Vec3>();
+    wall.velocity = r.get<Vec3>();
+    wall.omega = r.get<Vec3>();
+    wall.servo = r.get<bool>();
+    wall.servo_target_N = r.get<double>();
+    wall.servo_gain_m_per_Ns = r.get<double>();
+    wall.servo_max_speed_m_s = r.get<double>();
+    wall.force = r.get<Vec3>();
+    wall.torque = r.get<Vec3>();
+  }
+  neighbors_.restore(r);
+  r.get(shear_);
+  r.get(wall_shear_);
+  r.get(touching_);
+  stored_J_ = r.get<double>();
+  dissipated_J_ = r.get<double>();
+  wall_work_J_ = r.get<double>();
+  if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
+  const std::size_t np = neighbors_.pair_count();
+  pair_force_.resize(np);
+  pair_torque_first_.resize(np);
+  pair_torque_second_.resize(np);
 }
 
 }  // namespace pavetwin::dem

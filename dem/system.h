@@ -9,6 +9,8 @@
 // Nothing is allocated in the time loop once the neighbour list has reached its size.
 #pragma once
 
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "dem/contact_model.h"
@@ -57,6 +59,11 @@ class System {
   EnergyBalance energy() const;
   // Pairs whose spheres touched in the last force computation.
   std::size_t contact_count() const;
+  // The whole dynamic state (particles, walls, contact history, neighbour list, clocks) as bytes,
+  // and back: restoring into a System built from the same scene continues bit for bit.
+  std::string save_state() const;
+  // Throws InputError when the bytes do not fit this system (another scene or build).
+  void restore_state(std::string_view bytes, const std::string& name);
   // Slot of the particle with stable id `id` (linear search).
   std::size_t slot_of(std::int64_t id) const;
 

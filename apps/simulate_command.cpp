@@ -1,0 +1,78 @@
+// `pavetwin simulate SCENE.yaml`: runs a DEM scene and writes its outputs and a summary.json.
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include "apps/commands.h"
+#include "common/atomic_file.h"
+#include "common/config.h"
+#include "dem/scene.h"
+#include "dem/simulation.h"
+#include "dem/time_step.h"
+
+namespace pavetwin::app {
+namespace {
+
+struct SimulateOptions {
+  std::string scene;
+  std::string out;
+  bool resume = false;
+  int threads = 0;
+  long long max_steps = 0;
+};
+
+int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const auto doc = config::Document::load(opt.scene);
+  const dem::Scene scene = dem::read_scene(doc);
+  dem::RunOptions ro;
+  ro.resume = opt.resume;
+  ro.progress = !global.quiet;
+  ro.output_folder = opt.out;
+  ro.max_steps = opt.max_steps;
+  spdlog::info("scene '{}': {} particles, {} walls, time step {:.4g} s ({:.3g} of the critical {:.4g} s: {})", scene.name,
+               scene.particles.size(), scene.walls.size(), scene.options.dt_s,
+               scene.options.dt_s / dem::critical_time_step(scene.particles, scene.model, scene.walls).dt_s,
+               dem::critical_time_step(scene.particles, scene.model, scene.walls).dt_s,
+               dem::critical_time_step(scene.particles, scene.model, scene.walls).limited_by);
+  const dem::RunSummary s = dem::run_scene(scene, doc, ro);
+  nlohmann::json j;
+  j["scene"] = scene.name;
+  j["scene_file"] = opt.scene;
+  j["particles"] = s.particles;
+  j["walls"] = scene.walls.size();
+  j["time_step_s"] = s.dt_s;
+  j["critical_time_step_s"] = s.critical_dt_s;
+  j["critical_time_step_from"] = s.critical_limited_by;
+  j["time_step_fraction_of_critical"] = s.dt_s / s.critical_dt_s;
+  j["steps_this_run"] = s.steps;
+  j["simulated_time_s"] = s.simulated_s;
+  j["loop_wall_time_s"] = s.loop_wall_s;
+  j["particle_steps_per_s"] = s.particle_steps_per_s;
+  j["threads"] = omp_get_max_threads();
+  j["resumed"] = s.resumed;
+  j["finished"] = s.finished;
+  for (const auto& st : s.stages) j["stages"].push_back({{"name", st.name}, {"end_time_s", st.end_time_s}, {"settled", st.settled}});
+  write_file_atomically(s.folder / "summary.json", j.dump(2) + "\n");
+  spdlog::info("{} steps in {:.2f} s: {:.3g} particle-steps/s on {} threads; outputs in {}", s.steps, s.loop_wall_s,
+               s.particle_steps_per_s, omp_get_max_threads(), s.folder.string());
+  return 0;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, const GlobalOptions& global, Outcome& outcome) {
+  auto opt = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand("simulate", "run a DEM scene (SCENE.yaml): ParaView series, CSV history, checkpoints");
+  sub->add_option("scene", opt->scene, "scene file (see docs/scenes.md and data/scenes/)")->required();
+  sub->add_option("--out", opt->out, "output folder (default: the scene's output.folder)");
+  sub->add_flag("--resume", opt->resume, "continue from the output folder's checkpoint.bin");
+  sub->add_option("--threads", opt->threads, "OpenMP threads (default: all cores)");
+  sub->add_option("--max-steps", opt->max_steps, "stop after this many steps without a final checkpoint (for tests)");
+  sub->callback([opt, &global, &outcome] { outcome.exit_code = run_simulate(*opt, global); });
+}
+
+}  // namespace pavetwin::app

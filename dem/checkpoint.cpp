@@ -1,0 +1,66 @@
+// Checkpoint files: "PTCK", format version, payload length, CRC-32 (zlib), payload.
+#include "dem/checkpoint.h"
+
+#include <cstring>
+
+#include <fmt/format.h>
+#include <zlib.h>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "dem/binary_io.h"
+
+namespace pavetwin::dem {
+namespace {
+
+constexpr char kMagic[4] = {'P', 'T', 'C', 'K'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint32_t crc(std::string_view bytes) {
+  uLong c = crc32(0L, Z_NULL, 0);
+  std::size_t pos = 0;
+  while (pos < bytes.size()) {
+    const auto chunk = static_cast<uInt>(std::min<std::size_t>(bytes.size() - pos, 1u << 30));
+    c = crc32(c, reinterpret_cast<const Bytef*>(bytes.data() + pos), chunk);
+    pos += chunk;
+  }
+  return static_cast<std::uint32_t>(c);
+}
+
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& file, const System& s, const RunProgress& progress) {
+  BinaryWriter payload;
+  payload.put(progress);
+  payload.put(s.save_state());
+  BinaryWriter head;
+  head.put(kMagic);
+  head.put(kVersion);
+  head.put<std::uint64_t>(payload.bytes().size());
+  head.put(crc(payload.bytes()));
+  write_file_atomically(file, head.bytes() + payload.bytes());
+}
+
+void read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& progress) {
+  const std::string bytes = read_file(file);
+  const std::string name = file.string();
+  BinaryReader head(bytes, name);
+  const auto magic = head.get<std::array<char, 4>>();
+  if (std::memcmp(magic.data(), kMagic, 4) != 0) throw InputError(fmt::format("{}: not a pavetwin checkpoint", name));
+  if (head.get<std::uint32_t>() != kVersion) throw InputError(fmt::format("{}: checkpoint of another format version", name));
+  const auto length = head.get<std::uint64_t>();
+  const auto sum = head.get<std::uint32_t>();
+  const std::size_t header = 4 + 4 + 8 + 4;
+  if (bytes.size() != header + length) {
+    throw InputError(fmt::format("{}: checkpoint is truncated ({} of {} bytes); delete it to start over", name,
+                                 bytes.size() - std::min(bytes.size(), header), length));
+  }
+  const std::string_view payload(bytes.data() + header, length);
+  if (crc(payload) != sum) throw InputError(fmt::format("{}: checkpoint is corrupt (checksum mismatch); delete it to start over", name));
+  BinaryReader r(payload, name);
+  progress = r.get<RunProgress>();
+  const std::string state = r.get_string();
+  s.restore_state(state, name);
+}
+
+}  // namespace pavetwin::dem

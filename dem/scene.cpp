@@ -1,0 +1,309 @@
+// Scene files to systems.
+#include "dem/scene.h"
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <string_view>
+
+#include <fmt/format.h>
+
+#include "common/csv_table.h"
+#include "common/errors.h"
+#include "dem/time_step.h"
+
+namespace pavetwin::dem {
+namespace dims = units::dims;
+using config::Range;
+using config::Section;
+
+namespace {
+
+Vec3 read_vec3(const Section& s, std::string_view key, const units::Dimension& dim) {
+  const auto v = s.quantity_list(key, dim);
+  if (v.size() != 3) s.fail(key, fmt::format("needs 3 components [x, y, z], got {}", v.size()));
+  return {v[0], v[1], v[2]};
+}
+
+std::optional<Vec3> read_optional_vec3(const Section& s, std::string_view key, const units::Dimension& dim) {
+  if (!s.has(key)) return std::nullopt;
+  return read_vec3(s, key, dim);
+}
+
+Vec3 read_direction(const Section& s, std::string_view key) {
+  const Vec3 v = read_vec3(s, key, dims::none);
+  if (v.norm() <= 0.0) s.fail(key, "must not be the zero vector");
+  return v.normalized();
+}
+
+std::vector<Material> read_materials(const Section& root) {
+  std::vector<Material> out;
+  for (const auto& m : root.sections("materials")) {
+    Material mat;
+    mat.name = m.string("name");
+    mat.density_kg_m3 = m.quantity("density", dims::density, Range::positive());
+    mat.youngs_modulus_Pa = m.quantity("youngs_modulus", dims::pressure, Range::positive());
+    mat.poisson_ratio = m.number("poisson_ratio", Range{-1.0, 0.5, true, true});
+    for (const auto& other : out) {
+      if (other.name == mat.name) m.fail("name", fmt::format("material '{}' is defined twice", mat.name));
+    }
+    out.push_back(mat);
+  }
+  if (out.empty()) root.fail("materials", "is required: list at least one material (name, density, youngs_modulus, poisson_ratio)");
+  return out;
+}
+
+std::uint16_t material_at(const ContactModel& model, const Section& s, std::string_view key) {
+  const std::string name = s.string(key);
+  try {
+    return model.material_index(name);
+  } catch (const InputError& e) {
+    s.fail(key, e.what());
+  }
+}
+
+void read_interactions(const Section& root, ContactModel& model) {
+  for (const auto& s : root.sections("interactions")) {
+    const auto names = s.string_list("between");
+    if (names.size() != 2) s.fail("between", "needs two material names, e.g. [aggregate, steel]");
+    std::uint16_t a = 0, b = 0;
+    try {
+      a = model.material_index(names[0]);
+      b = model.material_index(names[1]);
+    } catch (const InputError& e) {
+      s.fail("between", e.what());
+    }
+    const InteractionSpec spec = read_interaction(s);
+    try {
+      model.set(a, b, make_pair_law(spec, model.materials()[a], model.materials()[b], s.where()));
+    } catch (const InputError& e) {
+      s.fail("normal", e.what());
+    }
+  }
+}
+
+// Every pair of materials that can meet (particle-particle, particle-wall) needs a law.
+void check_pairs_covered(const Section& root, const ContactModel& model, const Particles& p, const std::vector<Wall>& walls) {
+  std::vector<bool> used(model.materials().size(), false), wall_used(model.materials().size(), false);
+  for (const auto m : p.material) used[m] = true;
+  for (const auto& w : walls) wall_used[w.material] = true;
+  for (std::uint16_t a = 0; a < used.size(); ++a) {
+    for (std::uint16_t b = 0; b < used.size(); ++b) {
+      if (!used[a] || !(used[b] || wall_used[b])) continue;
+      if (model.law(a, b).normal == NormalLaw::none) {
+        root.fail("interactions", fmt::format("no interaction between '{}' and '{}'; add an entry with between: [{}, {}]",
+                                              model.materials()[a].name, model.materials()[b].name,
+                                              model.materials()[a].name, model.materials()[b].name));
+      }
+    }
+  }
+}
+
+InsertionRegion read_region(const Section& s) {
+  static constexpr std::array<std::string_view, 2> kShapes{"box", "cylinder"};
+  InsertionRegion r;
+  const std::string shape = s.choice("shape", kShapes);
+  if (shape == "box") {
+    r.shape = InsertionRegion::Shape::box;
+    r.lo = read_vec3(s, "min", dims::length);
+    r.hi = read_vec3(s, "max", dims::length);
+    if ((r.hi - r.lo).minCoeff() <= 0.0) s.fail("max", "must exceed min in x, y and z");
+  } else {
+    r.shape = InsertionRegion::Shape::cylinder;
+    r.centre = read_vec3(s, "centre", dims::length);
+    r.radius_m = s.quantity("radius", dims::length, Range::positive());
+    r.lo = Vec3(0, 0, s.quantity("bottom", dims::length));
+    r.hi = Vec3(0, 0, s.quantity("top", dims::length));
+    if (r.hi.z() <= r.lo.z()) s.fail("top", "must be above bottom");
+  }
+  return r;
+}
+
+void read_particles(const Section& root, const ContactModel& model, const std::filesystem::path& base, Particles& out) {
+  const Section ps = root.section("particles");
+  if (ps.has("file")) {
+    const auto mat = material_at(model, ps, "material");
+    std::filesystem::path file = ps.string("file");
+    if (file.is_relative()) file = base / file;
+    try {
+      read_particle_file(file, mat, model.materials()[mat].density_kg_m3, out);
+    } catch (const InputError& e) {
+      ps.fail("file", e.what());
+    }
+    return;
+  }
+  const auto groups = ps.sections("groups");
+  if (groups.empty()) ps.fail("groups", "give either 'file' (a CSV of spheres) or 'groups' (sizes to insert)");
+  const InsertionRegion region = read_region(ps.section("region"));
+  const auto seed = static_cast<std::uint64_t>(ps.integer_or("seed", 1, Range::at_least(0)));
+  std::mt19937_64 rng(seed);
+  std::vector<double> radii;
+  std::vector<std::uint16_t> mats;
+  for (const auto& g : groups) {
+    const auto count = g.integer("count", Range::at_least(0));
+    const double dmin = g.quantity("min_diameter", dims::length, Range::positive());
+    const double dmax = g.quantity_or("max_diameter", dims::length, fmt::format("{} m", dmin), Range::positive());
+    if (dmax < dmin) g.fail("max_diameter", "must not be below min_diameter");
+    const auto mat = material_at(model, g, "material");
+    std::uniform_real_distribution<double> u(dmin, dmax);
+    for (long long i = 0; i < count; ++i) {
+      radii.push_back(0.5 * u(rng));
+      mats.push_back(mat);
+    }
+  }
+  std::vector<Vec3> centres;
+  try {
+    centres = insert_random(region, radii, seed);
+  } catch (const InputError& e) {
+    ps.fail("region", e.what());
+  }
+  for (std::size_t i = 0; i < radii.size(); ++i) out.add(centres[i], radii[i], model.materials()[mats[i]].density_kg_m3, mats[i]);
+}
+
+std::vector<Wall> read_walls(const Section& root, const ContactModel& model) {
+  static constexpr std::array<std::string_view, 3> kShapes{"plane", "cylinder", "drum"};
+  std::vector<Wall> out;
+  for (const auto& s : root.sections("walls")) {
+    Wall w;
+    w.name = s.string("name");
+    for (const auto& o : out) {
+      if (o.name == w.name) s.fail("name", fmt::format("wall '{}' is defined twice", w.name));
+    }
+    const std::string shape = s.choice("shape", kShapes);
+    w.material = material_at(model, s, "material");
+    if (shape == "plane") {
+      w.shape = WallShape::plane;
+      w.point = read_vec3(s, "point", dims::length);
+      w.axis = read_direction(s, "normal");
+    } else {
+      w.shape = shape == "cylinder" ? WallShape::cylinder : WallShape::drum;
+      w.point = read_vec3(s, "centre", dims::length);
+      w.axis = read_direction(s, "axis");
+      w.radius_m = s.quantity("radius", dims::length, Range::positive());
+      if (const auto len = s.optional_quantity("length", dims::length, Range::positive())) w.half_length_m = 0.5 * *len;
+    }
+    if (auto v = read_optional_vec3(s, "velocity", dims::velocity)) w.velocity = *v;
+    if (auto v = read_optional_vec3(s, "angular_velocity", dims::angular_velocity)) w.omega = *v;
+    out.push_back(w);
+  }
+  return out;
+}
+
+WallMotion read_motion(const Section& s, const std::vector<Wall>& walls) {
+  WallMotion m;
+  m.wall = s.string("wall");
+  const auto it = std::find_if(walls.begin(), walls.end(), [&](const Wall& w) { return w.name == m.wall; });
+  if (it == walls.end()) s.fail("wall", fmt::format("no wall named '{}'", m.wall));
+  m.velocity = read_optional_vec3(s, "velocity", dims::velocity);
+  m.omega = read_optional_vec3(s, "angular_velocity", dims::angular_velocity);
+  if (const auto servo = s.optional_section("servo")) {
+    if (it->shape != WallShape::plane) s.fail("servo", "force control is for planes only");
+    const double pressure = servo->quantity("pressure", dims::pressure, Range::positive());
+    const double area = servo->quantity("area", dims::area, Range::positive());
+    m.servo_force_N = pressure * area;
+    m.servo_max_speed_m_s = servo->quantity("max_speed", dims::velocity, Range::positive());
+    // Default gain: the maximum speed at a force error equal to the target.
+    m.servo_gain_m_per_Ns = servo->quantity_or("gain", units::dims::velocity / units::dims::force,
+                                               fmt::format("{} m/s/N", m.servo_max_speed_m_s / *m.servo_force_N),
+                                               Range::positive());
+  }
+  m.stop_servo = s.boolean_or("stop_servo", false);
+  return m;
+}
+
+}  // namespace
+
+void read_particle_file(const std::filesystem::path& file, std::uint16_t material, double density_kg_m3,
+                        Particles& out) {
+  const CsvTable t = CsvTable::load(file);
+  auto column = [&t](const char* name) -> std::pair<std::string, bool> {
+    if (t.has_column(name)) return {name, true};
+    const std::string suffixed = std::string(name) + "_m";
+    if (t.has_column(suffixed)) return {suffixed, false};
+    throw InputError(fmt::format("{}: needs a column '{} [unit]' (or '{}_m' in metres)", t.name(), name, name));
+  };
+  const std::array<std::pair<std::string, bool>, 4> cols{column("x"), column("y"), column("z"), column("radius")};
+  auto value = [&t](std::size_t row, const std::pair<std::string, bool>& c) {
+    if (c.second) return t.number(row, c.first, dims::length);
+    try {
+      return units::parse_quantity(t.text(row, c.first) + " m", dims::length);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: column '{}': {}", t.where(row), c.first, e.what()));
+    }
+  };
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double r = value(i, cols[3]);
+    if (!(r > 0.0)) throw InputError(fmt::format("{}: radius {} m is not positive", t.where(i), r));
+    out.add(Vec3(value(i, cols[0]), value(i, cols[1]), value(i, cols[2])), r, density_kg_m3, material);
+  }
+  if (t.rows() == 0) throw InputError(fmt::format("{}: no spheres in the file", t.name()));
+}
+
+Scene read_scene(const config::Document& doc) {
+  const Section root = doc.root();
+  Scene sc;
+  sc.file = doc.name();
+  const std::filesystem::path base = sc.file.parent_path();
+  sc.name = root.string_or("name", sc.file.stem().string());
+  sc.model = ContactModel(read_materials(root));
+  read_interactions(root, sc.model);
+  read_particles(root, sc.model, base, sc.particles);
+  sc.walls = read_walls(root, sc.model);
+  check_pairs_covered(root, sc.model, sc.particles, sc.walls);
+
+  const auto g = root.quantity_list_or("gravity", dims::acceleration, "[0 m/s^2, 0 m/s^2, -9.81 m/s^2]");
+  if (g.size() != 3) root.fail("gravity", "needs 3 components [x, y, z]");
+  sc.options.gravity = Vec3(g[0], g[1], g[2]);
+  const Section time = root.section("time");
+  if (time.has("step") == time.has("step_fraction")) {
+    time.fail("step", "give exactly one of 'step' (e.g. 1e-6 s) or 'step_fraction' (of the critical step, e.g. 0.2)");
+  }
+  sc.force_time_step = time.boolean_or("force_time_step", false);
+  if (time.has("step")) {
+    sc.options.dt_s = time.quantity("step", dims::time, Range::positive());
+  } else {
+    sc.step_fraction = time.number("step_fraction", Range{0.0, 10.0, true, false});
+  }
+  const CriticalStep crit = critical_time_step(sc.particles, sc.model, sc.walls);
+  if (sc.step_fraction) sc.options.dt_s = *sc.step_fraction * crit.dt_s;
+  try {
+    check_time_step(sc.options.dt_s, crit, sc.force_time_step);
+  } catch (const InputError& e) {
+    time.fail(time.has("step") ? "step" : "step_fraction", e.what());
+  }
+
+  if (const auto nb = root.optional_section("neighbors")) {
+    sc.options.skin_m = nb->quantity_or("skin", dims::length, "0 m", Range::non_negative());
+    sc.options.reorder_every_builds = static_cast<int>(nb->integer_or("reorder_every", 10, Range::closed(0, 1e6)));
+  }
+  sc.options.track_energy = root.boolean_or("track_energy", false);
+
+  for (const auto& st : root.sections("stages")) {
+    Stage stage;
+    stage.name = st.string("name");
+    if (st.has("duration") == st.has("settle")) st.fail("duration", "give exactly one of 'duration' or 'settle'");
+    if (st.has("duration")) {
+      stage.duration_s = st.quantity("duration", dims::time, Range::positive());
+    } else {
+      const Section s = st.section("settle");
+      SettleOptions so;
+      so.kinetic_ratio = s.number_or("kinetic_ratio", 1e-5, Range::positive());
+      so.max_time_s = s.quantity_or("max_time", dims::time, "5 s", Range::positive());
+      stage.settle = so;
+    }
+    for (const auto& m : st.sections("walls")) stage.walls.push_back(read_motion(m, sc.walls));
+    sc.stages.push_back(stage);
+  }
+  if (sc.stages.empty()) root.fail("stages", "is required: list at least one stage (name and duration, or name and settle)");
+
+  const Section out = root.section("output");
+  sc.output.folder = out.string_or("folder", "out/" + sc.name);
+  sc.output.snapshot_every_s = out.quantity_or("snapshot_every", dims::time, "0 s", Range::non_negative());
+  sc.output.history_every_s = out.quantity_or("history_every", dims::time, "0 s", Range::non_negative());
+  sc.output.checkpoint_every_s = out.quantity_or("checkpoint_every", dims::time, "0 s", Range::non_negative());
+  sc.output.contacts = out.boolean_or("contacts", false);
+  doc.finish();
+  return sc;
+}
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,68 @@
+// A DEM scene file (YAML, see docs/scenes.md): materials, interactions per material pair,
+// particles (inserted at random from size groups, or read from a CSV file), walls, gravity, the time
+// step, neighbour-list settings, stages (settle, or run for a duration with wall motions) and
+// output settings. read_scene() turns the file into the parts of a System; every value is checked
+// by the common reader (units, ranges, unknown keys) and the resolved file is kept.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/config.h"
+#include "dem/contact_model.h"
+#include "dem/insertion.h"
+#include "dem/system.h"
+
+namespace pavetwin::dem {
+
+// A change of one wall's motion at the start of a stage.
+struct WallMotion {
+  std::string wall;
+  std::optional<Vec3> velocity;   // [m/s]
+  std::optional<Vec3> omega;      // [rad/s]
+  std::optional<double> servo_force_N;  // start force control holding this force (pressure x area)
+  double servo_gain_m_per_Ns = 0.0;
+  double servo_max_speed_m_s = 0.0;
+  bool stop_servo = false;
+};
+
+struct Stage {
+  std::string name;
+  double duration_s = 0.0;                 // run this long, or
+  std::optional<SettleOptions> settle;     // run until settled
+  std::vector<WallMotion> walls;
+};
+
+struct OutputSettings {
+  std::filesystem::path folder;
+  double snapshot_every_s = 0.0;    // ParaView snapshots; 0: first and last only
+  double history_every_s = 0.0;     // CSV history rows; 0: every 100 steps
+  double checkpoint_every_s = 0.0;  // 0: only at the end
+  bool contacts = false;            // write contacts as lines in the snapshots
+};
+
+struct Scene {
+  std::string name;
+  std::filesystem::path file;
+  ContactModel model{{}};
+  Particles particles;
+  std::vector<Wall> walls;
+  SystemOptions options;
+  bool force_time_step = false;
+  std::optional<double> step_fraction;  // time step as a fraction of the critical one
+  std::vector<Stage> stages;
+  OutputSettings output;
+};
+
+// Reads and validates a scene; relative paths in it are resolved against the scene's folder.
+// The Document is kept by the caller to write the resolved file next to the outputs.
+Scene read_scene(const config::Document& doc);
+
+// Reads spheres from a CSV with columns x, y, z, radius (units in brackets, or the `_m` suffix of
+// the shared benchmark beds).
+void read_particle_file(const std::filesystem::path& file, std::uint16_t material, double density_kg_m3,
+                        Particles& out);
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,47 @@
+// Runs a scene's stages with its outputs: ParaView snapshots (.pvd of .vtp), a CSV history (time,
+// energy, contacts, every wall's position and force), the resolved scene, and atomic checkpoints.
+// A run stopped by Ctrl-C writes a checkpoint and throws Cancelled; `resume` continues a killed or
+// stopped run from its last checkpoint, bit for bit, trimming outputs written after it.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/config.h"
+#include "dem/scene.h"
+
+namespace pavetwin::dem {
+
+struct RunOptions {
+  bool resume = false;
+  bool progress = true;
+  std::filesystem::path output_folder;  // empty: the scene's output folder
+  // Stop after this many steps in total (tests of kill and resume); 0: no limit.
+  long long max_steps = 0;
+};
+
+struct StageResult {
+  std::string name;
+  double end_time_s = 0.0;
+  bool settled = false;  // settle stages only
+};
+
+struct RunSummary {
+  std::filesystem::path folder;
+  long long steps = 0;            // steps taken in this invocation
+  double simulated_s = 0.0;       // simulated time at the end
+  double loop_wall_s = 0.0;       // wall time of the time loop
+  double particle_steps_per_s = 0.0;
+  double dt_s = 0.0;
+  double critical_dt_s = 0.0;
+  std::string critical_limited_by;
+  bool resumed = false;
+  bool finished = false;          // false when max_steps stopped it
+  std::size_t particles = 0;
+  std::vector<StageResult> stages;
+};
+
+RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunOptions& options);
+
+}  // namespace pavetwin::dem

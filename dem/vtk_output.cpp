@@ -1,0 +1,131 @@
+// VTK XML PolyData snapshots and the .pvd collection.
+#include "dem/vtk_output.h"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkLongLongArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkCellData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+
+namespace pavetwin::dem {
+namespace {
+
+vtkNew<vtkDoubleArray> vector_array(const char* name, const std::vector<Vec3>& v) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a->SetTuple(static_cast<vtkIdType>(i), v[i].data());
+  return a;
+}
+
+}  // namespace
+
+void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts) {
+  const Particles& p = s.particles();
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(p.size()));
+  vtkNew<vtkCellArray> verts;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    points->SetPoint(static_cast<vtkIdType>(i), p.x[i].data());
+    const vtkIdType id = static_cast<vtkIdType>(i);
+    verts->InsertNextCell(1, &id);
+  }
+  poly->SetPoints(points);
+  poly->SetVerts(verts);
+  vtkNew<vtkDoubleArray> radius;
+  radius->SetName("radius_m");
+  vtkNew<vtkIntArray> material;
+  material->SetName("material");
+  vtkNew<vtkLongLongArray> ids;
+  ids->SetName("id");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    radius->InsertNextValue(p.radius[i]);
+    material->InsertNextValue(p.material[i]);
+    ids->InsertNextValue(p.id[i]);
+  }
+  poly->GetPointData()->AddArray(radius);
+  poly->GetPointData()->AddArray(material);
+  poly->GetPointData()->AddArray(ids);
+  poly->GetPointData()->AddArray(vector_array("velocity_m_s", p.v));
+  poly->GetPointData()->AddArray(vector_array("angular_velocity_rad_s", p.omega));
+  poly->GetPointData()->AddArray(vector_array("force_N", p.force));
+  if (contacts) {
+    vtkNew<vtkCellArray> lines;
+    vtkNew<vtkDoubleArray> gap;
+    gap->SetName("overlap_m");
+    const auto& nl = s.neighbors();
+    for (std::size_t k = 0; k < nl.pair_count(); ++k) {
+      const auto a = nl.first()[k], b = nl.second()[k];
+      const double overlap = p.radius[a] + p.radius[b] - (p.x[a] - p.x[b]).norm();
+      if (overlap <= 0.0) continue;
+      const vtkIdType ends[2] = {a, b};
+      lines->InsertNextCell(2, ends);
+      gap->InsertNextValue(overlap);
+    }
+    poly->SetLines(lines);
+    // Cell data covers verts then lines; give the verts a zero overlap.
+    vtkNew<vtkDoubleArray> cell_overlap;
+    cell_overlap->SetName("overlap_m");
+    for (std::size_t i = 0; i < p.size(); ++i) cell_overlap->InsertNextValue(0.0);
+    for (vtkIdType k = 0; k < gap->GetNumberOfTuples(); ++k) cell_overlap->InsertNextValue(gap->GetValue(k));
+    poly->GetCellData()->AddArray(cell_overlap);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(file.parent_path(), ec);
+  const std::filesystem::path tmp = file.string() + ".tmp.vtp";
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(poly);
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();
+  if (writer->Write() != 1) throw InputError(fmt::format("cannot write '{}'; check the output folder", file.string()));
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw InputError(fmt::format("cannot write '{}': {}", file.string(), ec.message()));
+}
+
+void PvdSeries::add(double time_s, const std::filesystem::path& snapshot) {
+  entries_.emplace_back(time_s, snapshot.filename().string());
+  write();
+}
+
+void PvdSeries::truncate_after(double time_s) {
+  std::erase_if(entries_, [time_s](const auto& e) { return e.first > time_s; });
+  write();
+}
+
+void PvdSeries::load() {
+  entries_.clear();
+  std::ifstream in(file_);
+  if (!in) return;
+  const std::regex entry(R"re(timestep="([^"]+)"[^>]*file="([^"]+)")re");
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, entry)) entries_.emplace_back(std::stod(m[1].str()), m[2].str());
+  }
+}
+
+void PvdSeries::write() const {
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (const auto& [t, f] : entries_) out += fmt::format("    <DataSet timestep=\"{:.17g}\" part=\"0\" file=\"{}\"/>\n", t, f);
+  out += "  </Collection>\n</VTKFile>\n";
+  write_file_atomically(file_, out);
+}
+
+}  // namespace pavetwin::dem

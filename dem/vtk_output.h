@@ -1,0 +1,32 @@
+// ParaView output of a DEM system: one .vtp per snapshot (spheres as points with radius, velocity,
+// angular velocity, force, material and id; contacts as lines with their force, when asked) and a
+// .pvd collection that lists the snapshots with their times. VTK stays inside vtk_output.cpp.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dem/system.h"
+
+namespace pavetwin::dem {
+
+void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts);
+
+// A time series of files for ParaView (.pvd), rewritten atomically after each snapshot.
+class PvdSeries {
+ public:
+  explicit PvdSeries(std::filesystem::path file) : file_(std::move(file)) {}
+  void add(double time_s, const std::filesystem::path& snapshot);
+  // Keeps only the entries written before `time_s` (used when a run resumes).
+  void truncate_after(double time_s);
+  // Reads an existing collection written by this class (resume); a missing file leaves it empty.
+  void load();
+
+ private:
+  void write() const;
+  std::filesystem::path file_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,189 @@
+// Scene files, the stage loop with its outputs, servo walls, checkpoints and kill-and-resume.
+#include <filesystem>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include "common/atomic_file.h"
+#include "common/config.h"
+#include "common/errors.h"
+#include "dem/checkpoint.h"
+#include "dem/scene.h"
+#include "dem/simulation.h"
+
+using namespace pavetwin;
+using namespace pavetwin::dem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// 150 spheres in a 40 mm box, settled then pressed by a servo lid; soft (52 MPa) for speed.
+std::string small_scene(const std::string& extra_stage = "") {
+  return R"(name: small
+materials:
+  - {name: grain, density: 2650 kg/m^3, youngs_modulus: 52 MPa, poisson_ratio: 0.3}
+  - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
+interactions:
+  - {between: [grain, grain], restitution: 0.3, friction: 0.7, rolling: constant_torque, rolling_friction: 0.01}
+  - {between: [grain, steel], restitution: 0.5, friction: 0.3}
+particles:
+  region: {shape: box, min: [0 mm, 0 mm, 0 mm], max: [40 mm, 40 mm, 60 mm]}
+  seed: 3
+  groups:
+    - {count: 150, min_diameter: 3 mm, max_diameter: 6 mm, material: grain}
+walls:
+  - {name: floor, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 0, 1], material: steel}
+  - {name: x0, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [1, 0, 0], material: steel}
+  - {name: x1, shape: plane, point: [40 mm, 0 mm, 0 mm], normal: [-1, 0, 0], material: steel}
+  - {name: y0, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 1, 0], material: steel}
+  - {name: y1, shape: plane, point: [0 mm, 40 mm, 0 mm], normal: [0, -1, 0], material: steel}
+  - {name: lid, shape: plane, point: [0 mm, 0 mm, 30 mm], normal: [0, 0, -1], material: steel}
+time: {step_fraction: 0.2}
+stages:
+  - {name: fall, duration: 0.15 s}
+  - name: press
+    duration: 0.15 s
+    walls: [{wall: lid, servo: {pressure: 10 kPa, area: 1600 mm^2, max_speed: 0.5 m/s}}]
+)" + extra_stage + R"(output: {history_every: 1 ms, snapshot_every: 0.1 s, checkpoint_every: 0.05 s}
+)";
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("pavetwin_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string scene_error(const std::string& text) {
+  try {
+    read_scene(config::Document::parse(text, "scene.yaml"));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  REQUIRE(pos != std::string::npos);
+  return s.replace(pos, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("scene: a scene reads into materials, laws, particles, walls and stages", "[dem][scene]") {
+  const Scene sc = read_scene(config::Document::parse(small_scene(), "scene.yaml"));
+  CHECK(sc.particles.size() == 150);
+  CHECK(sc.walls.size() == 6);
+  CHECK(sc.stages.size() == 2);
+  CHECK(sc.stages[1].walls[0].servo_force_N.value() == Approx(16.0));
+  CHECK(sc.model.law(0, 0).rolling_friction == Approx(0.01));
+  CHECK(sc.model.law(0, 1).hertz.friction == Approx(0.3));
+  CHECK(sc.options.gravity.z() == Approx(-9.81));
+}
+
+TEST_CASE("scene: bad scenes give errors that name the key", "[dem][scene]") {
+  CHECK_THAT(scene_error(replace(small_scene(), "friction: 0.3}", "friction: 0.3, frction: 2}")),
+             Contains("interactions[1].frction") && Contains("did you mean 'friction'"));
+  CHECK_THAT(scene_error(replace(small_scene(), "  - {between: [grain, steel], restitution: 0.5, friction: 0.3}\n", "")),
+             Contains("no interaction between 'grain' and 'steel'"));
+  CHECK_THAT(scene_error(replace(small_scene(), "step_fraction: 0.2", "step: 1 ms")),
+             Contains("time.step") && Contains("critical") && Contains("force_time_step"));
+  CHECK_THAT(scene_error(replace(small_scene(), "material: grain}", "material: sand}")),
+             Contains("no material 'sand'") && Contains("grain, steel"));
+  CHECK_THAT(scene_error(replace(small_scene(), "normal: [0, 0, -1], material: steel}", "normal: [0, 0, 0], material: steel}")),
+             Contains("walls[5].normal") && Contains("zero vector"));
+  CHECK_THAT(scene_error(replace(small_scene(), "max: [40 mm, 40 mm, 60 mm]", "max: [40 mm, 40 mm, 6 mm]")),
+             Contains("particles.region") && Contains("larger"));
+  CHECK_THAT(scene_error(replace(small_scene(), "restitution: 0.3,", "restitution: 1.3,")),
+             Contains("interactions[0].restitution") && Contains("out of range"));
+  CHECK_THAT(scene_error(replace(small_scene(), "{wall: lid,", "{wall: ram,")), Contains("no wall named 'ram'"));
+}
+
+TEST_CASE("scene: the servo lid holds its force", "[dem][scene]") {
+  const auto dir = fresh_dir("servo");
+  const auto doc = config::Document::parse(small_scene(), (dir / "scene.yaml").string());
+  const Scene sc = read_scene(doc);
+  RunOptions ro;
+  ro.progress = false;
+  ro.output_folder = dir / "out";
+  const RunSummary s = run_scene(sc, doc, ro);
+  CHECK(s.finished);
+  // Mean lid force over the last 50 ms of the press, from the history.
+  std::ifstream in(dir / "out" / "history.csv");
+  std::string line;
+  std::getline(in, line);
+  double sum = 0.0;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (std::stod(cells[1]) < 0.25) continue;
+    sum += std::stod(cells[cells.size() - 1]);
+    ++n;
+  }
+  REQUIRE(n > 10);
+  CHECK(sum / n == Approx(16.0).epsilon(0.02));
+  CHECK(std::filesystem::exists(dir / "out" / "particles.pvd"));
+  CHECK(std::filesystem::exists(dir / "out" / "small.resolved.yaml"));
+  CHECK_THAT(read_file(dir / "out" / "particles.pvd"), Contains("particles_00003.vtp"));
+}
+
+TEST_CASE("checkpoint: a restored system continues bit for bit", "[dem][checkpoint]") {
+  const Scene sc = read_scene(config::Document::parse(small_scene(), "scene.yaml"));
+  System a(sc.model, sc.particles, sc.walls, sc.options);
+  a.run(3000);
+  System b(sc.model, sc.particles, sc.walls, sc.options);
+  b.run(1500);
+  const std::string state = b.save_state();
+  System c(sc.model, sc.particles, sc.walls, sc.options);
+  c.restore_state(state, "memory");
+  c.run(1500);
+  CHECK(c.save_state() == a.save_state());
+}
+
+TEST_CASE("checkpoint: a killed run resumes and ends exactly like an uninterrupted one", "[dem][checkpoint]") {
+  const auto dir = fresh_dir("resume");
+  const auto doc = config::Document::parse(small_scene(), (dir / "scene.yaml").string());
+  const Scene sc = read_scene(doc);
+  RunOptions whole;
+  whole.progress = false;
+  whole.output_folder = dir / "whole";
+  run_scene(sc, doc, whole);
+
+  RunOptions killed = whole;
+  killed.output_folder = dir / "killed";
+  killed.max_steps = 9000;  // stops mid-press without a final checkpoint, like a kill
+  const RunSummary k = run_scene(sc, doc, killed);
+  REQUIRE_FALSE(k.finished);
+  RunOptions resumed = killed;
+  resumed.max_steps = 0;
+  resumed.resume = true;
+  const RunSummary r = run_scene(sc, doc, resumed);
+  CHECK(r.resumed);
+  CHECK(r.finished);
+  CHECK(read_file(dir / "killed" / "checkpoint.bin") == read_file(dir / "whole" / "checkpoint.bin"));
+  CHECK(read_file(dir / "killed" / "history.csv") == read_file(dir / "whole" / "history.csv"));
+  CHECK(read_file(dir / "killed" / "particles.pvd") == read_file(dir / "whole" / "particles.pvd"));
+}
+
+TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][checkpoint]") {
+  const auto dir = fresh_dir("corrupt");
+  const Scene sc = read_scene(config::Document::parse(small_scene(), "scene.yaml"));
+  System a(sc.model, sc.particles, sc.walls, sc.options);
+  a.run(10);
+  write_checkpoint(dir / "c.bin", a, RunProgress{});
+  std::string bytes = read_file(dir / "c.bin");
+  bytes[bytes.size() / 2] ^= 0x5a;
+  write_file_atomically(dir / "bad.bin", bytes);
+  RunProgress p;
+  CHECK_THROWS_WITH(read_checkpoint(dir / "bad.bin", a, p), Contains("corrupt"));
+  write_file_atomically(dir / "short.bin", bytes.substr(0, 100));
+  CHECK_THROWS_WITH(read_checkpoint(dir / "short.bin", a, p), Contains("truncated"));
+  Scene other = sc;
+  other.particles.add(Vec3(0.02, 0.02, 0.05), 0.002, 2650, 0);
+  System b(other.model, other.particles, other.walls, other.options);
+  CHECK_THROWS_WITH(read_checkpoint(dir / "c.bin", b, p), Contains("another scene"));
+}
