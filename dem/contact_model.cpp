@@ -2,6 +2,7 @@
 #include "dem/contact_model.h"
 
 #include <array>
+#include <cmath>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -27,6 +28,7 @@ PairLaw make_hertz(const InteractionSpec& s, const Material& a, const Material& 
   law.hertz.eta_t = law.hertz.eta_n;
   law.hertz.tangential = s.tangential == "mindlin";
   law.hertz.friction = s.friction;
+  law.hertz.sqrt_st_over_sn = std::sqrt(4.0 * law.hertz.G_eff_Pa / law.hertz.E_eff_Pa);
   return law;
 }
 

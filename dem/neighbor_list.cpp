@@ -155,29 +155,6 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   }
 }
 
-bool NeighborList::needs_rebuild(std::span<const Vec3> x, std::span<const std::int64_t> ids, long long step) const {
-  if (x.size() != x_at_build_.size()) return true;
-  const double limit2 = 0.25 * skin_m_ * skin_m_;
-  bool rebuild = false;
-  bool bad = false;
-#pragma omp parallel for schedule(static) reduction(|| : rebuild, bad) if (x.size() > 512)
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double d2 = (x[i] - x_at_build_[i]).squaredNorm();
-    if (!std::isfinite(d2)) bad = true;
-    if (d2 > limit2) rebuild = true;
-  }
-  if (bad) {
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (!x[i].allFinite()) {
-        throw InputError(fmt::format("particle {} has a non-finite position at step {}: the run blew up; "
-                                     "reduce the time step below the critical one (or the stiffness)",
-                                     ids[i], step));
-      }
-    }
-  }
-  return rebuild;
-}
-
 void NeighborList::morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order) {
   const std::size_t n = x.size();
   order.resize(n);

@@ -21,9 +21,10 @@ class NeighborList {
  public:
   // Builds the list for centres `x` and reaches `reach` [m] with Verlet skin `skin` [m].
   void build(std::span<const Vec3> x, std::span<const double> reach, double skin_m);
-  // True when some centre moved more than skin/2 since the last build; throws InputError naming the
-  // particle when a position is not finite (a blown-up run).
-  bool needs_rebuild(std::span<const Vec3> x, std::span<const std::int64_t> ids, long long step) const;
+  // Centres at the last build; the list must be rebuilt once one has moved more than skin/2
+  // (squared distance rebuild_distance2()).
+  const std::vector<Vec3>& reference_positions() const { return x_at_build_; }
+  double rebuild_distance2() const { return 0.25 * skin_m_ * skin_m_; }
   // Morton order of the centres on a grid of cell `cell_m`: order[s] = old slot of new slot s.
   static void morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order);
 

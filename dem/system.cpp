@@ -19,7 +19,7 @@ namespace {
 constexpr std::size_t kParallelMin = 512;
 
 // Evaluates the pair law chosen for the two materials.
-inline ContactForce evaluate(const PairLaw& law, const ContactState& c, Vec3& shear) {
+[[gnu::always_inline]] inline ContactForce evaluate(const PairLaw& law, const ContactState& c, Vec3& shear) {
   ContactForce f;
   switch (law.normal) {
     case NormalLaw::hertz:
@@ -58,8 +58,10 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   }
   history_ = model_.any_tangential();
   const int threads = omp_get_max_threads();
-  thread_wall_force_.assign(static_cast<std::size_t>(threads) * walls_.size(), Vec3::Zero());
-  thread_wall_torque_.assign(static_cast<std::size_t>(threads) * walls_.size(), Vec3::Zero());
+  // Each thread's wall sums sit on their own cache lines (padding), so threads never share a line.
+  wall_stride_ = walls_.size() + 8;
+  thread_wall_force_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
+  thread_wall_torque_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
   if (history_) wall_shear_.assign(particles_.size() * walls_.size(), Vec3::Zero());
   rebuild();
   if (options_.track_energy) {
@@ -112,6 +114,7 @@ void System::rebuild() {
   }
 
   neighbors_.build(p.x, p.radius, options_.skin_m);
+  partition_work();
   const std::size_t np = neighbors_.pair_count();
   pair_force_.resize(np);
   pair_torque_first_.resize(np);
@@ -140,18 +143,57 @@ void System::rebuild() {
   }
 }
 
+void System::partition_work() {
+  // Thread t owns particles [part_[t], part_[t+1]) in the gather and the pairs whose first particle
+  // it owns in the pair pass, so each thread mostly reads what it wrote. The split balances the
+  // estimated work of each particle: its pairs (a touching one costs about five times a distance
+  // check), its gathers and its wall checks. Contacts cluster in space, hence in the Morton order.
+  const std::size_t n = particles_.size();
+  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
+  const auto& row = neighbors_.row_begin();
+  const auto& col = neighbors_.col_begin();
+  const auto& second = neighbors_.second();
+  const Particles& p = particles_;
+  work_.resize(n);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double w = 1.0 + 0.5 * static_cast<double>(walls_.size()) + static_cast<double>(col[i + 1] - col[i]);
+    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
+      const std::uint32_t j = second[k];
+      const double touch = p.radius[i] + p.radius[j];
+      w += (p.x[i] - p.x[j]).squaredNorm() < touch * touch ? 6.0 : 1.0;
+    }
+    work_[i] = w;
+    total += w;
+  }
+  part_.assign(static_cast<std::size_t>(threads) + 1, n);
+  if (thread_wall_force_.size() < static_cast<std::size_t>(threads) * wall_stride_) {
+    thread_wall_force_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
+    thread_wall_torque_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
+  }
+  part_[0] = 0;
+  double done = 0.0;
+  int t = 1;
+  for (std::size_t i = 0; i < n && t < threads; ++i) {
+    done += work_[i];
+    if (done >= total * t / threads) part_[static_cast<std::size_t>(t++)] = i + 1;
+  }
+}
+
 template <bool kEnergy>
 void System::compute_forces() {
   Particles& p = particles_;
-  const std::size_t n = p.size();
-  const std::size_t np = neighbors_.pair_count();
   const auto& first = neighbors_.first();
   const auto& second = neighbors_.second();
   const double dt = options_.dt_s;
   double stored = 0.0, dissipated = 0.0, wall_work = 0.0;
 
-#pragma omp parallel for schedule(static) reduction(+ : stored, dissipated) if (np > kParallelMin)
-  for (std::size_t k = 0; k < np; ++k) {
+  const int teams = static_cast<int>(part_.size()) - 1;
+  const auto& row = neighbors_.row_begin();
+#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated)
+  for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r + 1 < part_.size();
+       r += static_cast<std::size_t>(omp_get_num_threads())) {
+  for (std::size_t k = row[part_[r]]; k < row[part_[r + 1]]; ++k) {
     const std::uint32_t a = first[k], b = second[k];
     const Vec3 d = p.x[b] - p.x[a];
     const double ra = p.radius[a], rb = p.radius[b];
@@ -189,23 +231,22 @@ void System::compute_forces() {
       dissipated -= (cf.dissipative.dot(c.v_rel) + cf.torque.dot(c.omega_rel)) * dt;
     }
   }
+  }
 
   const std::size_t nw = walls_.size();
-  const auto& row = neighbors_.row_begin();
   const auto& col = neighbors_.col_begin();
   const auto& col_pairs = neighbors_.col_pairs();
   const Vec3 g = options_.gravity;
-#pragma omp parallel reduction(+ : stored, dissipated, wall_work) if (n > kParallelMin)
-  {
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    Vec3* wf = thread_wall_force_.data() + t * nw;
-    Vec3* wt = thread_wall_torque_.data() + t * nw;
+#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated, wall_work)
+  for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
+       t += static_cast<std::size_t>(omp_get_num_threads())) {
+    Vec3* wf = thread_wall_force_.data() + t * wall_stride_;
+    Vec3* wt = thread_wall_torque_.data() + t * wall_stride_;
     for (std::size_t w = 0; w < nw; ++w) {
       wf[w].setZero();
       wt[w].setZero();
     }
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
       Vec3 f = p.mass[i] * g;
       Vec3 tq = Vec3::Zero();
       for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
@@ -256,9 +297,9 @@ void System::compute_forces() {
   }
   for (std::size_t w = 0; w < nw; ++w) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    for (std::size_t t = 0; t * nw < thread_wall_force_.size(); ++t) {
-      f += thread_wall_force_[t * nw + w];
-      tq += thread_wall_torque_[t * nw + w];
+    for (std::size_t t = 0; t + 1 < part_.size(); ++t) {
+      f += thread_wall_force_[t * wall_stride_ + w];
+      tq += thread_wall_torque_[t * wall_stride_ + w];
     }
     walls_[w].force = f;
     walls_[w].torque = tq;
@@ -272,26 +313,50 @@ void System::compute_forces() {
 
 void System::step() {
   Particles& p = particles_;
-  const std::size_t n = p.size();
   const double dt = options_.dt_s;
   const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += half * p.inv_mass[i] * p.force[i];
-    p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
-    p.x[i] += dt * p.v[i];
+  const auto& x_ref = neighbors_.reference_positions();
+  const double limit2 = neighbors_.rebuild_distance2();
+  const int teams = static_cast<int>(part_.size()) - 1;
+  bool rebuild_needed = x_ref.size() != p.size();
+  bool blown_up = false;
+  // Half kick, drift and the neighbour-list check in one pass over each thread's own particles.
+#pragma omp parallel num_threads(teams) reduction(|| : rebuild_needed, blown_up)
+  for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
+       t += static_cast<std::size_t>(omp_get_num_threads())) {
+    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+      p.v[i] += half * p.inv_mass[i] * p.force[i];
+      p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+      p.x[i] += dt * p.v[i];
+      const double d2 = (p.x[i] - x_ref[i]).squaredNorm();
+      rebuild_needed = rebuild_needed || d2 > limit2;
+      blown_up = blown_up || !std::isfinite(d2);
+    }
+  }
+  if (blown_up) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!p.x[i].allFinite()) {
+        throw InputError(fmt::format("particle {} has a non-finite position at step {}: the run blew up; "
+                                     "reduce the time step below the critical one (or the stiffness)",
+                                     p.id[i], step_));
+      }
+    }
   }
   for (Wall& w : walls_) advance_wall(w, dt);
-  if (neighbors_.needs_rebuild(p.x, p.id, step_)) rebuild();
+  if (rebuild_needed) rebuild();
   if (options_.track_energy) {
     compute_forces<true>();
   } else {
     compute_forces<false>();
   }
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.v[i] += half * p.inv_mass[i] * p.force[i];
-    p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+  const int teams_now = static_cast<int>(part_.size()) - 1;
+#pragma omp parallel num_threads(teams_now)
+  for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
+       t += static_cast<std::size_t>(omp_get_num_threads())) {
+    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+      p.v[i] += half * p.inv_mass[i] * p.force[i];
+      p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+    }
   }
   time_s_ += dt;
   ++step_;

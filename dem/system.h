@@ -69,6 +69,7 @@ class System {
 
  private:
   void rebuild();
+  void partition_work();
   template <bool kEnergy>
   void compute_forces();
 
@@ -94,6 +95,9 @@ class System {
   std::vector<Vec3> wall_scratch_;
   // Per-thread wall sums.
   std::vector<Vec3> thread_wall_force_, thread_wall_torque_;
+  std::size_t wall_stride_ = 0;
+  std::vector<std::size_t> part_;  // particle ranges of the threads, rebuilt with the list
+  std::vector<double> work_;       // estimated work per particle, for part_
   // Energy bookkeeping.
   double stored_J_ = 0.0, dissipated_J_ = 0.0, wall_work_J_ = 0.0;
 };

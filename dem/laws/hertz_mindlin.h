@@ -23,6 +23,8 @@ struct HertzMindlinParams {
   double eta_t = 0.0;       // tangential damping factor [-]
   double friction = 0.0;    // Coulomb mu [-]; 0 with tangential off
   bool tangential = true;   // false: frictionless (no history touched)
+  // sqrt(S_t / S_n) = sqrt(4 G* / E*), so the tangential damping needs no square root of its own.
+  double sqrt_st_over_sn = 0.0;
 };
 
 // Damping factor that LIGGGHTS and EDEM derive from a restitution coefficient e in (0, 1].
@@ -36,14 +38,15 @@ double hertz_restitution_for_eta(double eta);
 
 // One step of the law. `shear` is the contact's tangential displacement history [m]; it is
 // updated in place (rotated into the tangent plane, incremented, capped while sliding).
-inline ContactForce hertz_mindlin(const HertzMindlinParams& p, const ContactState& c, Vec3& shear) {
+[[gnu::always_inline]] inline ContactForce hertz_mindlin(const HertzMindlinParams& p, const ContactState& c, Vec3& shear) {
   ContactForce out;
   const Vec3& n = c.normal;
   const double sqrt_rd = std::sqrt(c.r_eff_m * c.overlap_m);
   const double s_n = 2.0 * p.E_eff_Pa * sqrt_rd;
+  const double sqrt_snm = std::sqrt(s_n * c.m_eff_kg);
   const double vn = c.v_rel.dot(n);  // > 0 while approaching
   const double fn_el = (2.0 / 3.0) * s_n * c.overlap_m;
-  double fn_d = p.eta_n * std::sqrt(s_n * c.m_eff_kg) * vn;
+  double fn_d = p.eta_n * sqrt_snm * vn;
   if (fn_el + fn_d < 0.0) fn_d = -fn_el;  // no attraction
   out.normal_force_N = fn_el + fn_d;
   out.elastic = -fn_el * n;
@@ -53,22 +56,25 @@ inline ContactForce hertz_mindlin(const HertzMindlinParams& p, const ContactStat
 
   const Vec3 vt = c.v_rel - vn * n;
   // Keep the spring in the current tangent plane with its length (LIGGGHTS' shear rotation).
-  const double len = shear.norm();
-  shear -= shear.dot(n) * n;
-  const double len_new = shear.norm();
-  if (len_new > 0.0) shear *= len / len_new;
+  const double off_plane = shear.dot(n);
+  if (off_plane != 0.0) {
+    const double len2 = shear.squaredNorm();
+    shear -= off_plane * n;
+    const double len2_new = shear.squaredNorm();
+    if (len2_new > 0.0) shear *= std::sqrt(len2 / len2_new);
+  }
   shear += vt * c.dt_s;
   const double s_t = 8.0 * p.G_eff_Pa * sqrt_rd;
   Vec3 ft_el = -s_t * shear;
   const double ft_max = p.friction * out.normal_force_N;
-  const double ft_el_norm = ft_el.norm();
-  if (ft_el_norm > ft_max) {
+  const double ft_el_norm2 = ft_el.squaredNorm();
+  if (ft_el_norm2 > ft_max * ft_max) {
     // Sliding: the spring is shortened to the Coulomb limit; the energy it loses is dissipated.
-    const double scale = ft_el_norm > 0.0 ? ft_max / ft_el_norm : 0.0;
+    const double scale = ft_max / std::sqrt(ft_el_norm2);
     shear *= scale;
     ft_el *= scale;
   } else {
-    out.dissipative += -p.eta_t * std::sqrt(s_t * c.m_eff_kg) * vt;
+    out.dissipative += (-p.eta_t * sqrt_snm * p.sqrt_st_over_sn) * vt;
   }
   out.elastic += ft_el;
   out.stored_energy_J += 0.5 * s_t * shear.squaredNorm();

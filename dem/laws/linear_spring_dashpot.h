@@ -21,7 +21,7 @@ struct LinearParams {
 // Damping ratio giving restitution e for the linear spring-dashpot.
 double linear_zeta_for_restitution(double e);
 
-inline ContactForce linear_spring_dashpot(const LinearParams& p, const ContactState& c, Vec3& shear) {
+[[gnu::always_inline]] inline ContactForce linear_spring_dashpot(const LinearParams& p, const ContactState& c, Vec3& shear) {
   ContactForce out;
   const Vec3& n = c.normal;
   const double vn = c.v_rel.dot(n);

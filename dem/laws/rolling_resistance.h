@@ -11,7 +11,7 @@
 
 namespace pavetwin::dem {
 
-inline Vec3 rolling_resistance_torque(double mu_r, double normal_force_N, const ContactState& c) {
+[[gnu::always_inline]] inline Vec3 rolling_resistance_torque(double mu_r, double normal_force_N, const ContactState& c) {
   const Vec3 w = c.omega_rel - c.omega_rel.dot(c.normal) * c.normal;
   const double w_norm = w.norm();
   if (w_norm <= 0.0 || mu_r <= 0.0) return Vec3::Zero();
