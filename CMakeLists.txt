@@ -19,6 +19,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 # Where the paper's tables, scenes and the sample stack live when running from the build tree.
 set(PAVETWIN_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "pavetwin data directory")

@@ -1,6 +1,5 @@
 # The `pavetwin` command.
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/apps/version.h" @ONLY)
-find_package(nlohmann_json REQUIRED)
 add_executable(pavetwin
   main.cpp
   planned_commands.cpp

@@ -2,6 +2,7 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(twin_dem
   checkpoint.cpp
+  clumps.cpp
   contact_model.cpp
   insertion.cpp
   laws/restitution.cpp
@@ -19,4 +20,4 @@ pavetwin_target(twin_dem)
 target_link_libraries(twin_dem PUBLIC twin_common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE yaml-cpp spdlog::spdlog)
 find_package(ZLIB REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
-target_link_libraries(twin_dem PRIVATE ZLIB::ZLIB ${VTK_LIBRARIES})
+target_link_libraries(twin_dem PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json ${VTK_LIBRARIES})

@@ -52,7 +52,8 @@ std::uint64_t spread_bits(std::uint64_t v) {
 
 }  // namespace
 
-void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach, double skin_m) {
+void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach, double skin_m,
+                         std::span<const std::int32_t> clump) {
   const std::size_t n = x.size();
   skin_m_ = skin_m;
   ++builds_;
@@ -110,6 +111,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
               const std::uint32_t j = cell_items_[q];
               const double rj = reach[j];
               if (rj > ri || (rj == ri && j <= i)) continue;
+              if (!clump.empty() && clump[i] >= 0 && clump[i] == clump[j]) continue;
               const double cut = ri + rj + skin_m;
               if ((x[j] - x[i]).squaredNorm() < cut * cut) {
                 local.push_back(static_cast<std::uint32_t>(std::min<std::size_t>(i, j)));

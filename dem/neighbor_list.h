@@ -19,8 +19,10 @@ namespace pavetwin::dem {
 
 class NeighborList {
  public:
-  // Builds the list for centres `x` and reaches `reach` [m] with Verlet skin `skin` [m].
-  void build(std::span<const Vec3> x, std::span<const double> reach, double skin_m);
+  // Builds the list for centres `x` and reaches `reach` [m] with Verlet skin `skin` [m]. Spheres of
+  // the same clump (`clump`, empty without clumps; -1 for free spheres) never pair.
+  void build(std::span<const Vec3> x, std::span<const double> reach, double skin_m,
+             std::span<const std::int32_t> clump = {});
   // Centres at the last build; the list must be rebuilt once one has moved more than skin/2
   // (squared distance rebuild_distance2()).
   const std::vector<Vec3>& reference_positions() const { return x_at_build_; }

@@ -19,12 +19,17 @@ std::size_t Particles::add(const Vec3& centre, double radius_m, double density_k
   inv_inertia.push_back(1.0 / (0.4 * m * radius_m * radius_m));
   material.push_back(material_index);
   id.push_back(static_cast<std::int64_t>(id.size()));
+  if (has_clumps()) {
+    clump.push_back(-1);
+    body_offset.push_back(Vec3::Zero());
+  }
   return x.size() - 1;
 }
 
 namespace {
 template <class T>
 void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+  if (a.empty()) return;
   scratch.resize(a.size());
   for (std::size_t s = 0; s < order.size(); ++s) scratch[s] = a[order[s]];
   a.swap(scratch);
@@ -47,6 +52,9 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply(material, order, s16);
   std::vector<std::int64_t> s64;
   apply(id, order, s64);
+  std::vector<std::int32_t> s32;
+  apply(clump, order, s32);
+  apply(body_offset, order, sv);
 }
 
 }  // namespace pavetwin::dem

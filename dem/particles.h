@@ -22,11 +22,15 @@ struct Particles {
   std::vector<double> inv_inertia;  // 1 / (2/5 m r^2) [1/(kg m^2)]
   std::vector<std::uint16_t> material;
   std::vector<std::int64_t> id;
+  // Clump membership; both empty when the scene has no clumps (free spheres cost nothing extra).
+  std::vector<std::int32_t> clump;   // index of the clump, -1 for a free sphere
+  std::vector<Vec3> body_offset;     // centre in the clump's body frame [m]
 
   std::size_t size() const { return x.size(); }
   // Appends a solid sphere of the given density [kg/m^3]; returns its slot.
   std::size_t add(const Vec3& centre, double radius_m, double density_kg_m3, std::uint16_t material_index,
                   const Vec3& velocity = Vec3::Zero());
+  bool has_clumps() const { return !clump.empty(); }
   // Reorders every array: new slot s holds what old slot order[s] held.
   void permute(const std::vector<std::uint32_t>& order);
 };

@@ -3,6 +3,8 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
+#include <numbers>
 #include <random>
 #include <string_view>
 
@@ -119,7 +121,16 @@ InsertionRegion read_region(const Section& s) {
   return r;
 }
 
-void read_particles(const Section& root, const ContactModel& model, const std::filesystem::path& base, Particles& out) {
+// A uniformly distributed random orientation (Shoemake's method).
+Quat random_orientation(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double u1 = u(rng), u2 = 2.0 * std::numbers::pi * u(rng), u3 = 2.0 * std::numbers::pi * u(rng);
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return Quat(a * std::sin(u2), a * std::cos(u2), b * std::sin(u3), b * std::cos(u3)).normalized();
+}
+
+void read_particles(const Section& root, const ContactModel& model, const std::filesystem::path& base, Particles& out,
+                    Clumps& clumps) {
   const Section ps = root.section("particles");
   if (ps.has("file")) {
     const auto mat = material_at(model, ps, "material");
@@ -137,18 +148,38 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   const InsertionRegion region = read_region(ps.section("region"));
   const auto seed = static_cast<std::uint64_t>(ps.integer_or("seed", 1, Range::at_least(0)));
   std::mt19937_64 rng(seed);
+  // Each body: a sphere of the drawn diameter, or a clump template scaled to the drawn
+  // volume-equivalent diameter and inserted by its bounding sphere.
   std::vector<double> radii;
   std::vector<std::uint16_t> mats;
+  std::vector<const ClumpTemplate*> shapes;
+  std::vector<double> scales;
+  std::vector<std::unique_ptr<ClumpTemplate>> templates;
   for (const auto& g : groups) {
     const auto count = g.integer("count", Range::at_least(0));
     const double dmin = g.quantity("min_diameter", dims::length, Range::positive());
     const double dmax = g.quantity_or("max_diameter", dims::length, fmt::format("{} m", dmin), Range::positive());
     if (dmax < dmin) g.fail("max_diameter", "must not be below min_diameter");
     const auto mat = material_at(model, g, "material");
+    const ClumpTemplate* shape = nullptr;
+    if (g.has("template")) {
+      std::filesystem::path file = g.string("template");
+      if (file.is_relative()) file = base / file;
+      try {
+        templates.push_back(std::make_unique<ClumpTemplate>(load_clump_template(file)));
+      } catch (const InputError& e) {
+        g.fail("template", e.what());
+      }
+      shape = templates.back().get();
+    }
     std::uniform_real_distribution<double> u(dmin, dmax);
     for (long long i = 0; i < count; ++i) {
-      radii.push_back(0.5 * u(rng));
+      const double d = u(rng);
+      const double scale = shape ? d / shape->equivalent_diameter() : 1.0;
+      radii.push_back(shape ? scale * shape->bounding_radius() : 0.5 * d);
       mats.push_back(mat);
+      shapes.push_back(shape);
+      scales.push_back(scale);
     }
   }
   std::vector<Vec3> centres;
@@ -157,7 +188,14 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   } catch (const InputError& e) {
     ps.fail("region", e.what());
   }
-  for (std::size_t i = 0; i < radii.size(); ++i) out.add(centres[i], radii[i], model.materials()[mats[i]].density_kg_m3, mats[i]);
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    const double density = model.materials()[mats[i]].density_kg_m3;
+    if (shapes[i] == nullptr) {
+      out.add(centres[i], radii[i], density, mats[i]);
+    } else {
+      add_clump(out, clumps, shapes[i]->scaled(scales[i]), centres[i], random_orientation(rng), density, mats[i]);
+    }
+  }
 }
 
 std::vector<Wall> read_walls(const Section& root, const ContactModel& model) {
@@ -247,7 +285,7 @@ Scene read_scene(const config::Document& doc) {
   sc.name = root.string_or("name", sc.file.stem().string());
   sc.model = ContactModel(read_materials(root));
   read_interactions(root, sc.model);
-  read_particles(root, sc.model, base, sc.particles);
+  read_particles(root, sc.model, base, sc.particles, sc.clumps);
   sc.walls = read_walls(root, sc.model);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);
 

@@ -48,6 +48,7 @@ struct Scene {
   std::filesystem::path file;
   ContactModel model{{}};
   Particles particles;
+  Clumps clumps;  // rigid bodies whose member spheres are in `particles`; empty without templates
   std::vector<Wall> walls;
   SystemOptions options;
   bool force_time_step = false;

@@ -104,7 +104,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   std::filesystem::create_directories(folder);
   doc.write_resolved(folder / (scene.name + ".resolved.yaml"));
 
-  System sys(scene.model, scene.particles, scene.walls, scene.options);
+  System sys(scene.model, scene.particles, scene.walls, scene.options, scene.clumps);
   const CriticalStep crit = critical_time_step(sys.particles(), sys.model(), sys.walls());
   summary.dt_s = scene.options.dt_s;
   summary.critical_dt_s = crit.dt_s;

@@ -37,8 +37,12 @@ constexpr std::size_t kParallelMin = 512;
 
 }  // namespace
 
-System::System(ContactModel model, Particles particles, std::vector<Wall> walls, SystemOptions options)
-    : model_(std::move(model)), particles_(std::move(particles)), walls_(std::move(walls)), options_(options) {
+System::System(ContactModel model, Particles particles, std::vector<Wall> walls, SystemOptions options, Clumps clumps)
+    : model_(std::move(model)),
+      particles_(std::move(particles)),
+      clumps_(std::move(clumps)),
+      walls_(std::move(walls)),
+      options_(options) {
   if (!(options_.dt_s > 0.0) || !std::isfinite(options_.dt_s)) {
     throw InputError(fmt::format("time step {} s is not positive; give a time step such as 1e-6 s", options_.dt_s));
   }
@@ -63,6 +67,9 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   thread_wall_force_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
   thread_wall_torque_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
   if (history_) wall_shear_.assign(particles_.size() * walls_.size(), Vec3::Zero());
+  if (clumps_.size() > 0 && !particles_.has_clumps()) throw InputError("clumps given without their member spheres");
+  index_members();
+  update_members();
   rebuild();
   if (options_.track_energy) {
     compute_forces<true>();
@@ -92,6 +99,7 @@ void System::rebuild() {
     const double cell = neighbors_.builds() > 0 ? neighbors_.cell_size() : 2.0 * p.radius[0];
     NeighborList::morton_order(p.x, cell, order_);
     p.permute(order_);
+    index_members();
     inverse_.resize(n);
     for (std::size_t s = 0; s < n; ++s) inverse_[order_[s]] = static_cast<std::uint32_t>(s);
     for (std::size_t q = 0; q < old_first_.size(); ++q) {
@@ -113,7 +121,7 @@ void System::rebuild() {
     }
   }
 
-  neighbors_.build(p.x, p.radius, options_.skin_m);
+  neighbors_.build(p.x, p.radius, options_.skin_m, p.clump);
   partition_work();
   const std::size_t np = neighbors_.pair_count();
   pair_force_.resize(np);
@@ -237,6 +245,7 @@ void System::compute_forces() {
   const auto& col = neighbors_.col_begin();
   const auto& col_pairs = neighbors_.col_pairs();
   const Vec3 g = options_.gravity;
+  const bool has_clumps = p.has_clumps();
 #pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated, wall_work)
   for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
        t += static_cast<std::size_t>(omp_get_num_threads())) {
@@ -247,7 +256,8 @@ void System::compute_forces() {
       wt[w].setZero();
     }
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
-      Vec3 f = p.mass[i] * g;
+      // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
+      Vec3 f = has_clumps && p.clump[i] >= 0 ? Vec3::Zero() : Vec3(p.mass[i] * g);
       Vec3 tq = Vec3::Zero();
       for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
         f += pair_force_[k];
@@ -304,6 +314,7 @@ void System::compute_forces() {
     walls_[w].force = f;
     walls_[w].torque = tq;
   }
+  if (has_clumps) reduce_to_clumps();
   if constexpr (kEnergy) {
     stored_J_ = stored;
     dissipated_J_ += dissipated;
@@ -318,16 +329,27 @@ void System::step() {
   const auto& x_ref = neighbors_.reference_positions();
   const double limit2 = neighbors_.rebuild_distance2();
   const int teams = static_cast<int>(part_.size()) - 1;
+  const bool has_clumps = p.has_clumps();
   bool rebuild_needed = x_ref.size() != p.size();
   bool blown_up = false;
+  // Clumps first: half kick, drift, free rotation; then their spheres follow.
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
+    clumps_.L[c] += half * clumps_.torque[c];
+    clumps_.x[c] += dt * clumps_.v[c];
+    rotate_free(clumps_.q[c], clumps_.L[c], clumps_.inertia[c], dt);
+  }
+  if (has_clumps) update_members();
   // Half kick, drift and the neighbour-list check in one pass over each thread's own particles.
 #pragma omp parallel num_threads(teams) reduction(|| : rebuild_needed, blown_up)
   for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
        t += static_cast<std::size_t>(omp_get_num_threads())) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
-      p.v[i] += half * p.inv_mass[i] * p.force[i];
-      p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
-      p.x[i] += dt * p.v[i];
+      if (!has_clumps || p.clump[i] < 0) {
+        p.v[i] += half * p.inv_mass[i] * p.force[i];
+        p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+        p.x[i] += dt * p.v[i];
+      }
       const double d2 = (p.x[i] - x_ref[i]).squaredNorm();
       rebuild_needed = rebuild_needed || d2 > limit2;
       blown_up = blown_up || !std::isfinite(d2);
@@ -354,12 +376,64 @@ void System::step() {
   for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
        t += static_cast<std::size_t>(omp_get_num_threads())) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+      if (has_clumps && p.clump[i] >= 0) continue;
       p.v[i] += half * p.inv_mass[i] * p.force[i];
       p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
     }
   }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
+    clumps_.L[c] += half * clumps_.torque[c];
+  }
+  if (has_clumps) update_members();
   time_s_ += dt;
   ++step_;
+}
+
+void System::index_members() {
+  const Particles& p = particles_;
+  member_begin_.assign(clumps_.size() + 1, 0);
+  member_slots_.clear();
+  if (!p.has_clumps()) return;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.clump[i] >= 0) ++member_begin_[static_cast<std::size_t>(p.clump[i]) + 1];
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) member_begin_[c + 1] += member_begin_[c];
+  member_slots_.resize(member_begin_.back());
+  std::vector<std::uint32_t> fill(member_begin_.begin(), member_begin_.end() - 1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.clump[i] >= 0) member_slots_[fill[static_cast<std::size_t>(p.clump[i])]++] = static_cast<std::uint32_t>(i);
+  }
+}
+
+void System::update_members() {
+  Particles& p = particles_;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    const Mat3 R = clumps_.q[c].toRotationMatrix();
+    const Vec3 w = clumps_.omega(c);
+    for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
+      const std::uint32_t i = member_slots_[k];
+      const Vec3 arm = R * p.body_offset[i];
+      p.x[i] = clumps_.x[c] + arm;
+      p.v[i] = clumps_.v[c] + w.cross(arm);
+      p.omega[i] = w;
+    }
+  }
+}
+
+void System::reduce_to_clumps() {
+  const Particles& p = particles_;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    Vec3 f = clumps_.mass[c] * options_.gravity;
+    Vec3 tq = Vec3::Zero();
+    for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
+      const std::uint32_t i = member_slots_[k];
+      f += p.force[i];
+      tq += p.torque[i] + (p.x[i] - clumps_.x[c]).cross(p.force[i]);
+    }
+    clumps_.force[c] = f;
+    clumps_.torque[c] = tq;
+  }
 }
 
 void System::run(long long steps) {
@@ -370,9 +444,15 @@ EnergyBalance System::energy() const {
   EnergyBalance e;
   const Particles& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.has_clumps() && p.clump[i] >= 0) continue;
     e.kinetic += 0.5 * p.mass[i] * p.v[i].squaredNorm();
     e.rotational += 0.5 * p.omega[i].squaredNorm() / p.inv_inertia[i];
     e.potential -= p.mass[i] * options_.gravity.dot(p.x[i]);
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    e.kinetic += 0.5 * clumps_.mass[c] * clumps_.v[c].squaredNorm();
+    e.rotational += 0.5 * clumps_.L[c].dot(clumps_.omega(c));
+    e.potential -= clumps_.mass[c] * options_.gravity.dot(clumps_.x[c]);
   }
   e.stored = stored_J_;
   e.dissipated = dissipated_J_;
@@ -391,7 +471,7 @@ std::size_t System::slot_of(std::int64_t id) const {
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 1;
+constexpr std::uint32_t kStateVersion = 2;
 }
 
 std::string System::save_state() const {
@@ -414,6 +494,18 @@ std::string System::save_state() const {
   w.put(p.inv_inertia);
   w.put(p.material);
   w.put(p.id);
+  w.put(p.clump);
+  w.put(p.body_offset);
+  w.put<std::uint64_t>(clumps_.size());
+  w.put(clumps_.x);
+  w.put(clumps_.v);
+  w.put(clumps_.L);
+  w.put(clumps_.force);
+  w.put(clumps_.torque);
+  for (const Quat& q : clumps_.q) {
+    w.put(Vec3(q.x(), q.y(), q.z()));
+    w.put(q.w());
+  }
   for (const Wall& wall : walls_) {
     w.put(wall.point);
     w.put(wall.axis);
@@ -461,6 +553,19 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   r.get(p.inv_inertia);
   r.get(p.material);
   r.get(p.id);
+  r.get(p.clump);
+  r.get(p.body_offset);
+  if (r.get<std::uint64_t>() != clumps_.size()) throw InputError(fmt::format("{}: checkpoint of another scene (clumps)", name));
+  r.get(clumps_.x);
+  r.get(clumps_.v);
+  r.get(clumps_.L);
+  r.get(clumps_.force);
+  r.get(clumps_.torque);
+  for (Quat& q : clumps_.q) {
+    const Vec3 xyz = r.get<Vec3>();
+    q = Quat(r.get<double>(), xyz.x(), xyz.y(), xyz.z());
+  }
+  index_members();
   for (Wall& wall : walls_) {
     wall.point = r.get<Vec3>();
     wall.axis = r.get<Vec3>();

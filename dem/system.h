@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dem/clumps.h"
 #include "dem/contact_model.h"
 #include "dem/neighbor_list.h"
 #include "dem/particles.h"
@@ -42,7 +43,8 @@ struct EnergyBalance {
 
 class System {
  public:
-  System(ContactModel model, Particles particles, std::vector<Wall> walls, SystemOptions options);
+  // `clumps` (optional) are the rigid bodies whose member spheres are in `particles`.
+  System(ContactModel model, Particles particles, std::vector<Wall> walls, SystemOptions options, Clumps clumps = {});
 
   void step();
   void run(long long steps);
@@ -51,6 +53,7 @@ class System {
   long long step_count() const { return step_; }
   const Particles& particles() const { return particles_; }
   Particles& particles() { return particles_; }
+  const Clumps& clumps() const { return clumps_; }
   const std::vector<Wall>& walls() const { return walls_; }
   std::vector<Wall>& walls() { return walls_; }
   const ContactModel& model() const { return model_; }
@@ -70,11 +73,18 @@ class System {
  private:
   void rebuild();
   void partition_work();
+  // Clumps: member slots per clump (after any reordering), member motion from the bodies, and the
+  // reduction of member forces into body forces and torques.
+  void index_members();
+  void update_members();
+  void reduce_to_clumps();
   template <bool kEnergy>
   void compute_forces();
 
   ContactModel model_;
   Particles particles_;
+  Clumps clumps_;
+  std::vector<std::uint32_t> member_begin_, member_slots_;
   std::vector<Wall> walls_;
   SystemOptions options_;
   NeighborList neighbors_;

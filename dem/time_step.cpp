@@ -31,7 +31,9 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
     const auto m = p.material[i];
     if (p.radius[i] < rmin[m]) {
       rmin[m] = p.radius[i];
-      rho[m] = p.mass[i] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3));
+      // The material's density (a clump's spheres carry the whole body's mass, not their own).
+      rho[m] = mats[m].density_kg_m3 > 0.0 ? mats[m].density_kg_m3
+                                           : p.mass[i] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3));
     }
     mmin[m] = std::min(mmin[m], p.mass[i]);
   }

@@ -59,6 +59,12 @@ void write_particles_vtp(const std::filesystem::path& file, const System& s, boo
     material->InsertNextValue(p.material[i]);
     ids->InsertNextValue(p.id[i]);
   }
+  if (p.has_clumps()) {
+    vtkNew<vtkIntArray> clump;
+    clump->SetName("clump");
+    for (const auto c : p.clump) clump->InsertNextValue(c);
+    poly->GetPointData()->AddArray(clump);
+  }
   poly->GetPointData()->AddArray(radius);
   poly->GetPointData()->AddArray(material);
   poly->GetPointData()->AddArray(ids);

@@ -16,6 +16,8 @@ add_executable(pavetwin_tests
   test_dem_conservation.cpp
   test_dem_packing.cpp
   test_dem_scene.cpp
+  test_dem_clumps.cpp
+  test_dem_clump_scene.cpp
 )
 pavetwin_target(pavetwin_tests)
 target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem Catch2::Catch2)
