@@ -1,0 +1,90 @@
+// Walls: the geometry of plane, cylinder and drum contacts, moving and rotating walls, and the
+// forces recorded on them.
+#include <cmath>
+#include <numbers>
+
+#include <catch2/catch.hpp>
+
+#include "dem/walls.h"
+#include "dem_fixtures.h"
+
+using namespace pavetwin;
+using namespace pavetwin::dem;
+
+TEST_CASE("walls: contact geometry of plane, cylinder and drum", "[dem][walls]") {
+  WallTouch t;
+  Wall plane;
+  plane.point = Vec3(0, 0, 1);
+  plane.axis = Vec3(0, 0, 1);
+  REQUIRE(touch_wall(plane, Vec3(3, 4, 1.5), 0.6, 0.0, t));
+  CHECK(t.overlap_m == Approx(0.1));
+  CHECK(t.normal.isApprox(Vec3(0, 0, -1)));
+  CHECK(t.point.isApprox(Vec3(3, 4, 1)));
+  CHECK_FALSE(touch_wall(plane, Vec3(0, 0, 2), 0.5, 0.0, t));
+  CHECK(touch_wall(plane, Vec3(0, 0, 2), 0.5, 0.6, t));  // within range
+
+  Wall mould;
+  mould.shape = WallShape::cylinder;
+  mould.radius_m = 0.075;
+  REQUIRE(touch_wall(mould, Vec3(0.07, 0, 0.5), 0.006, 0.0, t));
+  CHECK(t.overlap_m == Approx(0.001));
+  CHECK(t.normal.isApprox(Vec3(1, 0, 0)));
+  CHECK(t.point.isApprox(Vec3(0.075, 0, 0.5)));
+
+  Wall drum;
+  drum.shape = WallShape::drum;
+  drum.point = Vec3(0, 0, 0.7);
+  drum.axis = Vec3(0, 1, 0);
+  drum.radius_m = 0.61;
+  drum.half_length_m = 0.1;
+  REQUIRE(touch_wall(drum, Vec3(0, 0.05, 0.7 - 0.61 - 0.004), 0.005, 0.0, t));
+  CHECK(t.overlap_m == Approx(0.001));
+  CHECK(t.normal.isApprox(Vec3(0, 0, 1)));
+  CHECK_FALSE(touch_wall(drum, Vec3(0, 0.15, 0.7 - 0.61 - 0.004), 0.005, 0.0, t));  // beyond its width
+}
+
+TEST_CASE("walls: a sphere resting on a floor loads it with its weight", "[dem][walls]") {
+  InteractionSpec spec;
+  spec.restitution = 0.3;
+  spec.friction = 0.5;
+  Particles p;
+  p.add(Vec3(0, 0, 0.0101), 0.01, 2500, 0);
+  Wall floor;
+  floor.material = 1;
+  System s(test::model_with(spec), p, {floor}, test::options(2e-6, true));
+  s.run(100000);
+  CHECK(s.walls()[0].force.z() == Approx(-s.particles().mass[0] * 9.81).epsilon(1e-4));
+  CHECK(s.walls()[0].force.head<2>().norm() < 1e-9);
+}
+
+TEST_CASE("walls: a sphere under a rotating drum rolls at the drum's rim speed", "[dem][walls]") {
+  // A sphere pressed between a floor and a drum spinning about a horizontal axis is driven by the
+  // drum; with no slip at the drum and a floor it rolls on, its centre moves at half the rim speed.
+  InteractionSpec spec;
+  spec.restitution = 0.5;
+  spec.friction = 0.9;
+  Particles p;
+  const double r = 0.01;
+  p.add(Vec3(0, 0, r), r, 2500, 0);
+  Wall floor;
+  floor.material = 1;
+  Wall drum;
+  drum.shape = WallShape::drum;
+  drum.material = 1;
+  drum.axis = Vec3(0, 1, 0);
+  drum.radius_m = 0.3;
+  drum.point = Vec3(0, 0, 2 * r + 0.3 - 2e-5);
+  drum.half_length_m = 0.05;
+  const double w = 1.0;  // rad/s about +y: the rim's bottom moves along -x
+  drum.omega = Vec3(0, w, 0);
+  System s(test::model_with(spec), p, {floor, drum}, test::options(2e-6, false));
+  double max_torque = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    s.run(100);
+    max_torque = std::max(max_torque, std::abs(s.walls()[1].torque.y()));
+  }
+  const double rim = w * drum.radius_m;
+  CHECK(s.particles().v[0].x() == Approx(-0.5 * rim).epsilon(0.02));
+  // The sphere's friction resists the drum's spin: a torque against +y on the drum.
+  CHECK(max_torque > 0.0);
+}
