@@ -66,7 +66,8 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   if (n == 0) return;
 
   // Cell size from the small spheres (20th percentile of reach), so they search 27 cells.
-  std::vector<double> sorted(reach.begin(), reach.end());
+  sorted_reach_.assign(reach.begin(), reach.end());
+  auto& sorted = sorted_reach_;
   const std::size_t k20 = sorted.size() / 5;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(k20), sorted.end());
   cell_m_ = std::max(2.0 * sorted[k20] + skin_m, 1e-12);
@@ -86,7 +87,8 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   cell_items_.resize(n);
   {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    auto& fill = fill_;
     for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
 
@@ -135,7 +137,8 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   first_.resize(total);
   second_.resize(total);
   {
-    std::vector<std::uint32_t> fill(row_begin_.begin(), row_begin_.end() - 1);
+    fill_.assign(row_begin_.begin(), row_begin_.end() - 1);
+    auto& fill = fill_;
     for (const auto& t : thread_pairs_) {
       for (std::size_t q = 0; q < t.size(); q += 2) {
         const std::uint32_t k = fill[t[q]]++;
@@ -152,18 +155,20 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   std::partial_sum(col_begin_.begin(), col_begin_.end(), col_begin_.begin());
   col_pairs_.resize(total);
   {
-    std::vector<std::uint32_t> fill(col_begin_.begin(), col_begin_.end() - 1);
+    fill_.assign(col_begin_.begin(), col_begin_.end() - 1);
+    auto& fill = fill_;
     for (std::size_t k = 0; k < total; ++k) col_pairs_[fill[second_[k]]++] = static_cast<std::uint32_t>(k);
   }
 }
 
-void NeighborList::morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order) {
+void NeighborList::morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order,
+                                std::vector<std::uint64_t>& code) {
   const std::size_t n = x.size();
   order.resize(n);
   if (n == 0) return;
   Vec3 lo = x[0];
   for (const auto& p : x) lo = lo.cwiseMin(p);
-  std::vector<std::uint64_t> code(n);
+  code.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 c = ((x[i] - lo) / cell_m).cwiseMin(2097151.0);  // 21 bits per axis
     code[i] = spread_bits(static_cast<std::uint64_t>(c.x())) | spread_bits(static_cast<std::uint64_t>(c.y())) << 1 |

@@ -28,7 +28,9 @@ class NeighborList {
   const std::vector<Vec3>& reference_positions() const { return x_at_build_; }
   double rebuild_distance2() const { return 0.25 * skin_m_ * skin_m_; }
   // Morton order of the centres on a grid of cell `cell_m`: order[s] = old slot of new slot s.
-  static void morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order);
+  // `code` is scratch (kept by the caller so that reordering does not allocate).
+  static void morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order,
+                           std::vector<std::uint64_t>& code);
 
   std::size_t pair_count() const { return first_.size(); }
   const std::vector<std::uint32_t>& first() const { return first_; }
@@ -50,7 +52,8 @@ class NeighborList {
   std::vector<std::uint32_t> row_begin_, col_begin_, col_pairs_;
   std::vector<Vec3> x_at_build_;
   // Grid scratch, kept between builds so a rebuild does not allocate once sizes settle.
-  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_;
+  std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_, fill_;
+  std::vector<double> sorted_reach_;
   std::vector<std::vector<std::uint32_t>> thread_pairs_;
   double cell_m_ = 0.0;
   double skin_m_ = 0.0;

@@ -37,8 +37,8 @@ void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vect
 }  // namespace
 
 void Particles::permute(const std::vector<std::uint32_t>& order) {
-  std::vector<Vec3> sv;
-  std::vector<double> sd;
+  auto& sv = scratch_vec_;
+  auto& sd = scratch_double_;
   apply(x, order, sv);
   apply(v, order, sv);
   apply(omega, order, sv);
@@ -48,11 +48,11 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply(mass, order, sd);
   apply(inv_mass, order, sd);
   apply(inv_inertia, order, sd);
-  std::vector<std::uint16_t> s16;
+  auto& s16 = scratch_u16_;
   apply(material, order, s16);
-  std::vector<std::int64_t> s64;
+  auto& s64 = scratch_i64_;
   apply(id, order, s64);
-  std::vector<std::int32_t> s32;
+  auto& s32 = scratch_i32_;
   apply(clump, order, s32);
   apply(body_offset, order, sv);
 }

@@ -31,8 +31,16 @@ struct Particles {
   std::size_t add(const Vec3& centre, double radius_m, double density_kg_m3, std::uint16_t material_index,
                   const Vec3& velocity = Vec3::Zero());
   bool has_clumps() const { return !clump.empty(); }
-  // Reorders every array: new slot s holds what old slot order[s] held.
+  // Reorders every array: new slot s holds what old slot order[s] held. The scratch buffers are
+  // kept, so repeated reordering does not allocate.
   void permute(const std::vector<std::uint32_t>& order);
+
+ private:
+  std::vector<Vec3> scratch_vec_;
+  std::vector<double> scratch_double_;
+  std::vector<std::uint16_t> scratch_u16_;
+  std::vector<std::int64_t> scratch_i64_;
+  std::vector<std::int32_t> scratch_i32_;
 };
 
 }  // namespace pavetwin::dem

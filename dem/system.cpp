@@ -97,7 +97,7 @@ void System::rebuild() {
   }
   if (reorder && n > 1) {
     const double cell = neighbors_.builds() > 0 ? neighbors_.cell_size() : 2.0 * p.radius[0];
-    NeighborList::morton_order(p.x, cell, order_);
+    NeighborList::morton_order(p.x, cell, order_, morton_code_);
     p.permute(order_);
     index_members();
     inverse_.resize(n);
@@ -125,8 +125,9 @@ void System::rebuild() {
   partition_work();
   const std::size_t np = neighbors_.pair_count();
   pair_force_.resize(np);
-  pair_torque_first_.resize(np);
   pair_torque_second_.resize(np);
+  row_force_.resize(particles_.size());
+  row_torque_.resize(particles_.size());
   touching_.assign(np, 0);
   if (!history_) return;
   shear_.assign(np, Vec3::Zero());
@@ -191,7 +192,6 @@ void System::partition_work() {
 template <bool kEnergy>
 void System::compute_forces() {
   Particles& p = particles_;
-  const auto& first = neighbors_.first();
   const auto& second = neighbors_.second();
   const double dt = options_.dt_s;
   double stored = 0.0, dissipated = 0.0, wall_work = 0.0;
@@ -201,44 +201,54 @@ void System::compute_forces() {
 #pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated)
   for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r + 1 < part_.size();
        r += static_cast<std::size_t>(omp_get_num_threads())) {
-  for (std::size_t k = row[part_[r]]; k < row[part_[r + 1]]; ++k) {
-    const std::uint32_t a = first[k], b = second[k];
-    const Vec3 d = p.x[b] - p.x[a];
-    const double ra = p.radius[a], rb = p.radius[b];
-    const double touch = ra + rb;
-    const double dist2 = d.squaredNorm();
-    if (dist2 >= touch * touch) {
-      pair_force_[k].setZero();
-      pair_torque_first_[k].setZero();
-      pair_torque_second_[k].setZero();
-      touching_[k] = 0;
-      if (history_) shear_[k].setZero();
-      continue;
+    for (std::size_t a = part_[r]; a < part_[r + 1]; ++a) {
+      // The row of pairs (a, b > a): the force and torque on a add up here; those on each b are
+      // kept in the pair's slot for b's gather.
+      Vec3 f_a = Vec3::Zero(), t_a = Vec3::Zero();
+      const Vec3 xa = p.x[a], va = p.v[a], wa = p.omega[a];
+      const double ra = p.radius[a], ma = p.mass[a], ia = p.inv_inertia[a];
+      const auto mat_a = p.material[a];
+      for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
+        const std::uint32_t b = second[k];
+        const Vec3 d = p.x[b] - xa;
+        const double rb = p.radius[b];
+        const double touch = ra + rb;
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= touch * touch) {
+          pair_force_[k].setZero();
+          pair_torque_second_[k].setZero();
+          touching_[k] = 0;
+          if (history_) shear_[k].setZero();
+          continue;
+        }
+        touching_[k] = 1;
+        const double dist = std::sqrt(dist2);
+        ContactState c;
+        c.normal = d / dist;
+        c.overlap_m = touch - dist;
+        const double la = ra - 0.5 * c.overlap_m, lb = rb - 0.5 * c.overlap_m;
+        c.v_rel = va - p.v[b] + (la * wa + lb * p.omega[b]).cross(c.normal);
+        c.omega_rel = wa - p.omega[b];
+        c.r_eff_m = ra * rb / touch;
+        c.m_eff_kg = ma * p.mass[b] / (ma + p.mass[b]);
+        c.inv_inertia_sum = ia + p.inv_inertia[b];
+        c.dt_s = dt;
+        Vec3 no_history = Vec3::Zero();
+        const ContactForce cf = evaluate(model_.law(mat_a, p.material[b]), c, history_ ? shear_[k] : no_history);
+        const Vec3 f = cf.force();
+        const Vec3 nxf = c.normal.cross(f);
+        f_a += f;
+        t_a += la * nxf + cf.torque;
+        pair_force_[k] = f;
+        pair_torque_second_[k] = lb * nxf - cf.torque;
+        if constexpr (kEnergy) {
+          stored += cf.stored_energy_J;
+          dissipated -= (cf.dissipative.dot(c.v_rel) + cf.torque.dot(c.omega_rel)) * dt;
+        }
+      }
+      row_force_[a] = f_a;
+      row_torque_[a] = t_a;
     }
-    touching_[k] = 1;
-    const double dist = std::sqrt(dist2);
-    ContactState c;
-    c.normal = d / dist;
-    c.overlap_m = touch - dist;
-    const double la = ra - 0.5 * c.overlap_m, lb = rb - 0.5 * c.overlap_m;
-    c.v_rel = p.v[a] - p.v[b] + (la * p.omega[a] + lb * p.omega[b]).cross(c.normal);
-    c.omega_rel = p.omega[a] - p.omega[b];
-    c.r_eff_m = ra * rb / touch;
-    c.m_eff_kg = p.mass[a] * p.mass[b] / (p.mass[a] + p.mass[b]);
-    c.inv_inertia_sum = p.inv_inertia[a] + p.inv_inertia[b];
-    c.dt_s = dt;
-    Vec3 no_history = Vec3::Zero();
-    const ContactForce cf = evaluate(model_.law(p.material[a], p.material[b]), c, history_ ? shear_[k] : no_history);
-    const Vec3 f = cf.force();
-    const Vec3 nxf = c.normal.cross(f);
-    pair_force_[k] = f;
-    pair_torque_first_[k] = la * nxf + cf.torque;
-    pair_torque_second_[k] = lb * nxf - cf.torque;
-    if constexpr (kEnergy) {
-      stored += cf.stored_energy_J;
-      dissipated -= (cf.dissipative.dot(c.v_rel) + cf.torque.dot(c.omega_rel)) * dt;
-    }
-  }
   }
 
   const std::size_t nw = walls_.size();
@@ -259,10 +269,8 @@ void System::compute_forces() {
       // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
       Vec3 f = has_clumps && p.clump[i] >= 0 ? Vec3::Zero() : Vec3(p.mass[i] * g);
       Vec3 tq = Vec3::Zero();
-      for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
-        f += pair_force_[k];
-        tq += pair_torque_first_[k];
-      }
+      f += row_force_[i];
+      tq += row_torque_[i];
       for (std::uint32_t q = col[i]; q < col[i + 1]; ++q) {
         const std::uint32_t k = col_pairs[q];
         f -= pair_force_[k];
@@ -400,7 +408,8 @@ void System::index_members() {
   }
   for (std::size_t c = 0; c < clumps_.size(); ++c) member_begin_[c + 1] += member_begin_[c];
   member_slots_.resize(member_begin_.back());
-  std::vector<std::uint32_t> fill(member_begin_.begin(), member_begin_.end() - 1);
+  member_fill_.assign(member_begin_.begin(), member_begin_.end() - 1);
+  auto& fill = member_fill_;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.clump[i] >= 0) member_slots_[fill[static_cast<std::size_t>(p.clump[i])]++] = static_cast<std::uint32_t>(i);
   }
@@ -588,8 +597,9 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
   const std::size_t np = neighbors_.pair_count();
   pair_force_.resize(np);
-  pair_torque_first_.resize(np);
   pair_torque_second_.resize(np);
+  row_force_.resize(particles_.size());
+  row_torque_.resize(particles_.size());
 }
 
 }  // namespace pavetwin::dem

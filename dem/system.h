@@ -92,13 +92,15 @@ class System {
   long long step_ = 0;
 
   bool history_ = false;                // some law keeps tangential springs
-  std::vector<Vec3> pair_force_;        // on `first` [N]
-  std::vector<Vec3> pair_torque_first_, pair_torque_second_;
+  std::vector<Vec3> pair_force_;         // on `first` [N] (`second` gets the opposite)
+  std::vector<Vec3> pair_torque_second_; // on `second` [N m]
+  std::vector<Vec3> row_force_, row_torque_;  // per particle: sums over the pairs it is `first` of
   std::vector<Vec3> shear_;             // per pair, when history_
   std::vector<Vec3> wall_shear_;        // per particle x wall, when history_
   std::vector<std::uint8_t> touching_;  // per pair
   // Rebuild scratch.
-  std::vector<std::uint32_t> order_, inverse_;
+  std::vector<std::uint32_t> order_, inverse_, member_fill_;
+  std::vector<std::uint64_t> morton_code_;
   std::vector<std::uint32_t> old_first_, old_second_;
   std::vector<Vec3> old_shear_;
   std::vector<std::uint32_t> old_sorted_;

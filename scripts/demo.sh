@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 ./build/apps/pavetwin tables --out out/paper
+./build/apps/pavetwin simulate data/scenes/drop_box.yaml --out out/drop_box
 echo "demo: outputs in out/"

@@ -19,6 +19,7 @@ add_executable(pavetwin_tests
   test_dem_clumps.cpp
   test_dem_clump_scene.cpp
   test_dem_walls.cpp
+  test_docs.cpp
 )
 pavetwin_target(pavetwin_tests)
 target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem Catch2::Catch2)
