@@ -7,6 +7,7 @@ add_library(twin_dem
   insertion.cpp
   laws/restitution.cpp
   material.cpp
+  mortar_temperature.cpp
   neighbor_list.cpp
   scene.cpp
   simulation.cpp

@@ -20,6 +20,8 @@ add_executable(pavetwin_tests
   test_dem_clump_scene.cpp
   test_dem_walls.cpp
   test_docs.cpp
+  test_burgers.cpp
+  test_bond.cpp
 )
 pavetwin_target(pavetwin_tests)
 target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem Catch2::Catch2)
