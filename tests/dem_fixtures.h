@@ -26,6 +26,24 @@ inline dem::InteractionSpec elastic_frictionless() {
   return s;
 }
 
+// Walls of material 1 bounding [0, L]^3, normals inwards; without the lid when `open_top`.
+inline std::vector<dem::Wall> box_walls(double L, bool open_top = false) {
+  std::vector<dem::Wall> walls;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      if (open_top && axis == 2 && side == 1) continue;
+      dem::Wall w;
+      w.material = 1;
+      w.axis = dem::Vec3::Zero();
+      w.axis[axis] = side == 0 ? 1.0 : -1.0;
+      w.point = dem::Vec3::Zero();
+      w.point[axis] = side == 0 ? 0.0 : L;
+      walls.push_back(w);
+    }
+  }
+  return walls;
+}
+
 inline dem::SystemOptions options(double dt, bool gravity = false) {
   dem::SystemOptions o;
   o.dt_s = dt;

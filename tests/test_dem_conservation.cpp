@@ -13,23 +13,6 @@ using namespace pavetwin::dem;
 
 namespace {
 
-// Walls of the box [0, L]^3, normals inwards.
-std::vector<Wall> box_walls(double L) {
-  std::vector<Wall> walls;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      Wall w;
-      w.material = 1;
-      w.axis = Vec3::Zero();
-      w.axis[axis] = side == 0 ? 1.0 : -1.0;
-      w.point = Vec3::Zero();
-      w.point[axis] = side == 0 ? 0.0 : L;
-      walls.push_back(w);
-    }
-  }
-  return walls;
-}
-
 // n spheres of radius r on a jittered lattice in [0, L]^3 with random velocities.
 Particles lattice(int per_side, double L, double r, double speed, unsigned seed) {
   std::mt19937_64 rng(seed);
@@ -64,7 +47,7 @@ int touching(const System& s) {
 
 TEST_CASE("conservation: undamped energy drifts less than 1e-4 over 1000 collisions", "[dem][conservation]") {
   const double L = 0.04, r = 0.004;
-  System s(test::model_with(test::elastic_frictionless()), lattice(3, L, r, 5.0, 1), box_walls(L), test::options(1e-7));
+  System s(test::model_with(test::elastic_frictionless()), lattice(3, L, r, 5.0, 1), test::box_walls(L), test::options(1e-7));
   const double e0 = s.energy().total();
   int collisions = 0, prev = touching(s);
   double worst = 0.0;
@@ -123,7 +106,7 @@ TEST_CASE("conservation: the same run on 1 and 2 threads gives identical particl
     omp_set_num_threads(threads);
     dem::SystemOptions o = test::options(2e-6, true);
     o.reorder_every_builds = 2;
-    System s(test::model_with(spec), lattice(9, 0.09, 0.004, 0.5, 3), box_walls(0.09), o);
+    System s(test::model_with(spec), lattice(9, 0.09, 0.004, 0.5, 3), test::box_walls(0.09), o);
     s.run(3000);
     return s.particles();
   };

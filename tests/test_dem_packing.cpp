@@ -77,20 +77,7 @@ TEST_CASE("packing: poured monodisperse spheres settle to a solid fraction of 0.
   const auto x = insert_random(box, radii, 5);
   Particles p;
   for (const auto& c : x) p.add(c, r, 2500.0, 0);
-  std::vector<Wall> walls;
-  for (int axis = 0; axis < 2; ++axis) {
-    for (int side_i = 0; side_i < 2; ++side_i) {
-      Wall w;
-      w.material = 1;
-      w.axis = Vec3::Zero();
-      w.axis[axis] = side_i == 0 ? 1 : -1;
-      w.point[axis] = side_i == 0 ? 0 : side;
-      walls.push_back(w);
-    }
-  }
-  Wall floor;
-  floor.material = 1;
-  walls.push_back(floor);
+  const std::vector<Wall> walls = test::box_walls(side, true);
   SystemOptions o;
   // 0.2 of the Rayleigh step: at 0.3 the frictional rotation modes of the densely loaded, strongly
   // damped bottom layers keep jiggling (measured: 80 of 4000 spheres above 1 cm/s after 3 s).
