@@ -1,6 +1,7 @@
 # The `pavetwin` command.
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/apps/version.h" @ONLY)
 add_executable(pavetwin
+  fit_burgers_command.cpp
   main.cpp
   planned_commands.cpp
   simulate_command.cpp

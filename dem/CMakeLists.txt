@@ -2,6 +2,7 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(twin_dem
   checkpoint.cpp
+  burgers_fit.cpp
   clumps.cpp
   contact_model.cpp
   insertion.cpp

@@ -37,7 +37,8 @@ TEST_CASE("cli: --version and --help", "[cli]") {
 }
 
 TEST_CASE("cli: every subcommand has --help", "[cli]") {
-  for (const char* sub : {"segment", "grains", "reconstruct", "generate", "simulate", "compare", "report", "run", "phantom", "tables"}) {
+  for (const char* sub : {"segment", "grains", "reconstruct", "generate", "simulate", "compare", "report", "run", "phantom",
+                          "tables", "fit-burgers"}) {
     const auto r = run(std::string(sub) + " --help");
     INFO(sub << ": " << r.output);
     CHECK(r.code == 0);
@@ -68,4 +69,14 @@ TEST_CASE("cli: tables writes the derived sizes", "[cli]") {
   std::FILE* f = std::fopen((out + "/table5_band_sizes.csv").c_str(), "r");
   CHECK(f != nullptr);
   if (f) std::fclose(f);
+}
+
+TEST_CASE("cli: fit-burgers on the bundled synthetic DSR curves prints Table 2", "[cli]") {
+  const std::string out = "/tmp/pavetwin_test_cli_fit";
+  const auto r = run(std::string("-q fit-burgers ") + PAVETWIN_TEST_DATA_DIR + "/dsr/synthetic_table2.csv --out " + out);
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Contains("15.12") && Contains("530.1") && Contains("10.52") && Contains("2.05"));
+  CHECK_THAT(r.output, Contains("40.27") && Contains("613.5"));
+  CHECK(run("-q fit-burgers /nonexistent.csv").code == 1);
 }
