@@ -198,7 +198,8 @@ void System::compute_forces() {
 
   const int teams = static_cast<int>(part_.size()) - 1;
   const auto& row = neighbors_.row_begin();
-#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated)
+  bool too_deep = false;  // an overlap beyond a radius: the step is far too large
+#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated) reduction(|| : too_deep)
   for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r + 1 < part_.size();
        r += static_cast<std::size_t>(omp_get_num_threads())) {
     for (std::size_t a = part_[r]; a < part_[r + 1]; ++a) {
@@ -226,6 +227,7 @@ void System::compute_forces() {
         ContactState c;
         c.normal = d / dist;
         c.overlap_m = touch - dist;
+        too_deep = too_deep || c.overlap_m > std::min(ra, rb);
         const double la = ra - 0.5 * c.overlap_m, lb = rb - 0.5 * c.overlap_m;
         c.v_rel = va - p.v[b] + (la * wa + lb * p.omega[b]).cross(c.normal);
         c.omega_rel = wa - p.omega[b];
@@ -256,7 +258,7 @@ void System::compute_forces() {
   const auto& col_pairs = neighbors_.col_pairs();
   const Vec3 g = options_.gravity;
   const bool has_clumps = p.has_clumps();
-#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated, wall_work)
+#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated, wall_work) reduction(|| : too_deep)
   for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
        t += static_cast<std::size_t>(omp_get_num_threads())) {
     Vec3* wf = thread_wall_force_.data() + t * wall_stride_;
@@ -286,6 +288,7 @@ void System::compute_forces() {
         ContactState c;
         c.normal = touch.normal;
         c.overlap_m = touch.overlap_m;
+        too_deep = too_deep || c.overlap_m > p.radius[i];
         const double l = p.radius[i] - 0.5 * c.overlap_m;
         const Vec3 cp = p.x[i] + l * c.normal;
         const Vec3 vw = wall_velocity_at(wall, cp);
@@ -323,6 +326,7 @@ void System::compute_forces() {
     walls_[w].torque = tq;
   }
   if (has_clumps) reduce_to_clumps();
+  if (too_deep) report_deep_overlap();
   if constexpr (kEnergy) {
     stored_J_ = stored;
     dissipated_J_ += dissipated;
@@ -396,6 +400,31 @@ void System::step() {
   if (has_clumps) update_members();
   time_s_ += dt;
   ++step_;
+}
+
+void System::report_deep_overlap() const {
+  const Particles& p = particles_;
+  const auto& first = neighbors_.first();
+  const auto& second = neighbors_.second();
+  for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
+    const auto a = first[k], b = second[k];
+    const double overlap = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).norm();
+    if (overlap > std::min(p.radius[a], p.radius[b])) {
+      throw InputError(fmt::format("particles {} and {} overlap by {:.3g} m, more than a radius, at step {}: the run "
+                                   "blew up; reduce the time step below the critical one (or the stiffness)",
+                                   p.id[a], p.id[b], overlap, step_));
+    }
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const Wall& w : walls_) {
+      WallTouch t;
+      if (touch_wall(w, p.x[i], p.radius[i], 0.0, t) && t.overlap_m > p.radius[i]) {
+        throw InputError(fmt::format("particle {} is {:.3g} m deep in wall '{}', more than its radius, at step {}: the "
+                                     "run blew up; reduce the time step below the critical one (or the stiffness)",
+                                     p.id[i], t.overlap_m, w.name, step_));
+      }
+    }
+  }
 }
 
 void System::index_members() {

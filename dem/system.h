@@ -73,6 +73,8 @@ class System {
  private:
   void rebuild();
   void partition_work();
+  // Throws InputError naming the particles of an overlap deeper than a radius (a blown-up run).
+  void report_deep_overlap() const;
   // Clumps: member slots per clump (after any reordering), member motion from the bodies, and the
   // reduction of member forces into body forces and torques.
   void index_members();
