@@ -27,7 +27,7 @@ interactions:
   - {between: [grain, grain], restitution: 0.3, friction: 0.7, rolling: constant_torque, rolling_friction: 0.01}
   - {between: [grain, steel], restitution: 0.5, friction: 0.3}
 particles:
-  region: {shape: box, min: [0 mm, 0 mm, 0 mm], max: [40 mm, 40 mm, 60 mm]}
+  region: {shape: box, min: [0 mm, 0 mm, 0 mm], max: [40 mm, 40 mm, 29 mm]}
   seed: 3
   groups:
     - {count: 150, min_diameter: 3 mm, max_diameter: 6 mm, material: grain}
@@ -94,7 +94,7 @@ TEST_CASE("scene: bad scenes give errors that name the key", "[dem][scene]") {
              Contains("no material 'sand'") && Contains("grain, steel"));
   CHECK_THAT(scene_error(replace(small_scene(), "normal: [0, 0, -1], material: steel}", "normal: [0, 0, 0], material: steel}")),
              Contains("walls[5].normal") && Contains("zero vector"));
-  CHECK_THAT(scene_error(replace(small_scene(), "max: [40 mm, 40 mm, 60 mm]", "max: [40 mm, 40 mm, 6 mm]")),
+  CHECK_THAT(scene_error(replace(small_scene(), "max: [40 mm, 40 mm, 29 mm]", "max: [40 mm, 40 mm, 6 mm]")),
              Contains("particles.region") && Contains("larger"));
   CHECK_THAT(scene_error(replace(small_scene(), "restitution: 0.3,", "restitution: 1.3,")),
              Contains("interactions[0].restitution") && Contains("out of range"));
@@ -183,7 +183,7 @@ TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][check
   write_file_atomically(dir / "short.bin", bytes.substr(0, 100));
   CHECK_THROWS_WITH(read_checkpoint(dir / "short.bin", a, p), Contains("truncated"));
   Scene other = sc;
-  other.particles.add(Vec3(0.02, 0.02, 0.05), 0.002, 2650, 0);
+  other.particles.add(Vec3(0.02, 0.02, 0.028), 0.001, 2650, 0);
   System b(other.model, other.particles, other.walls, other.options);
   CHECK_THROWS_WITH(read_checkpoint(dir / "c.bin", b, p), Contains("another scene"));
 }
