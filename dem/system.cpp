@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <spdlog/spdlog.h>
 
 #include "common/errors.h"
 #include "dem/binary_io.h"
@@ -75,6 +76,27 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
     compute_forces<true>();
   } else {
     compute_forces<false>();
+  }
+  warn_initial_overlaps();
+}
+
+void System::warn_initial_overlaps() const {
+  const Particles& p = particles_;
+  std::size_t count = 0;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
+    const auto a = neighbors_.first()[k], b = neighbors_.second()[k];
+    if (p.has_clumps() && p.clump[a] >= 0 && p.clump[a] == p.clump[b]) continue;
+    const double rel = (p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).norm()) / std::min(p.radius[a], p.radius[b]);
+    if (rel > 0.05) {
+      ++count;
+      worst = std::max(worst, rel);
+    }
+  }
+  if (count > 0) {
+    spdlog::warn("{} pairs start overlapping by more than 5 % of a radius (the worst {:.0f} %); they will push apart "
+                 "with the elastic energy stored in them",
+                 count, 100.0 * worst);
   }
 }
 
@@ -404,24 +426,27 @@ void System::step() {
 
 void System::report_deep_overlap() const {
   const Particles& p = particles_;
+  const std::string why = step_ == 0 ? std::string("at the start: the initial positions overlap by more than a radius; "
+                                                   "place the spheres apart (or outside the walls)")
+                                     : fmt::format("at step {}: the run blew up; reduce the time step below the critical "
+                                                   "one (or the stiffness)",
+                                                   step_);
   const auto& first = neighbors_.first();
   const auto& second = neighbors_.second();
   for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
     const auto a = first[k], b = second[k];
     const double overlap = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).norm();
     if (overlap > std::min(p.radius[a], p.radius[b])) {
-      throw InputError(fmt::format("particles {} and {} overlap by {:.3g} m, more than a radius, at step {}: the run "
-                                   "blew up; reduce the time step below the critical one (or the stiffness)",
-                                   p.id[a], p.id[b], overlap, step_));
+      throw InputError(fmt::format("particles {} and {} overlap by {:.3g} m, more than a radius, {}", p.id[a], p.id[b],
+                                   overlap, why));
     }
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (const Wall& w : walls_) {
       WallTouch t;
       if (touch_wall(w, p.x[i], p.radius[i], 0.0, t) && t.overlap_m > p.radius[i]) {
-        throw InputError(fmt::format("particle {} is {:.3g} m deep in wall '{}', more than its radius, at step {}: the "
-                                     "run blew up; reduce the time step below the critical one (or the stiffness)",
-                                     p.id[i], t.overlap_m, w.name, step_));
+        throw InputError(fmt::format("particle {} is {:.3g} m deep in wall '{}', more than its radius, {}", p.id[i],
+                                     t.overlap_m, w.name, why));
       }
     }
   }

@@ -75,6 +75,8 @@ class System {
   void partition_work();
   // Throws InputError naming the particles of an overlap deeper than a radius (a blown-up run).
   void report_deep_overlap() const;
+  // Warns (once, at set-up) when spheres start overlapping by more than 5 % of a radius.
+  void warn_initial_overlaps() const;
   // Clumps: member slots per clump (after any reordering), member motion from the bodies, and the
   // reduction of member forces into body forces and torques.
   void index_members();
