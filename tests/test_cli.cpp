@@ -1,5 +1,6 @@
 // The `pavetwin` command: help, version, exit codes, and that stages not built yet refuse to run.
 #include <array>
+#include <filesystem>
 #include <cstdio>
 #include <string>
 #include <sys/wait.h>
@@ -79,4 +80,23 @@ TEST_CASE("cli: fit-burgers on the bundled synthetic DSR curves prints Table 2",
   CHECK_THAT(r.output, Contains("15.12") && Contains("530.1") && Contains("10.52") && Contains("2.05"));
   CHECK_THAT(r.output, Contains("40.27") && Contains("613.5"));
   CHECK(run("-q fit-burgers /nonexistent.csv").code == 1);
+}
+
+TEST_CASE("cli: Ctrl-C stops simulate with a checkpoint, and --resume finishes the run", "[cli]") {
+  const std::string out = "/tmp/pavetwin_test_cli_sigint";
+  std::filesystem::remove_all(out);
+  const std::string scene = std::string(PAVETWIN_TEST_DATA_DIR) + "/scenes/drop_box.yaml";
+  // Start the run in the background, interrupt it after a moment, and collect its exit code.
+  const std::string cmd = std::string(PAVETWIN_EXE) + " -q simulate " + scene + " --out " + out + " & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo \"rc=$?\"";
+  std::FILE* p = ::popen(("bash -c '" + cmd + "' 2>&1").c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string text;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) text.append(buf.data(), n);
+  ::pclose(p);
+  INFO(text);
+  CHECK_THAT(text, Contains("rc=130") && Contains("--resume"));
+  CHECK(std::filesystem::exists(out + "/checkpoint.bin"));
+  const auto r = run("-q simulate " + scene + " --out " + out + " --resume");
+  CHECK(r.code == 0);
 }
