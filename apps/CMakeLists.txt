@@ -2,6 +2,7 @@
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/apps/version.h" @ONLY)
 add_executable(pavetwin
   fit_burgers_command.cpp
+  generate_command.cpp
   main.cpp
   planned_commands.cpp
   simulate_command.cpp

@@ -24,7 +24,6 @@ constexpr std::array kPlanned{
     Planned{"grains", "label aggregate grains of a segmented stack in 3D", "issue 3 (imaging)"},
     Planned{"phantom", "write a synthetic CT stack with known voids and grains", "issue 3 (imaging)"},
     Planned{"reconstruct", "grains -> clusters of overlapping spheres with a measured shape error", "issue 6 (reconstruction)"},
-    Planned{"generate", "gradation -> loose digital sample poured into a mould or box", "issue 7 (compaction)"},
     Planned{"compare", "lab versus simulated void profiles and compaction curves", "issue 8 (compare)"},
     Planned{"report", "one self-contained HTML report of a run", "issue 8 (compare)"},
     Planned{"run", "the whole pipeline on a project file (default: the bundled sample)", "issue 8 (compare)"},

@@ -10,6 +10,7 @@ add_library(twin_dem
   material.cpp
   mortar_temperature.cpp
   neighbor_list.cpp
+  sample_sizes.cpp
   scene.cpp
   simulation.cpp
   particles.cpp

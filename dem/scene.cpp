@@ -12,6 +12,7 @@
 
 #include "common/csv_table.h"
 #include "common/errors.h"
+#include "dem/sample_sizes.h"
 #include "dem/time_step.h"
 
 namespace pavetwin::dem {
@@ -144,7 +145,10 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     return;
   }
   const auto groups = ps.sections("groups");
-  if (groups.empty()) ps.fail("groups", "give either 'file' (a CSV of spheres) or 'groups' (sizes to insert)");
+  const auto table5 = ps.optional_section("table5");
+  if (groups.empty() && !table5) {
+    ps.fail("groups", "give 'file' (a CSV of spheres), 'table5' (the paper's sample) or 'groups' (sizes to insert)");
+  }
   const InsertionRegion region = read_region(ps.section("region"));
   const auto seed = static_cast<std::uint64_t>(ps.integer_or("seed", 1, Range::at_least(0)));
   std::mt19937_64 rng(seed);
@@ -155,6 +159,22 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   std::vector<const ClumpTemplate*> shapes;
   std::vector<double> scales;
   std::vector<std::unique_ptr<ClumpTemplate>> templates;
+  if (table5) {
+    // The paper's sample (Table 5): exact counts and volumes per band, coated by lambda.
+    static constexpr std::array<std::string_view, 2> kSamples{"lab", "field"};
+    SampleSpec spec;
+    spec.sample = table5->choice("sample", kSamples) == "lab" ? Sample::lab : Sample::field;
+    spec.coat_factor = table5->optional_quantity("coat_factor", dims::none, Range{1.0, 2.0, false, false});
+    spec.seed = seed;
+    const auto mat = material_at(model, *table5, "material");
+    const SampleSizes sizes = sample_sizes(paper::load_tables(paper::data_dir() / "paper").particles, spec);
+    for (const double r : sizes.coated_radii_m()) {
+      radii.push_back(r);
+      mats.push_back(mat);
+      shapes.push_back(nullptr);
+      scales.push_back(1.0);
+    }
+  }
   for (const auto& g : groups) {
     const auto count = g.integer("count", Range::at_least(0));
     const double dmin = g.quantity("min_diameter", dims::length, Range::positive());

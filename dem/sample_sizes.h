@@ -1,0 +1,53 @@
+// Sphere sizes of a digital sample from the paper's Table 5 (PHYSICS.md §1): per sieve band, the
+// printed number of particles with diameters inside the band whose total volume is the band's
+// printed aggregate volume, then the mortar coat: radius x lambda, with lambda fixed (the text's
+// 1.08736, the plate test's 1.085) or derived from the mortar volume, (1 + V_mortar / V_coarse)^(1/3).
+//
+// Within a band the diameters are d = d_lo + (d_hi - d_lo) u^p with u uniform (seeded) and the
+// exponent p found by bisection so that the drawn set has exactly the band's volume: the counts are
+// exact, the volumes match to 1e-9, and every diameter stays inside its band.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/paper_tables.h"
+
+namespace pavetwin::dem {
+
+enum class Sample { lab, field };
+
+struct SampleSpec {
+  Sample sample = Sample::lab;
+  std::optional<double> coat_factor;  // empty: derived from the mortar volume
+  std::uint64_t seed = 1;
+};
+
+struct BandSample {
+  double lower_m, upper_m;
+  std::vector<double> diameters_m;     // aggregate (core) diameters
+  double volume_m3;                    // of the cores, = Table 5 "original"
+  double coated_volume_m3;             // of the coated spheres
+  double table_volume_m3;              // Table 5 "original"
+  double table_coated_volume_m3;       // Table 5 "increased"
+  long table_count;
+  double exponent;                     // p of the size distribution in the band
+};
+
+struct SampleSizes {
+  double coat_factor;
+  bool coat_derived;
+  std::vector<BandSample> bands;       // coarse to fine
+  double mortar_m3;                    // Table 5's mortar volume
+  // All coated radii with their band index, coarse bands first.
+  std::vector<double> coated_radii_m() const;
+  std::vector<int> band_of_radius() const;
+  double coated_volume_m3() const;
+};
+
+// Throws InputError when a band's printed volume cannot be reached inside its sieve sizes.
+SampleSizes sample_sizes(const paper::ParticleTable& table, const SampleSpec& spec);
+
+}  // namespace pavetwin::dem
