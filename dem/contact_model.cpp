@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -43,10 +44,38 @@ PairLaw make_linear(const InteractionSpec& s, const Material&, const Material&) 
   return law;
 }
 
+double maxwell_e_eq(const BurgersMaterial& mortar, double aggregate_E, double aggregate_nu) {
+  const Material m{"mortar", 0.0, mortar.E1_Pa, mortar.poisson};
+  const Material a{"aggregate", 0.0, aggregate_E, aggregate_nu};
+  return effective_youngs_modulus(m, a);  // eq. 25
+}
+
+PairLaw make_evcm(const InteractionSpec& s, const Material& a, const Material& b) {
+  PairLaw law = make_hertz(s, a, b);  // the unbonded contact on the coats
+  law.normal = NormalLaw::evcm;
+  EvcmParams& e = law.evcm;
+  e.unbonded = law.hertz;
+  e.mortar = s.mortar;
+  e.core_E_eq_Pa = law.hertz.E_eff_Pa;
+  e.core_G_eq_Pa = law.hertz.G_eff_Pa;
+  // The stiffer of the two as the aggregate of a mortar-aggregate bond.
+  const Material& agg = a.youngs_modulus_Pa >= b.youngs_modulus_Pa ? a : b;
+  e.aggregate_E_Pa = agg.youngs_modulus_Pa;
+  e.aggregate_nu = agg.poisson_ratio;
+  e.maxwell_E_eq_Pa = maxwell_e_eq(s.mortar, e.aggregate_E_Pa, e.aggregate_nu);
+  e.friction = s.friction;
+  e.bond_damping = s.bond_damping;
+  e.strength = s.strength;
+  e.bond_start_s = s.bond_start_s;
+  e.rebond = s.rebond;
+  return law;
+}
+
 }  // namespace
 
 const std::map<std::string, NormalLawFactory>& normal_law_registry() {
-  static const std::map<std::string, NormalLawFactory> registry{{"hertz", make_hertz}, {"linear", make_linear}};
+  static const std::map<std::string, NormalLawFactory> registry{
+      {"hertz", make_hertz}, {"linear", make_linear}, {"evcm", make_evcm}};
   return registry;
 }
 
@@ -61,7 +90,12 @@ PairLaw make_pair_law(const InteractionSpec& spec, const Material& a, const Mate
   if (spec.normal == "linear" && spec.tangential == "mindlin") {
     throw InputError(fmt::format("{}: tangential 'mindlin' goes with normal 'hertz'; with linear use 'linear' or 'none'", where));
   }
-  if (spec.normal == "hertz" && (a.youngs_modulus_Pa <= 0.0 || b.youngs_modulus_Pa <= 0.0)) {
+  if (spec.normal == "evcm" && !(spec.mortar.E1_Pa > 0.0)) {
+    throw InputError(fmt::format("{}: evcm needs the mortar's Burgers constants: give the scene a temperature "
+                                 "(Table 2) or a mortar: section",
+                                 where));
+  }
+  if ((spec.normal == "hertz" || spec.normal == "evcm") && (a.youngs_modulus_Pa <= 0.0 || b.youngs_modulus_Pa <= 0.0)) {
     throw InputError(fmt::format("{}: hertz needs a Young's modulus for both '{}' and '{}'", where, a.name, b.name));
   }
   if (spec.normal == "linear" && spec.k_n_N_m <= 0.0) {
@@ -103,6 +137,21 @@ bool ContactModel::any_tangential() const {
   return false;
 }
 
+bool ContactModel::any_evcm() const {
+  for (const auto& l : table_) {
+    if (l.normal == NormalLaw::evcm) return true;
+  }
+  return false;
+}
+
+void ContactModel::update_mortar(const BurgersMaterial& mortar) {
+  for (auto& l : table_) {
+    if (l.normal != NormalLaw::evcm) continue;
+    l.evcm.mortar = mortar;
+    l.evcm.maxwell_E_eq_Pa = maxwell_e_eq(mortar, l.evcm.aggregate_E_Pa, l.evcm.aggregate_nu);
+  }
+}
+
 bool ContactModel::any_rolling() const {
   for (const auto& l : table_) {
     if (l.rolling_friction > 0.0) return true;
@@ -110,9 +159,9 @@ bool ContactModel::any_rolling() const {
   return false;
 }
 
-InteractionSpec read_interaction(const config::Section& s) {
+InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial& mortar) {
   namespace dims = units::dims;
-  static constexpr std::array<std::string_view, 2> kNormal{"hertz", "linear"};
+  static constexpr std::array<std::string_view, 3> kNormal{"hertz", "linear", "evcm"};
   static constexpr std::array<std::string_view, 2> kDamping{"exact", "liggghts"};
   static constexpr std::array<std::string_view, 3> kTangential{"mindlin", "linear", "none"};
   static constexpr std::array<std::string_view, 2> kRolling{"constant_torque", "none"};
@@ -120,10 +169,22 @@ InteractionSpec read_interaction(const config::Section& s) {
   spec.normal = s.choice_or("normal", kNormal, "hertz");
   spec.damping = s.choice_or("damping", kDamping, "exact");
   spec.restitution = s.number_or("restitution", 1.0, config::Range{0.0, 1.0, true, false});
-  spec.tangential = s.choice_or("tangential", kTangential, spec.normal == "hertz" ? "mindlin" : "linear");
+  spec.tangential = s.choice_or("tangential", kTangential, spec.normal == "linear" ? "linear" : "mindlin");
   spec.friction = s.number_or("friction", 0.0, config::Range::non_negative());
   spec.rolling = s.choice_or("rolling", kRolling, "none");
   spec.rolling_friction = s.number_or("rolling_friction", 0.0, config::Range::non_negative());
+  if (spec.normal == "evcm") {
+    spec.mortar = mortar;
+    spec.bond_damping = s.number_or("bond_damping", 0.1, config::Range::closed(0.0, 1.0));
+    spec.bond_start_s = s.quantity_or("bond_start", dims::time, "0 s", config::Range::non_negative());
+    spec.rebond = s.boolean_or("rebond", false);
+    // No defaults for strengths: without them bonds never break (PHYSICS.md §5: the paper prints none).
+    const double inf = std::numeric_limits<double>::infinity();
+    spec.strength.tensile_Pa = s.optional_quantity("tensile_strength", dims::pressure, config::Range::positive()).value_or(inf);
+    spec.strength.compressive_Pa =
+        s.optional_quantity("compressive_strength", dims::pressure, config::Range::positive()).value_or(inf);
+    spec.strength.shear_Pa = s.optional_quantity("shear_strength", dims::pressure, config::Range::positive()).value_or(inf);
+  }
   if (spec.normal == "linear") {
     spec.k_n_N_m = s.quantity("normal_stiffness", dims::stiffness, config::Range::positive());
     if (spec.tangential == "linear") {

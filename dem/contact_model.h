@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/laws/evcm.h"
 #include "dem/laws/hertz_mindlin.h"
 #include "dem/laws/linear_spring_dashpot.h"
 #include "dem/material.h"
@@ -24,16 +25,18 @@ class Section;
 
 namespace pavetwin::dem {
 
-enum class NormalLaw : std::uint8_t { none, hertz, linear };
+enum class NormalLaw : std::uint8_t { none, hertz, linear, evcm };
 
 // Everything the force loop needs for one material pair, precomputed.
 struct PairLaw {
   NormalLaw normal = NormalLaw::none;
   HertzMindlinParams hertz;
   LinearParams linear;
+  EvcmParams evcm;                // normal == evcm only
   double rolling_friction = 0.0;  // constant-torque rolling resistance mu_r; 0 = off
   bool tangential() const {
-    return (normal == NormalLaw::hertz && hertz.tangential) || (normal == NormalLaw::linear && linear.tangential);
+    return (normal == NormalLaw::hertz && hertz.tangential) || (normal == NormalLaw::linear && linear.tangential) ||
+           normal == NormalLaw::evcm;
   }
 };
 
@@ -48,6 +51,13 @@ struct InteractionSpec {
   double rolling_friction = 0.0;
   double k_n_N_m = 0.0;                     // linear law only
   double k_t_N_m = 0.0;                     // linear law only
+  // evcm only: the mortar at the scene's temperature, bond damping, strengths, bonding time.
+  BurgersMaterial mortar;
+  double bond_damping = 0.1;
+  BondStrength strength{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                        std::numeric_limits<double>::infinity()};
+  double bond_start_s = 0.0;
+  bool rebond = false;
 };
 
 // Factory of a normal law: turns a spec and the two materials into a PairLaw, or throws InputError.
@@ -68,6 +78,9 @@ class ContactModel {
   std::uint16_t material_index(const std::string& name) const;  // throws InputError with the known names
   bool any_tangential() const;
   bool any_rolling() const;
+  bool any_evcm() const;
+  // New Burgers constants of the mortar (a change of temperature) for every EVCM law.
+  void update_mortar(const BurgersMaterial& mortar);
 
  private:
   std::vector<Material> materials_;
@@ -76,7 +89,9 @@ class ContactModel {
 };
 
 // Reads one `interactions:` entry of a scene (keys: normal, damping, restitution, tangential,
-// friction, rolling, rolling_friction, normal_stiffness, tangential_stiffness).
-InteractionSpec read_interaction(const config::Section& s);
+// friction, rolling, rolling_friction, normal_stiffness, tangential_stiffness; for evcm also
+// bond_damping, bond_start, rebond, tensile_strength, compressive_strength, shear_strength).
+// `mortar` is the mortar at the scene's temperature (for evcm laws).
+InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial& mortar);
 
 }  // namespace pavetwin::dem

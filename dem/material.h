@@ -10,6 +10,9 @@ struct Material {
   double density_kg_m3 = 0.0;
   double youngs_modulus_Pa = 0.0;
   double poisson_ratio = 0.0;
+  // The particle's core is mortar (the EVCM's all-mortar particles, Fig. 8): its bonds stay
+  // viscoelastic down to any distance, with no elastic core contact.
+  bool mortar_core = false;
 
   double shear_modulus_Pa() const { return youngs_modulus_Pa / (2.0 * (1.0 + poisson_ratio)); }
 };

@@ -53,7 +53,8 @@ std::uint64_t spread_bits(std::uint64_t v) {
 }  // namespace
 
 void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach, double skin_m,
-                         std::span<const std::int32_t> clump) {
+                         std::span<const std::int32_t> clump,
+                         std::span<const std::pair<std::uint32_t, std::uint32_t>> keep) {
   const std::size_t n = x.size();
   skin_m_ = skin_m;
   ++builds_;
@@ -126,6 +127,11 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
     }
   }
 
+  // Pairs that must stay (bonds stretched beyond the skin); duplicates are removed below.
+  for (const auto& [a, b] : keep) {
+    thread_pairs_[0].push_back(a);
+    thread_pairs_[0].push_back(b);
+  }
   // Group by the first index (counting sort), then sort each row by the second: the order is
   // independent of the thread count.
   std::size_t total = 0;
@@ -150,6 +156,25 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
 #pragma omp parallel for schedule(static) if (n > 512)
   for (std::size_t a = 0; a < n; ++a) {
     std::sort(second_.begin() + row_begin_[a], second_.begin() + row_begin_[a + 1]);
+  }
+  if (!keep.empty()) {
+    // Drop the kept pairs the search found as well.
+    std::size_t w = 0;
+    std::uint32_t start = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+      const std::uint32_t end = row_begin_[a + 1];
+      for (std::uint32_t k = start; k < end; ++k) {
+        if (k > start && second_[k] == second_[k - 1]) continue;
+        first_[w] = first_[k];
+        second_[w] = second_[k];
+        ++w;
+      }
+      start = end;
+      row_begin_[a + 1] = static_cast<std::uint32_t>(w);
+    }
+    first_.resize(w);
+    second_.resize(w);
+    total = w;
   }
   for (std::size_t k = 0; k < total; ++k) ++col_begin_[second_[k] + 1];
   std::partial_sum(col_begin_.begin(), col_begin_.end(), col_begin_.begin());

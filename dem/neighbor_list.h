@@ -21,8 +21,10 @@ class NeighborList {
  public:
   // Builds the list for centres `x` and reaches `reach` [m] with Verlet skin `skin` [m]. Spheres of
   // the same clump (`clump`, empty without clumps; -1 for free spheres) never pair.
+  // `keep` lists pairs (a < b) that must be in the list whatever their distance (EVCM bonds).
   void build(std::span<const Vec3> x, std::span<const double> reach, double skin_m,
-             std::span<const std::int32_t> clump = {});
+             std::span<const std::int32_t> clump = {},
+             std::span<const std::pair<std::uint32_t, std::uint32_t>> keep = {});
   // Centres at the last build; the list must be rebuilt once one has moved more than skin/2
   // (squared distance rebuild_distance2()).
   const std::vector<Vec3>& reference_positions() const { return x_at_build_; }

@@ -19,11 +19,17 @@ std::size_t Particles::add(const Vec3& centre, double radius_m, double density_k
   inv_inertia.push_back(1.0 / (0.4 * m * radius_m * radius_m));
   material.push_back(material_index);
   id.push_back(static_cast<std::int64_t>(id.size()));
+  if (!core_radius.empty()) core_radius.push_back(radius_m);
   if (has_clumps()) {
     clump.push_back(-1);
     body_offset.push_back(Vec3::Zero());
   }
   return x.size() - 1;
+}
+
+void Particles::set_core(std::size_t i, double core_m) {
+  if (core_radius.empty()) core_radius = radius;
+  core_radius[i] = core_m;
 }
 
 namespace {
@@ -48,6 +54,7 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply(mass, order, sd);
   apply(inv_mass, order, sd);
   apply(inv_inertia, order, sd);
+  apply(core_radius, order, sd);
   auto& s16 = scratch_u16_;
   apply(material, order, s16);
   auto& s64 = scratch_i64_;

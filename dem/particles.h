@@ -22,6 +22,9 @@ struct Particles {
   std::vector<double> inv_inertia;  // 1 / (2/5 m r^2) [1/(kg m^2)]
   std::vector<std::uint16_t> material;
   std::vector<std::int64_t> id;
+  // Core radius of coated particles (EVCM: the aggregate inside the mortar coat of radius
+  // `radius` = lambda x core); empty when no particle is coated.
+  std::vector<double> core_radius;
   // Clump membership; both empty when the scene has no clumps (free spheres cost nothing extra).
   std::vector<std::int32_t> clump;   // index of the clump, -1 for a free sphere
   std::vector<Vec3> body_offset;     // centre in the clump's body frame [m]
@@ -31,6 +34,9 @@ struct Particles {
   std::size_t add(const Vec3& centre, double radius_m, double density_kg_m3, std::uint16_t material_index,
                   const Vec3& velocity = Vec3::Zero());
   bool has_clumps() const { return !clump.empty(); }
+  double core(std::size_t i) const { return core_radius.empty() ? radius[i] : core_radius[i]; }
+  // Sets the core radius of particle i (creating the array on first use).
+  void set_core(std::size_t i, double core_m);
   // Reorders every array: new slot s holds what old slot order[s] held. The scratch buffers are
   // kept, so repeated reordering does not allocate.
   void permute(const std::vector<std::uint32_t>& order);

@@ -47,6 +47,7 @@ std::vector<Material> read_materials(const Section& root) {
     mat.density_kg_m3 = m.quantity("density", dims::density, Range::positive());
     mat.youngs_modulus_Pa = m.quantity("youngs_modulus", dims::pressure, Range::positive());
     mat.poisson_ratio = m.number("poisson_ratio", Range{-1.0, 0.5, true, true});
+    mat.mortar_core = m.boolean_or("mortar_core", false);
     for (const auto& other : out) {
       if (other.name == mat.name) m.fail("name", fmt::format("material '{}' is defined twice", mat.name));
     }
@@ -65,7 +66,7 @@ std::uint16_t material_at(const ContactModel& model, const Section& s, std::stri
   }
 }
 
-void read_interactions(const Section& root, ContactModel& model) {
+void read_interactions(const Section& root, ContactModel& model, const BurgersMaterial& mortar) {
   for (const auto& s : root.sections("interactions")) {
     const auto names = s.string_list("between");
     if (names.size() != 2) s.fail("between", "needs two material names, e.g. [aggregate, steel]");
@@ -76,7 +77,7 @@ void read_interactions(const Section& root, ContactModel& model) {
     } catch (const InputError& e) {
       s.fail("between", e.what());
     }
-    const InteractionSpec spec = read_interaction(s);
+    const InteractionSpec spec = read_interaction(s, mortar);
     try {
       model.set(a, b, make_pair_law(spec, model.materials()[a], model.materials()[b], s.where()));
     } catch (const InputError& e) {
@@ -158,6 +159,7 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   std::vector<std::uint16_t> mats;
   std::vector<const ClumpTemplate*> shapes;
   std::vector<double> scales;
+  std::vector<double> coats;  // lambda of each body (spheres only)
   std::vector<std::unique_ptr<ClumpTemplate>> templates;
   if (table5) {
     // The paper's sample (Table 5): exact counts and volumes per band, coated by lambda.
@@ -173,6 +175,7 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
       mats.push_back(mat);
       shapes.push_back(nullptr);
       scales.push_back(1.0);
+      coats.push_back(sizes.coat_factor);
     }
   }
   for (const auto& g : groups) {
@@ -181,6 +184,8 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     const double dmax = g.quantity_or("max_diameter", dims::length, fmt::format("{} m", dmin), Range::positive());
     if (dmax < dmin) g.fail("max_diameter", "must not be below min_diameter");
     const auto mat = material_at(model, g, "material");
+    // Mortar coat: the sphere's radius is lambda x the drawn (core) radius.
+    const double coat = g.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
     const ClumpTemplate* shape = nullptr;
     if (g.has("template")) {
       std::filesystem::path file = g.string("template");
@@ -196,7 +201,8 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     for (long long i = 0; i < count; ++i) {
       const double d = u(rng);
       const double scale = shape ? d / shape->equivalent_diameter() : 1.0;
-      radii.push_back(shape ? scale * shape->bounding_radius() : 0.5 * d);
+      radii.push_back(shape ? scale * shape->bounding_radius() : 0.5 * d * coat);
+      coats.push_back(shape ? 1.0 : coat);
       mats.push_back(mat);
       shapes.push_back(shape);
       scales.push_back(scale);
@@ -211,7 +217,8 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   for (std::size_t i = 0; i < radii.size(); ++i) {
     const double density = model.materials()[mats[i]].density_kg_m3;
     if (shapes[i] == nullptr) {
-      out.add(centres[i], radii[i], density, mats[i]);
+      const std::size_t slot = out.add(centres[i], radii[i], density, mats[i]);
+      if (coats[i] != 1.0) out.set_core(slot, radii[i] / coats[i]);
     } else {
       add_clump(out, clumps, shapes[i]->scaled(scales[i]), centres[i], random_orientation(rng), density, mats[i]);
     }
@@ -304,7 +311,39 @@ Scene read_scene(const config::Document& doc) {
   const std::filesystem::path base = sc.file.parent_path();
   sc.name = root.string_or("name", sc.file.stem().string());
   sc.model = ContactModel(read_materials(root));
-  read_interactions(root, sc.model);
+  // The mortar's temperature and its Burgers table (PHYSICS.md §6), read before the laws need them.
+  BurgersMaterial mortar{};
+  if (root.has("temperature")) {
+    sc.temperature_K = root.quantity("temperature", dims::temperature, Range::positive());
+    static constexpr std::array<std::string_view, 2> kExtrapolation{"none", "log_linear"};
+    double poisson = 0.35;
+    std::filesystem::path table_file = paper::data_dir() / "paper" / "table2_burgers.csv";
+    if (const auto ms = root.optional_section("mortar")) {
+      poisson = ms->number_or("poisson_ratio", 0.35, Range{0.0, 0.5, false, true});
+      sc.extrapolation = ms->choice_or("extrapolation", kExtrapolation, "none") == "log_linear" ? Extrapolation::log_linear
+                                                                                                : Extrapolation::none;
+      if (ms->has("table")) {
+        table_file = ms->string("table");
+        if (table_file.is_relative()) table_file = base / table_file;
+      }
+    }
+    std::vector<paper::BurgersRow> rows;
+    try {
+      const CsvTable t = CsvTable::load(table_file);
+      for (std::size_t i = 0; i < t.rows(); ++i) {
+        rows.push_back({t.number(i, "temperature", dims::temperature), t.number(i, "E1", dims::pressure),
+                        t.number(i, "eta1", dims::viscosity), t.number(i, "E2", dims::pressure),
+                        t.number(i, "eta2", dims::viscosity)});
+      }
+      sc.mortar_table.emplace(rows, poisson);
+      const auto at = sc.mortar_table->at(*sc.temperature_K, sc.extrapolation);
+      mortar = at.burgers;
+      sc.temperature_extrapolated = at.extrapolated;
+    } catch (const InputError& e) {
+      root.fail("temperature", e.what());
+    }
+  }
+  read_interactions(root, sc.model, mortar);
   read_particles(root, sc.model, base, sc.particles, sc.clumps);
   sc.walls = read_walls(root, sc.model);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);
@@ -339,6 +378,16 @@ Scene read_scene(const config::Document& doc) {
   for (const auto& st : root.sections("stages")) {
     Stage stage;
     stage.name = st.string("name");
+    if (st.has("temperature")) {
+      if (!sc.mortar_table) st.fail("temperature", "a stage temperature needs the scene's temperature (and mortar) first");
+      stage.temperature_K = st.quantity("temperature", dims::temperature, Range::positive());
+      try {
+        sc.temperature_extrapolated = sc.mortar_table->at(*stage.temperature_K, sc.extrapolation).extrapolated ||
+                                      sc.temperature_extrapolated;
+      } catch (const InputError& e) {
+        st.fail("temperature", e.what());
+      }
+    }
     if (st.has("duration") == st.has("settle")) st.fail("duration", "give exactly one of 'duration' or 'settle'");
     if (st.has("duration")) {
       stage.duration_s = st.quantity("duration", dims::time, Range::positive());

@@ -13,6 +13,7 @@
 #include "common/config.h"
 #include "dem/contact_model.h"
 #include "dem/insertion.h"
+#include "dem/mortar_temperature.h"
 #include "dem/system.h"
 
 namespace pavetwin::dem {
@@ -30,6 +31,7 @@ struct WallMotion {
 
 struct Stage {
   std::string name;
+  std::optional<double> temperature_K;     // the mortar's temperature from this stage on
   double duration_s = 0.0;                 // run this long, or
   std::optional<SettleOptions> settle;     // run until settled
   std::vector<WallMotion> walls;
@@ -55,6 +57,11 @@ struct Scene {
   std::optional<double> step_fraction;  // time step as a fraction of the critical one
   std::vector<Stage> stages;
   OutputSettings output;
+  // The mortar over temperature (Table 2 unless the scene names a table), when a temperature is set.
+  std::optional<MortarTable> mortar_table;
+  Extrapolation extrapolation = Extrapolation::none;
+  std::optional<double> temperature_K;
+  bool temperature_extrapolated = false;  // some stage runs outside the table (warned in outputs)
 };
 
 // Reads and validates a scene; relative paths in it are resolved against the scene's folder.

@@ -148,6 +148,12 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   bool stopped = false;
   for (; progress.stage < scene.stages.size() && !stopped; ++progress.stage, progress.stage_started = false) {
     const Stage& stage = scene.stages[progress.stage];
+    if (stage.temperature_K) {
+      const auto at = scene.mortar_table->at(*stage.temperature_K, scene.extrapolation);
+      if (at.extrapolated) spdlog::warn("stage '{}': {:.1f} C is outside the mortar table; its constants are extrapolated",
+                                        stage.name, *stage.temperature_K - 273.15);
+      sys.set_mortar(at.burgers);
+    }
     if (!progress.stage_started) {
       apply_motions(sys, stage);
       progress.stage_started = true;

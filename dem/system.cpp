@@ -29,6 +29,9 @@ constexpr std::size_t kParallelMin = 512;
     case NormalLaw::linear:
       f = linear_spring_dashpot(law.linear, c, shear);
       break;
+    case NormalLaw::evcm:  // bonded pairs take their own path; unbonded ones are Hertz-Mindlin on the coats
+      f = hertz_mindlin(law.evcm.unbonded, c, shear);
+      break;
     case NormalLaw::none:
       return f;
   }
@@ -62,6 +65,7 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
     options_.skin_m = std::isfinite(rmin) ? 0.2 * rmin : 1e-3;
   }
   history_ = model_.any_tangential();
+  evcm_ = model_.any_evcm();
   const int threads = omp_get_max_threads();
   // Each thread's wall sums sit on their own cache lines (padding), so threads never share a line.
   wall_stride_ = walls_.size() + 8;
@@ -72,6 +76,7 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   index_members();
   update_members();
   rebuild();
+  force_time_s_ = time_s_;
   if (options_.track_energy) {
     compute_forces<true>();
   } else {
@@ -109,12 +114,15 @@ void System::rebuild() {
   old_first_.clear();
   old_second_.clear();
   old_shear_.clear();
+  old_bonds_.clear();
   if (history_) {
     for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
-      if (!touching_[k]) continue;
+      const bool bond = evcm_ && (bonds_[k].bonded || bonds_[k].broken);
+      if (!touching_[k] && !bond) continue;
       old_first_.push_back(neighbors_.first()[k]);
       old_second_.push_back(neighbors_.second()[k]);
       old_shear_.push_back(shear_[k]);
+      if (evcm_) old_bonds_.push_back(bonds_[k]);
     }
   }
   if (reorder && n > 1) {
@@ -129,6 +137,16 @@ void System::rebuild() {
       if (a > b) {
         std::swap(a, b);
         old_shear_[q] = -old_shear_[q];  // the spring of b relative to a
+        if (evcm_) {
+          // Seen from the other side: tangential and bending states change sign; the normal and
+          // twisting ones (products of two flipped vectors) do not.
+          BondState& bs = old_bonds_[q];
+          bs.Fs = -bs.Fs;
+          bs.uks = -bs.uks;
+          bs.Mb = -bs.Mb;
+          bs.ukb = -bs.ukb;
+          bs.core_shear = -bs.core_shear;
+        }
       }
       old_first_[q] = a;
       old_second_[q] = b;
@@ -143,7 +161,11 @@ void System::rebuild() {
     }
   }
 
-  neighbors_.build(p.x, p.radius, options_.skin_m, p.clump);
+  keep_pairs_.clear();
+  for (std::size_t q = 0; q < old_bonds_.size(); ++q) {
+    if (old_bonds_[q].bonded) keep_pairs_.emplace_back(old_first_[q], old_second_[q]);
+  }
+  neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_);
   partition_work();
   const std::size_t np = neighbors_.pair_count();
   pair_force_.resize(np);
@@ -153,6 +175,7 @@ void System::rebuild() {
   touching_.assign(np, 0);
   if (!history_) return;
   shear_.assign(np, Vec3::Zero());
+  if (evcm_) bonds_.assign(np, BondState{});
 
   // Hand the kept springs to the new pairs: both lists sorted by (first, second).
   old_sorted_.resize(old_first_.size());
@@ -170,6 +193,7 @@ void System::rebuild() {
     if (k < np && first[k] == old_first_[q] && second[k] == old_second_[q]) {
       shear_[k] = old_shear_[q];
       touching_[k] = 1;
+      if (evcm_) bonds_[k] = old_bonds_[q];
     }
   }
 }
@@ -237,14 +261,15 @@ void System::compute_forces() {
         const double rb = p.radius[b];
         const double touch = ra + rb;
         const double dist2 = d.squaredNorm();
-        if (dist2 >= touch * touch) {
+        const bool bonded = evcm_ && bonds_[k].bonded;
+        if (dist2 >= touch * touch && !bonded) {
           pair_force_[k].setZero();
           pair_torque_second_[k].setZero();
           touching_[k] = 0;
           if (history_) shear_[k].setZero();
           continue;
         }
-        touching_[k] = 1;
+        touching_[k] = dist2 < touch * touch;
         const double dist = std::sqrt(dist2);
         ContactState c;
         c.normal = d / dist;
@@ -258,7 +283,12 @@ void System::compute_forces() {
         c.inv_inertia_sum = ia + p.inv_inertia[b];
         c.dt_s = dt;
         Vec3 no_history = Vec3::Zero();
-        const ContactForce cf = evaluate(model_.law(mat_a, p.material[b]), c, history_ ? shear_[k] : no_history);
+        const PairLaw& law = model_.law(mat_a, p.material[b]);
+        ContactForce cf;
+        if (law.normal != NormalLaw::evcm || !evcm_step(law.evcm, c, a, b, dist, bonds_[k], dissipated, cf)) {
+          // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
+          if (c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+        }
         const Vec3 f = cf.force();
         const Vec3 nxf = c.normal.cross(f);
         f_a += f;
@@ -400,6 +430,7 @@ void System::step() {
   }
   for (Wall& w : walls_) advance_wall(w, dt);
   if (rebuild_needed) rebuild();
+  force_time_s_ = time_s_ + dt;
   if (options_.track_energy) {
     compute_forces<true>();
   } else {
@@ -422,6 +453,41 @@ void System::step() {
   if (has_clumps) update_members();
   time_s_ += dt;
   ++step_;
+}
+
+bool System::evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b, double distance,
+                       BondState& bond, double& dissipated, ContactForce& out) const {
+  const Particles& p = particles_;
+  const auto& mats = model_.materials();
+  const bool mortar_a = mats[p.material[a]].mortar_core, mortar_b = mats[p.material[b]].mortar_core;
+  const bool coated_a = p.core(a) < p.radius[a], coated_b = p.core(b) < p.radius[b];
+  const bool has_mortar = coated_a || coated_b || mortar_a || mortar_b;
+  EvcmPair pair;
+  pair.distance_m = distance;
+  pair.core_reach_m = p.core(a) + p.core(b);
+  pair.cores_elastic = !mortar_a && !mortar_b;
+  pair.both_coated = (coated_a || mortar_a) && (coated_b || mortar_b);
+  pair.inertia_eq = 1.0 / c.inv_inertia_sum;
+  pair.mortar_bond = has_mortar;
+  if (!bond.bonded) {
+    if (c.overlap_m <= 0.0) return false;
+    if (has_mortar) {
+      // Mortar bonds form in the step that reaches T_b0 for every contact, later only if re-bonding
+      // is on. Bare aggregate has no bond: its elastic contact forms whenever the spheres touch.
+      const bool window = force_time_s_ >= e.bond_start_s && (e.rebond || force_time_s_ < e.bond_start_s + options_.dt_s);
+      if (!window || (bond.broken && !e.rebond)) return false;
+    }
+    bond = BondState{};
+    bond.bonded = 1;
+    bond.length_m = distance;
+  }
+  if (!has_mortar && distance >= pair.core_reach_m) {
+    bond = BondState{};  // bare aggregate: the elastic contact ended
+    return false;
+  }
+  bool broke = false;
+  out = evcm_bonded(e, c, pair, bond, dissipated, broke);
+  return true;
 }
 
 void System::report_deep_overlap() const {
@@ -527,6 +593,25 @@ std::size_t System::contact_count() const {
   return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), std::uint8_t{1}));
 }
 
+std::size_t System::bond_count() const {
+  std::size_t n = 0;
+  for (const auto& b : bonds_) n += b.bonded;
+  return n;
+}
+
+std::pair<double, double> System::pair_force_and_overlap(std::int64_t ida, std::int64_t idb) const {
+  std::size_t a = slot_of(ida), b = slot_of(idb);
+  if (a > b) std::swap(a, b);
+  const auto& row = neighbors_.row_begin();
+  for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
+    if (neighbors_.second()[k] != b) continue;
+    const Vec3 d = particles_.x[b] - particles_.x[a];
+    const double overlap = particles_.radius[a] + particles_.radius[b] - d.norm();
+    return {-pair_force_[k].dot(d.normalized()), overlap};
+  }
+  return {0.0, particles_.radius[a] + particles_.radius[b] - (particles_.x[b] - particles_.x[a]).norm()};
+}
+
 std::size_t System::slot_of(std::int64_t id) const {
   const auto it = std::find(particles_.id.begin(), particles_.id.end(), id);
   if (it == particles_.id.end()) throw InputError(fmt::format("no particle with id {}", id));
@@ -534,7 +619,7 @@ std::size_t System::slot_of(std::int64_t id) const {
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 2;
+constexpr std::uint32_t kStateVersion = 3;
 }
 
 std::string System::save_state() const {
@@ -585,6 +670,14 @@ std::string System::save_state() const {
   w.put(shear_);
   w.put(wall_shear_);
   w.put(touching_);
+  w.put<std::uint64_t>(bonds_.size());
+  for (const BondState& b : bonds_) {
+    w.put(b.bonded);
+    w.put(b.broken);
+    for (const double v : {b.length_m, b.Fn, b.ukn, b.Mt, b.ukt}) w.put(v);
+    for (const Vec3& v : {b.Fs, b.uks, b.Mb, b.ukb, b.core_shear}) w.put(v);
+  }
+  w.put(particles_.core_radius);
   w.put(stored_J_);
   w.put(dissipated_J_);
   w.put(wall_work_J_);
@@ -645,6 +738,14 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   r.get(shear_);
   r.get(wall_shear_);
   r.get(touching_);
+  bonds_.resize(r.get<std::uint64_t>());
+  for (BondState& b : bonds_) {
+    b.bonded = r.get<std::uint8_t>();
+    b.broken = r.get<std::uint8_t>();
+    for (double* v : {&b.length_m, &b.Fn, &b.ukn, &b.Mt, &b.ukt}) *v = r.get<double>();
+    for (Vec3* v : {&b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear}) *v = r.get<Vec3>();
+  }
+  r.get(particles_.core_radius);
   stored_J_ = r.get<double>();
   dissipated_J_ = r.get<double>();
   wall_work_J_ = r.get<double>();

@@ -67,6 +67,13 @@ class System {
   std::string save_state() const;
   // Throws InputError when the bytes do not fit this system (another scene or build).
   void restore_state(std::string_view bytes, const std::string& name);
+  // New Burgers constants of the mortar (a change of temperature) for every EVCM law.
+  void set_mortar(const BurgersMaterial& mortar) { model_.update_mortar(mortar); }
+  // EVCM bonds intact at the last force computation.
+  std::size_t bond_count() const;
+  // Normal force [N, > 0 compressive] and overlap of the coats [m] of the pair (a, b) by stable id:
+  // for probes such as the plate test. Zero when the pair is not in the list.
+  std::pair<double, double> pair_force_and_overlap(std::int64_t a, std::int64_t b) const;
   // Slot of the particle with stable id `id` (linear search).
   std::size_t slot_of(std::int64_t id) const;
 
@@ -77,6 +84,10 @@ class System {
   void report_deep_overlap() const;
   // Warns (once, at set-up) when spheres start overlapping by more than 5 % of a radius.
   void warn_initial_overlaps() const;
+  // The EVCM path of a pair: forms bonds, advances bonded ones; false when the pair is an
+  // unbonded contact (then Hertz-Mindlin on the coats applies).
+  bool evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b, double distance,
+                 BondState& bond, double& dissipated, ContactForce& out) const;
   // Clumps: member slots per clump (after any reordering), member motion from the bodies, and the
   // reduction of member forces into body forces and torques.
   void index_members();
@@ -93,9 +104,14 @@ class System {
   SystemOptions options_;
   NeighborList neighbors_;
   double time_s_ = 0.0;
+  double force_time_s_ = 0.0;  // the time of the positions of the force computation in progress
   long long step_ = 0;
 
   bool history_ = false;                // some law keeps tangential springs
+  bool evcm_ = false;                   // some law is the EVCM: bond states per pair
+  std::vector<BondState> bonds_;        // per pair, when evcm_
+  std::vector<BondState> old_bonds_;    // rebuild scratch
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> keep_pairs_;  // bonded pairs the list must keep
   std::vector<Vec3> pair_force_;         // on `first` [N] (`second` gets the opposite)
   std::vector<Vec3> pair_torque_second_; // on `second` [N m]
   std::vector<Vec3> row_force_, row_torque_;  // per particle: sums over the pairs it is `first` of

@@ -46,6 +46,17 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
       if (law.normal == NormalLaw::hertz) {
         dt = rayleigh_time_step(rmin[a], rho[a], mats[a]);
         why = fmt::format("Rayleigh step of the smallest '{}' sphere (r = {:.3g} mm)", mats[a].name, rmin[a] * 1e3);
+      } else if (law.normal == NormalLaw::evcm) {
+        // Unbonded: Hertz on the coats; bonded: the elastic core contact E_eq A_b / L_b (eq. 9) of
+        // the lightest sphere on the longest plausible bond, the larger stiffness of the two.
+        const double rayleigh = rayleigh_time_step(rmin[a], rho[a], mats[a]);
+        double rmax = 0.0;
+        for (double r : p.radius) rmax = std::max(rmax, r);
+        const double k_core = law.evcm.core_E_eq_Pa * std::numbers::pi * (rmin[a] + rmax) / 4.0;
+        const double bonded = std::sqrt(mmin[a] / k_core);
+        dt = std::min(rayleigh, bonded);
+        why = rayleigh <= bonded ? fmt::format("Rayleigh step of the smallest '{}' sphere (r = {:.3g} mm)", mats[a].name, rmin[a] * 1e3)
+                                 : fmt::format("sqrt(m/k) of the elastic core contact of the lightest '{}' sphere", mats[a].name);
       } else if (law.normal == NormalLaw::linear) {
         dt = std::sqrt(mmin[a] / law.linear.k_n_N_m);
         why = fmt::format("sqrt(m/k_n) of the lightest '{}' sphere against '{}'", mats[a].name, mats[b].name);

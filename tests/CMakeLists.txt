@@ -25,6 +25,7 @@ add_executable(pavetwin_tests
   test_burgers_fit.cpp
   test_dem_extremes.cpp
   test_sample_sizes.cpp
+  test_evcm_plate.cpp
 )
 pavetwin_target(pavetwin_tests)
 target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem Catch2::Catch2)

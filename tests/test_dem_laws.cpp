@@ -18,8 +18,11 @@ namespace {
 std::vector<std::pair<std::string, InteractionSpec>> all_laws() {
   std::vector<std::pair<std::string, InteractionSpec>> out;
   for (const auto& [name, factory] : normal_law_registry()) {
-    for (const char* tangential : {"mindlin", "linear", "none"}) {
-      if ((name == "hertz") != (std::string(tangential) != "linear") && std::string(tangential) != "none") continue;
+    for (const std::string tangential : {"mindlin", "linear", "none"}) {
+      // mindlin goes with hertz and evcm, linear with linear.
+      if (tangential == "mindlin" && name == "linear") continue;
+      if (tangential == "linear" && name != "linear") continue;
+      if (name == "evcm" && tangential == "none") continue;
       for (const char* rolling : {"none", "constant_torque"}) {
         InteractionSpec s;
         s.normal = name;
@@ -30,6 +33,7 @@ std::vector<std::pair<std::string, InteractionSpec>> all_laws() {
         s.rolling_friction = 0.05;
         s.k_n_N_m = 1e6;
         s.k_t_N_m = 3e5;
+        s.mortar = {15.12e6, 530.09e6, 10.52e6, 2.05e6, 0.35};  // Table 2 at 150 C
         out.emplace_back(name + "/" + tangential + "/" + rolling, s);
       }
     }
@@ -57,6 +61,11 @@ TEST_CASE("laws: conformance of every registered law", "[dem][laws]") {
       p.add(dir * (2 * r - 1e-5 * (1 + u(rng))), r * 1.3, 2500, 0, Vec3(u(rng), u(rng), u(rng)));
       p.omega[0] = Vec3(u(rng), u(rng), u(rng)) * 50;
       p.omega[1] = Vec3(u(rng), u(rng), u(rng)) * 50;
+      if (spec.normal == "evcm" && trial % 2 == 0) {
+        // Coated particles: a Burgers mortar bond (with bending and torsion) instead of the bare contact.
+        p.set_core(0, r / 1.1);
+        p.set_core(1, 1.3 * r / 1.1);
+      }
       System s(model, std::move(p), {}, test::options(1e-7));
       s.step();
       const auto& q = s.particles();
