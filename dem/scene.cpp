@@ -143,6 +143,11 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     } catch (const InputError& e) {
       ps.fail("file", e.what());
     }
+    // The file's radii are the coated ones; the cores are radius / lambda.
+    const double coat = ps.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
+    if (coat != 1.0) {
+      for (std::size_t i = 0; i < out.size(); ++i) out.set_core(i, out.radius[i] / coat);
+    }
     return;
   }
   const auto groups = ps.sections("groups");
@@ -409,6 +414,22 @@ Scene read_scene(const config::Document& doc) {
   sc.output.history_every_s = out.quantity_or("history_every", dims::time, "0 s", Range::non_negative());
   sc.output.checkpoint_every_s = out.quantity_or("checkpoint_every", dims::time, "0 s", Range::non_negative());
   sc.output.contacts = out.boolean_or("contacts", false);
+  if (out.has("pair")) {
+    const auto ids = out.string_list("pair");
+    if (ids.size() != 2) out.fail("pair", "needs two particle ids, e.g. [0, 1]");
+    for (const auto& id : ids) {
+      long long v = -1;
+      try {
+        v = std::stoll(id);
+      } catch (const std::exception&) {
+        out.fail("pair", fmt::format("'{}' is not a particle id (a whole number)", id));
+      }
+      if (v < 0 || v >= static_cast<long long>(sc.particles.size())) {
+        out.fail("pair", fmt::format("particle {} does not exist (the scene has {})", v, sc.particles.size()));
+      }
+      sc.output.pair.push_back(v);
+    }
+  }
   doc.finish();
   return sc;
 }

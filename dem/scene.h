@@ -43,6 +43,7 @@ struct OutputSettings {
   double history_every_s = 0.0;     // CSV history rows; 0: every 100 steps
   double checkpoint_every_s = 0.0;  // 0: only at the end
   bool contacts = false;            // write contacts as lines in the snapshots
+  std::vector<std::int64_t> pair;   // two particle ids whose normal force and overlap go into the history
 };
 
 struct Scene {

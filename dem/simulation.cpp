@@ -20,17 +20,22 @@
 namespace pavetwin::dem {
 namespace {
 
-std::string history_header(const System& s) {
+std::string history_header(const System& s, const std::vector<std::int64_t>& pair) {
   std::string h = "step,time [s],kinetic_energy [J],rotational_energy [J],contacts";
+  if (pair.size() == 2) h += ",pair_normal_force [N],pair_overlap [m],bonds";
   for (const auto& w : s.walls()) {
     h += fmt::format(",{0}_x [m],{0}_y [m],{0}_z [m],{0}_fx [N],{0}_fy [N],{0}_fz [N]", w.name);
   }
   return h + "\n";
 }
 
-std::string history_row(const System& s) {
+std::string history_row(const System& s, const std::vector<std::int64_t>& pair) {
   const EnergyBalance e = s.energy();
   std::string row = fmt::format("{},{:.9g},{:.9g},{:.9g},{}", s.step_count(), s.time_s(), e.kinetic, e.rotational, s.contact_count());
+  if (pair.size() == 2) {
+    const auto [force, overlap] = s.pair_force_and_overlap(pair[0], pair[1]);
+    row += fmt::format(",{:.9g},{:.9g},{}", force, overlap, s.bond_count());
+  }
   for (const auto& w : s.walls()) {
     row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", w.point.x(), w.point.y(), w.point.z(), w.force.x(),
                        w.force.y(), w.force.z());
@@ -124,7 +129,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     summary.resumed = true;
     spdlog::info("resumed from {} at t = {:.6g} s (step {})", checkpoint.string(), sys.time_s(), sys.step_count());
   } else {
-    write_file_atomically(history, history_header(sys) + history_row(sys));
+    write_file_atomically(history, history_header(sys, scene.output.pair) + history_row(sys, scene.output.pair));
     const auto snap = folder / fmt::format("particles_{:05}.vtp", progress.snapshots++);
     write_particles_vtp(snap, sys, scene.output.contacts);
     pvd.add(sys.time_s(), snap);
@@ -169,7 +174,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
       const long long taken = sys.step_count() - start_step;
       const bool every_100 = sys.step_count() % 100 == 0;
       if (scene.output.history_every_s > 0 ? sys.time_s() >= progress.next_history_s - 0.5 * dt : every_100) {
-        history_out << history_row(sys);
+        history_out << history_row(sys, scene.output.pair);
         progress.next_history_s += scene.output.history_every_s;
       }
       if (scene.output.snapshot_every_s > 0 && sys.time_s() >= progress.next_snapshot_s - 0.5 * dt) {
@@ -215,7 +220,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     // Where a killed run would be: the last checkpoint stays as it was written.
     return summary;
   }
-  history_out << history_row(sys);
+  history_out << history_row(sys, scene.output.pair);
   history_out.flush();
   snapshot();
   save();

@@ -118,7 +118,7 @@ void System::rebuild() {
   if (history_) {
     for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
       const bool bond = evcm_ && (bonds_[k].bonded || bonds_[k].broken);
-      if (!touching_[k] && !bond) continue;
+      if (touching_[k] == Touch::no && !bond) continue;
       old_first_.push_back(neighbors_.first()[k]);
       old_second_.push_back(neighbors_.second()[k]);
       old_shear_.push_back(shear_[k]);
@@ -172,7 +172,7 @@ void System::rebuild() {
   pair_torque_second_.resize(np);
   row_force_.resize(particles_.size());
   row_torque_.resize(particles_.size());
-  touching_.assign(np, 0);
+  touching_.assign(np, Touch::no);
   if (!history_) return;
   shear_.assign(np, Vec3::Zero());
   if (evcm_) bonds_.assign(np, BondState{});
@@ -192,7 +192,7 @@ void System::rebuild() {
     while (k < np && (first[k] < old_first_[q] || (first[k] == old_first_[q] && second[k] < old_second_[q]))) ++k;
     if (k < np && first[k] == old_first_[q] && second[k] == old_second_[q]) {
       shear_[k] = old_shear_[q];
-      touching_[k] = 1;
+      touching_[k] = Touch::yes;
       if (evcm_) bonds_[k] = old_bonds_[q];
     }
   }
@@ -236,18 +236,12 @@ void System::partition_work() {
 }
 
 template <bool kEnergy>
-void System::compute_forces() {
+[[gnu::flatten]] void System::pair_range(std::size_t r, double& stored, double& dissipated, bool& too_deep) {
+  // The pair pass over thread range r: the rows of pairs of the particles the range owns.
   Particles& p = particles_;
   const auto& second = neighbors_.second();
-  const double dt = options_.dt_s;
-  double stored = 0.0, dissipated = 0.0, wall_work = 0.0;
-
-  const int teams = static_cast<int>(part_.size()) - 1;
   const auto& row = neighbors_.row_begin();
-  bool too_deep = false;  // an overlap beyond a radius: the step is far too large
-#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated) reduction(|| : too_deep)
-  for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r + 1 < part_.size();
-       r += static_cast<std::size_t>(omp_get_num_threads())) {
+  const double dt = options_.dt_s;
     for (std::size_t a = part_[r]; a < part_[r + 1]; ++a) {
       // The row of pairs (a, b > a): the force and torque on a add up here; those on each b are
       // kept in the pair's slot for b's gather.
@@ -265,11 +259,11 @@ void System::compute_forces() {
         if (dist2 >= touch * touch && !bonded) {
           pair_force_[k].setZero();
           pair_torque_second_[k].setZero();
-          touching_[k] = 0;
+          touching_[k] = Touch::no;
           if (history_) shear_[k].setZero();
           continue;
         }
-        touching_[k] = dist2 < touch * touch;
+        touching_[k] = dist2 < touch * touch ? Touch::yes : Touch::no;
         const double dist = std::sqrt(dist2);
         ContactState c;
         c.normal = d / dist;
@@ -285,9 +279,11 @@ void System::compute_forces() {
         Vec3 no_history = Vec3::Zero();
         const PairLaw& law = model_.law(mat_a, p.material[b]);
         ContactForce cf;
-        if (law.normal != NormalLaw::evcm || !evcm_step(law.evcm, c, a, b, dist, bonds_[k], dissipated, cf)) {
+        if (law.normal != NormalLaw::evcm) {
+          cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+        } else if (!evcm_step(law.evcm, c, a, b, dist, bonds_[k], dissipated, cf) && c.overlap_m > 0.0) {
           // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
-          if (c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+          cf = evaluate(law, c, history_ ? shear_[k] : no_history);
         }
         const Vec3 f = cf.force();
         const Vec3 nxf = c.normal.cross(f);
@@ -305,14 +301,16 @@ void System::compute_forces() {
     }
   }
 
+template <bool kEnergy>
+[[gnu::flatten]] void System::gather_range(std::size_t t, double& stored, double& dissipated, double& wall_work, bool& too_deep) {
+  // The gather over thread range t: each owned particle's forces, its partners' shares and walls.
+  Particles& p = particles_;
   const std::size_t nw = walls_.size();
   const auto& col = neighbors_.col_begin();
   const auto& col_pairs = neighbors_.col_pairs();
   const Vec3 g = options_.gravity;
   const bool has_clumps = p.has_clumps();
-#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated, wall_work) reduction(|| : too_deep)
-  for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
-       t += static_cast<std::size_t>(omp_get_num_threads())) {
+  const double dt = options_.dt_s;
     Vec3* wf = thread_wall_force_.data() + t * wall_stride_;
     Vec3* wt = thread_wall_torque_.data() + t * wall_stride_;
     for (std::size_t w = 0; w < nw; ++w) {
@@ -368,6 +366,37 @@ void System::compute_forces() {
       p.torque[i] = tq;
     }
   }
+
+template <bool kEnergy>
+void System::compute_forces() {
+  Particles& p = particles_;
+  double stored = 0.0, dissipated = 0.0, wall_work = 0.0;
+
+  const int teams = static_cast<int>(part_.size()) - 1;
+  bool too_deep = false;  // an overlap beyond a radius: the step is far too large
+  // One range runs without OpenMP: a parallel region of one thread still makes libgomp allocate a
+  // team, which costs more than a two-sphere step.
+  if (teams > 1) {
+#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated) reduction(|| : too_deep)
+    for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r + 1 < part_.size();
+         r += static_cast<std::size_t>(omp_get_num_threads())) {
+      pair_range<kEnergy>(r, stored, dissipated, too_deep);
+    }
+  } else {
+    pair_range<kEnergy>(0, stored, dissipated, too_deep);
+  }
+
+  const std::size_t nw = walls_.size();
+  const bool has_clumps = p.has_clumps();
+  if (teams > 1) {
+#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated, wall_work) reduction(|| : too_deep)
+    for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
+         t += static_cast<std::size_t>(omp_get_num_threads())) {
+      gather_range<kEnergy>(t, stored, dissipated, wall_work, too_deep);
+    }
+  } else {
+    gather_range<kEnergy>(0, stored, dissipated, wall_work, too_deep);
+  }
   for (std::size_t w = 0; w < nw; ++w) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (std::size_t t = 0; t + 1 < part_.size(); ++t) {
@@ -405,9 +434,7 @@ void System::step() {
   }
   if (has_clumps) update_members();
   // Half kick, drift and the neighbour-list check in one pass over each thread's own particles.
-#pragma omp parallel num_threads(teams) reduction(|| : rebuild_needed, blown_up)
-  for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
-       t += static_cast<std::size_t>(omp_get_num_threads())) {
+  auto kick_drift = [&](std::size_t t, bool& rebuild_needed, bool& blown_up) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
       if (!has_clumps || p.clump[i] < 0) {
         p.v[i] += half * p.inv_mass[i] * p.force[i];
@@ -418,6 +445,15 @@ void System::step() {
       rebuild_needed = rebuild_needed || d2 > limit2;
       blown_up = blown_up || !std::isfinite(d2);
     }
+    };
+  if (teams > 1) {
+#pragma omp parallel num_threads(teams) reduction(|| : rebuild_needed, blown_up)
+    for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
+         t += static_cast<std::size_t>(omp_get_num_threads())) {
+      kick_drift(t, rebuild_needed, blown_up);
+    }
+  } else {
+    kick_drift(0, rebuild_needed, blown_up);
   }
   if (blown_up) {
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -437,14 +473,21 @@ void System::step() {
     compute_forces<false>();
   }
   const int teams_now = static_cast<int>(part_.size()) - 1;
-#pragma omp parallel num_threads(teams_now)
-  for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
-       t += static_cast<std::size_t>(omp_get_num_threads())) {
+  auto kick = [&](std::size_t t) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
       if (has_clumps && p.clump[i] >= 0) continue;
       p.v[i] += half * p.inv_mass[i] * p.force[i];
       p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
     }
+    };
+  if (teams_now > 1) {
+#pragma omp parallel num_threads(teams_now)
+    for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
+         t += static_cast<std::size_t>(omp_get_num_threads())) {
+      kick(t);
+    }
+  } else {
+    kick(0);
   }
   for (std::size_t c = 0; c < clumps_.size(); ++c) {
     clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
@@ -455,7 +498,8 @@ void System::step() {
   ++step_;
 }
 
-bool System::evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b, double distance,
+[[gnu::noinline]] bool System::evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b,
+                                          double distance,
                        BondState& bond, double& dissipated, ContactForce& out) const {
   const Particles& p = particles_;
   const auto& mats = model_.materials();
@@ -590,7 +634,7 @@ EnergyBalance System::energy() const {
 }
 
 std::size_t System::contact_count() const {
-  return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), std::uint8_t{1}));
+  return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), Touch::yes));
 }
 
 std::size_t System::bond_count() const {

@@ -95,6 +95,10 @@ class System {
   void reduce_to_clumps();
   template <bool kEnergy>
   void compute_forces();
+  template <bool kEnergy>
+  void pair_range(std::size_t r, double& stored, double& dissipated, bool& too_deep);
+  template <bool kEnergy>
+  void gather_range(std::size_t t, double& stored, double& dissipated, double& wall_work, bool& too_deep);
 
   ContactModel model_;
   Particles particles_;
@@ -117,7 +121,10 @@ class System {
   std::vector<Vec3> row_force_, row_torque_;  // per particle: sums over the pairs it is `first` of
   std::vector<Vec3> shear_;             // per pair, when history_
   std::vector<Vec3> wall_shear_;        // per particle x wall, when history_
-  std::vector<std::uint8_t> touching_;  // per pair
+  // Per pair: do the spheres touch. An enum, not a char type, so that its stores do not alias every
+  // other array for the optimiser (char may alias anything).
+  enum class Touch : std::uint8_t { no, yes };
+  std::vector<Touch> touching_;
   // Rebuild scratch.
   std::vector<std::uint32_t> order_, inverse_, member_fill_;
   std::vector<std::uint64_t> morton_code_;

@@ -2,11 +2,17 @@
 // pressed between two steel plates closing at 1 mm/s each. All-mortar particles follow the Burgers
 // bond; bare aggregate is purely elastic; coated aggregate turns elastic once the cores touch.
 #include <cmath>
+#include <filesystem>
 #include <numbers>
+#include <sstream>
 
 #include <catch2/catch.hpp>
 
+#include "common/atomic_file.h"
+#include "common/config.h"
 #include "dem/contact_model.h"
+#include "dem/scene.h"
+#include "dem/simulation.h"
 #include "dem/system.h"
 
 using namespace pavetwin;
@@ -130,4 +136,30 @@ TEST_CASE("evcm plate: bare aggregate is purely elastic; coated aggregate stiffe
   }
   INFO("stiffness before " << before << " N/m, after " << after << " N/m");
   CHECK(after > 100 * before);
+}
+
+TEST_CASE("evcm plate: the bundled plate scenes run and write force, overlap and time", "[evcm]") {
+  const auto scene_file = std::filesystem::path(PAVETWIN_TEST_DATA_DIR) / "scenes" / "plate" / "plate_mortar_1p0mm_s.yaml";
+  const auto doc = config::Document::load(scene_file);
+  const Scene sc = read_scene(doc);
+  RunOptions ro;
+  ro.progress = false;
+  ro.output_folder = std::filesystem::temp_directory_path() / "pavetwin_plate_scene";
+  std::filesystem::remove_all(ro.output_folder);
+  const RunSummary s = run_scene(sc, doc, ro);
+  CHECK(s.finished);
+  const std::string history = read_file(ro.output_folder / "history.csv");
+  CHECK_THAT(history, Catch::Matchers::Contains("pair_normal_force [N],pair_overlap [m],bonds"));
+  // Peak force at the end of closing (t = 4 s): positive; after opening the bond is in tension or gone.
+  double peak = 0.0;
+  std::stringstream ss(history);
+  std::string line;
+  std::getline(ss, line);
+  while (std::getline(ss, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    peak = std::max(peak, std::stod(cells[5]));
+  }
+  CHECK(peak > 100.0);
 }
