@@ -81,3 +81,23 @@ TEST_CASE("fit-burgers: bad and too few points are refused", "[burgers_fit]") {
   write_file_atomically(dir / "unit.csv", "temperature [C],frequency [Hz],G_star [m],phase_angle [deg]\n150,1,5,45\n");
   CHECK_THROWS_WITH(read_dsr(dir / "unit.csv"), Contains("G_star") && Contains("pressure"));
 }
+
+TEST_CASE("fit-burgers: with 5 % noise the constants come back within 10 %", "[burgers_fit]") {
+  auto data = synthetic_dsr(table2(), 0.35, 0.01, 100.0, 10);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (auto& d : data) {
+    d.G_star_Pa *= 1.0 + noise(rng);
+    d.phase_rad *= 1.0 + 0.2 * noise(rng);  // 1 % on the phase
+  }
+  const DsrFitResult r = fit_dsr(data, 0.35, ShiftModel::free, 0.0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& f = r.fits[i].tensile;
+    const auto& w = table2()[i];
+    INFO("T row " << i);
+    CHECK(f.E1_Pa == Approx(w.E1_Pa).epsilon(0.10));
+    CHECK(f.eta1_Pa_s == Approx(w.eta1_Pa_s).epsilon(0.10));
+    CHECK(f.E2_Pa == Approx(w.E2_Pa).epsilon(0.10));
+    CHECK(f.eta2_Pa_s == Approx(w.eta2_Pa_s).epsilon(0.10));
+  }
+}

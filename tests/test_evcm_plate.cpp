@@ -28,6 +28,33 @@ struct Plate {
   double gap0;
 };
 
+// Two particles in free space (no walls, no gravity) bonded by mortar, to be pulled apart (`tension`)
+// or sheared by the test at a prescribed relative speed; strengths as given.
+System pull_system(bool tension, double v, const BondStrength& strength) {
+  Material particle{"grain", 2650.0, 52e9, 0.3};
+  ContactModel model({particle});
+  InteractionSpec bond;
+  bond.normal = "evcm";
+  bond.restitution = 0.3;
+  bond.friction = 0.7;
+  bond.mortar = kMortar150;
+  bond.strength = strength;
+  bond.bond_damping = 0.0;
+  model.set(0, 0, make_pair_law(bond, particle, particle, "test"));
+  const double r = 1.085 * kR;
+  Particles p;
+  const Vec3 dv = tension ? Vec3(0.5 * v, 0, 0) : Vec3(0, 0.5 * v, 0);
+  // Very dense particles, so the bond's force does not slow the prescribed motion within a step.
+  p.add(Vec3(-r + 5e-7, 0, 0), r, 2.65e9, 0, -dv);
+  p.add(Vec3(r - 5e-7, 0, 0), r, 2.65e9, 0, dv);
+  p.set_core(0, kR);
+  p.set_core(1, kR);
+  SystemOptions o;
+  o.dt_s = 1e-4;
+  o.gravity = Vec3::Zero();
+  return System(model, p, {}, o);
+}
+
 // Two particles on the x axis, their coats just in contact (1 um of overlap, so the bond forms at
 // T_b0 = 0), plates at their outer sides, closing.
 System plate_system(double coat, bool mortar_core, double speed) {
@@ -53,7 +80,7 @@ System plate_system(double coat, bool mortar_core, double speed) {
     p.set_core(0, kR);
     p.set_core(1, kR);
   }
-  std::vector<Wall> walls(2);
+  std::vector<Wall> walls(2);  // plates
   walls[0].material = walls[1].material = 1;
   walls[0].point = Vec3(-2 * r, 0, 0);
   walls[0].axis = Vec3(1, 0, 0);
@@ -162,4 +189,70 @@ TEST_CASE("evcm plate: the bundled plate scenes run and write force, overlap and
     peak = std::max(peak, std::stod(cells[5]));
   }
   CHECK(peak > 100.0);
+}
+
+TEST_CASE("evcm: a bond breaks at the tensile and shear loads of eq. 31-32 within 1 %", "[evcm]") {
+  const BondStrength strength{20e3, 1e9, 30e3};  // 20 kPa tension, 30 kPa shear (assumed values)
+  const double L = 2 * 1.085 * kR - 1e-6;
+  const BondGeometry g = bond_geometry(L);
+  for (const bool tension : {true, false}) {
+    System s = pull_system(tension, 2e-4, strength);
+    REQUIRE(s.bond_count() == 1);
+    double last = 0.0;
+    for (int i = 0; i < 2'000'000 && s.bond_count() == 1; ++i) {
+      // Grip: both particles keep their prescribed velocities (a displacement-controlled pull).
+      for (std::size_t q = 0; q < 2; ++q) {
+        const double sign = s.particles().id[q] == 0 ? -1.0 : 1.0;
+        s.particles().v[q] = sign * (tension ? Vec3(1e-4, 0, 0) : Vec3(0, 1e-4, 0));
+        s.particles().omega[q].setZero();
+      }
+      // The bond's force on particle 1: along x in tension, along y in shear.
+      const Vec3 f = s.particles().force[s.slot_of(1)];
+      last = tension ? -f.x() : -f.y();
+      s.step();
+    }
+    REQUIRE(s.bond_count() == 0);
+    const double expected = (tension ? strength.tensile_Pa : strength.shear_Pa) * g.area_m2;
+    INFO((tension ? "tension" : "shear") << ": broke at " << last << " N, eq. 31-32 give " << expected << " N");
+    CHECK(std::abs(last) == Approx(expected).epsilon(0.01));
+  }
+}
+
+TEST_CASE("evcm plate: the mortar force relaxes during the hold; coated force is continuous at the switch", "[evcm]") {
+  System s = plate_system(1.0, true, 1e-3);
+  s.run(static_cast<long long>(std::llround(4.0 / 4e-6)));
+  const double loaded = s.pair_force_and_overlap(0, 1).first;
+  for (auto& w : s.walls()) w.velocity.setZero();
+  s.run(static_cast<long long>(std::llround(1.0 / 4e-6)));
+  const double held = s.pair_force_and_overlap(0, 1).first;
+  INFO("force at the end of loading " << loaded << " N, after 1 s of hold " << held << " N");
+  CHECK(held < 0.98 * loaded);  // Maxwell time eta1/E1 = 35 s: about 4 % in 1 s
+
+  // Coated: no jump when the cores meet (the core contact starts from zero overlap).
+  System c = plate_system(1.085, false, 1e-3);
+  const double core_contact = 2 * (1.085 - 1.0) * kR;
+  double prev = c.pair_force_and_overlap(0, 1).first, worst_jump = 0.0, force_at_switch = 0.0;
+  while (c.pair_force_and_overlap(0, 1).second < core_contact + 1e-5) {
+    c.step();
+    const auto [f, o] = c.pair_force_and_overlap(0, 1);
+    if (std::abs(o - core_contact) < 2e-5) {
+      worst_jump = std::max(worst_jump, std::abs(f - prev));
+      force_at_switch = f;
+    }
+    prev = f;
+  }
+  INFO("largest step-to-step change near the switch " << worst_jump << " N at a force of " << force_at_switch << " N");
+  CHECK(worst_jump < 0.05 * std::max(force_at_switch, 1.0) + 10.0);
+}
+
+TEST_CASE("evcm plate: cold (100 C) mortar bonds are stiffer and more viscous than hot (150 C) ones", "[evcm]") {
+  const BurgersMaterial cold{40.27e6, 613.50e6, 15.02e6, 3.33e6, 0.35};
+  auto force_after = [](System s, const BurgersMaterial& m) {
+    s.set_mortar(m);
+    s.run(static_cast<long long>(std::llround(1.0 / 4e-6)));
+    return s.pair_force_and_overlap(0, 1).first;
+  };
+  const double hot = force_after(plate_system(1.0, true, 1e-3), kMortar150);
+  const double cool = force_after(plate_system(1.0, true, 1e-3), cold);
+  CHECK(cool > 1.2 * hot);
 }
