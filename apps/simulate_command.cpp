@@ -54,6 +54,10 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   j["particle_steps_per_s"] = s.particle_steps_per_s;
   j["threads"] = omp_get_max_threads();
   j["resumed"] = s.resumed;
+  if (scene.temperature_K) j["temperature_C"] = *scene.temperature_K - 273.15;
+  // A temperature outside the mortar table is flagged in every output that reports the run.
+  j["temperature_extrapolated"] = scene.temperature_extrapolated;
+  if (scene.temperature_extrapolated) spdlog::warn("the mortar's constants are extrapolated outside its table in this run");
   j["finished"] = s.finished;
   for (const auto& st : s.stages) j["stages"].push_back({{"name", st.name}, {"end_time_s", st.end_time_s}, {"settled", st.settled}});
   write_file_atomically(s.folder / "summary.json", j.dump(2) + "\n");

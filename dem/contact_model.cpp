@@ -66,6 +66,9 @@ PairLaw make_evcm(const InteractionSpec& s, const Material& a, const Material& b
   e.friction = s.friction;
   e.bond_damping = s.bond_damping;
   e.strength = s.strength;
+  e.strength_ref = s.strength;
+  e.strength_T_ref_K = s.strength_T_ref_K;
+  e.strength_decay_per_K = s.strength_decay_per_K;
   e.bond_start_s = s.bond_start_s;
   e.rebond = s.rebond;
   return law;
@@ -144,11 +147,14 @@ bool ContactModel::any_evcm() const {
   return false;
 }
 
-void ContactModel::update_mortar(const BurgersMaterial& mortar) {
+void ContactModel::update_mortar(const BurgersMaterial& mortar, double temperature_K) {
   for (auto& l : table_) {
     if (l.normal != NormalLaw::evcm) continue;
-    l.evcm.mortar = mortar;
-    l.evcm.maxwell_E_eq_Pa = maxwell_e_eq(mortar, l.evcm.aggregate_E_Pa, l.evcm.aggregate_nu);
+    EvcmParams& e = l.evcm;
+    e.mortar = mortar;
+    e.maxwell_E_eq_Pa = maxwell_e_eq(mortar, e.aggregate_E_Pa, e.aggregate_nu);
+    const double f = std::exp(-e.strength_decay_per_K * (temperature_K - e.strength_T_ref_K));
+    e.strength = {e.strength_ref.tensile_Pa * f, e.strength_ref.compressive_Pa * f, e.strength_ref.shear_Pa * f};
   }
 }
 
@@ -159,7 +165,7 @@ bool ContactModel::any_rolling() const {
   return false;
 }
 
-InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial& mortar) {
+InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial& mortar, double temperature_K) {
   namespace dims = units::dims;
   static constexpr std::array<std::string_view, 3> kNormal{"hertz", "linear", "evcm"};
   static constexpr std::array<std::string_view, 2> kDamping{"exact", "liggghts"};
@@ -184,6 +190,12 @@ InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial
     spec.strength.compressive_Pa =
         s.optional_quantity("compressive_strength", dims::pressure, config::Range::positive()).value_or(inf);
     spec.strength.shear_Pa = s.optional_quantity("shear_strength", dims::pressure, config::Range::positive()).value_or(inf);
+    // Fig. 7: strength falls exponentially with temperature; given at strength_temperature (default:
+    // the scene's), falling by strength_decay per kelvin (default 0: constant). Both assumptions.
+    spec.strength_decay_per_K =
+        s.quantity_or("strength_decay", units::dims::temperature.pow(-1), "0 1/K", config::Range::non_negative());
+    spec.strength_T_ref_K = s.quantity_or("strength_temperature", dims::temperature,
+                                          fmt::format("{} K", temperature_K), config::Range::positive());
   }
   if (spec.normal == "linear") {
     spec.k_n_N_m = s.quantity("normal_stiffness", dims::stiffness, config::Range::positive());

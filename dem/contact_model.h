@@ -58,6 +58,8 @@ struct InteractionSpec {
                         std::numeric_limits<double>::infinity()};
   double bond_start_s = 0.0;
   bool rebond = false;
+  double strength_T_ref_K = 0.0;      // temperature of the given strengths
+  double strength_decay_per_K = 0.0;  // their exponential fall with temperature
 };
 
 // Factory of a normal law: turns a spec and the two materials into a PairLaw, or throws InputError.
@@ -79,8 +81,9 @@ class ContactModel {
   bool any_tangential() const;
   bool any_rolling() const;
   bool any_evcm() const;
-  // New Burgers constants of the mortar (a change of temperature) for every EVCM law.
-  void update_mortar(const BurgersMaterial& mortar);
+  // A change of temperature for every EVCM law: the mortar's Burgers constants at T and the bond
+  // strengths at T.
+  void update_mortar(const BurgersMaterial& mortar, double temperature_K);
 
  private:
   std::vector<Material> materials_;
@@ -92,6 +95,6 @@ class ContactModel {
 // friction, rolling, rolling_friction, normal_stiffness, tangential_stiffness; for evcm also
 // bond_damping, bond_start, rebond, tensile_strength, compressive_strength, shear_strength).
 // `mortar` is the mortar at the scene's temperature (for evcm laws).
-InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial& mortar);
+InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial& mortar, double temperature_K);
 
 }  // namespace pavetwin::dem

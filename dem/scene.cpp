@@ -66,7 +66,7 @@ std::uint16_t material_at(const ContactModel& model, const Section& s, std::stri
   }
 }
 
-void read_interactions(const Section& root, ContactModel& model, const BurgersMaterial& mortar) {
+void read_interactions(const Section& root, ContactModel& model, const BurgersMaterial& mortar, double temperature_K) {
   for (const auto& s : root.sections("interactions")) {
     const auto names = s.string_list("between");
     if (names.size() != 2) s.fail("between", "needs two material names, e.g. [aggregate, steel]");
@@ -77,7 +77,7 @@ void read_interactions(const Section& root, ContactModel& model, const BurgersMa
     } catch (const InputError& e) {
       s.fail("between", e.what());
     }
-    const InteractionSpec spec = read_interaction(s, mortar);
+    const InteractionSpec spec = read_interaction(s, mortar, temperature_K);
     try {
       model.set(a, b, make_pair_law(spec, model.materials()[a], model.materials()[b], s.where()));
     } catch (const InputError& e) {
@@ -348,7 +348,7 @@ Scene read_scene(const config::Document& doc) {
       root.fail("temperature", e.what());
     }
   }
-  read_interactions(root, sc.model, mortar);
+  read_interactions(root, sc.model, mortar, sc.temperature_K.value_or(293.15));
   read_particles(root, sc.model, base, sc.particles, sc.clumps);
   sc.walls = read_walls(root, sc.model);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);

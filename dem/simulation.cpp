@@ -157,7 +157,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
       const auto at = scene.mortar_table->at(*stage.temperature_K, scene.extrapolation);
       if (at.extrapolated) spdlog::warn("stage '{}': {:.1f} C is outside the mortar table; its constants are extrapolated",
                                         stage.name, *stage.temperature_K - 273.15);
-      sys.set_mortar(at.burgers);
+      sys.set_mortar(at.burgers, *stage.temperature_K);
     }
     if (!progress.stage_started) {
       apply_motions(sys, stage);

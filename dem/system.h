@@ -67,8 +67,8 @@ class System {
   std::string save_state() const;
   // Throws InputError when the bytes do not fit this system (another scene or build).
   void restore_state(std::string_view bytes, const std::string& name);
-  // New Burgers constants of the mortar (a change of temperature) for every EVCM law.
-  void set_mortar(const BurgersMaterial& mortar) { model_.update_mortar(mortar); }
+  // A change of the mortar's temperature: its Burgers constants and the bond strengths at T.
+  void set_mortar(const BurgersMaterial& mortar, double temperature_K) { model_.update_mortar(mortar, temperature_K); }
   // EVCM bonds intact at the last force computation.
   std::size_t bond_count() const;
   // Normal force [N, > 0 compressive] and overlap of the coats [m] of the pair (a, b) by stable id:

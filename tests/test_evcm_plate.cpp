@@ -248,11 +248,28 @@ TEST_CASE("evcm plate: the mortar force relaxes during the hold; coated force is
 TEST_CASE("evcm plate: cold (100 C) mortar bonds are stiffer and more viscous than hot (150 C) ones", "[evcm]") {
   const BurgersMaterial cold{40.27e6, 613.50e6, 15.02e6, 3.33e6, 0.35};
   auto force_after = [](System s, const BurgersMaterial& m) {
-    s.set_mortar(m);
+    s.set_mortar(m, 0.0);  // strengths do not matter here
     s.run(static_cast<long long>(std::llround(1.0 / 4e-6)));
     return s.pair_force_and_overlap(0, 1).first;
   };
   const double hot = force_after(plate_system(1.0, true, 1e-3), kMortar150);
   const double cool = force_after(plate_system(1.0, true, 1e-3), cold);
   CHECK(cool > 1.2 * hot);
+}
+
+TEST_CASE("evcm: bond strength falls exponentially with temperature when a decay is given", "[evcm]") {
+  const Material grain{"grain", 2650.0, 52e9, 0.3};
+  ContactModel model({grain});
+  InteractionSpec spec;
+  spec.normal = "evcm";
+  spec.mortar = kMortar150;
+  spec.strength = {20e3, 200e3, 30e3};
+  spec.strength_T_ref_K = 373.15;
+  spec.strength_decay_per_K = 0.02;
+  model.set(0, 0, make_pair_law(spec, grain, grain, "test"));
+  model.update_mortar(kMortar150, 373.15);
+  CHECK(model.law(0, 0).evcm.strength.tensile_Pa == Approx(20e3));
+  model.update_mortar(kMortar150, 423.15);
+  CHECK(model.law(0, 0).evcm.strength.tensile_Pa == Approx(20e3 * std::exp(-1.0)));
+  CHECK(model.law(0, 0).evcm.strength.shear_Pa == Approx(30e3 * std::exp(-1.0)));
 }

@@ -35,6 +35,11 @@ struct EvcmParams {
   double bond_damping = 0.1;       // beta_b (eq. 33-36)
   BondStrength strength{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                         std::numeric_limits<double>::infinity()};
+  // Strength falls exponentially with temperature (the shape of the paper's Fig. 7):
+  // strength(T) = strength_ref exp(-decay (T - T_ref)); decay 0 keeps `strength` as given.
+  BondStrength strength_ref = strength;
+  double strength_T_ref_K = 0.0;
+  double strength_decay_per_K = 0.0;
   double bond_start_s = 0.0;       // T_b0
   bool rebond = false;             // new contacts after T_b0 bond too
   HertzMindlinParams unbonded;     // Hertz-Mindlin on the coats
