@@ -146,6 +146,7 @@ void System::rebuild() {
           bs.Mb = -bs.Mb;
           bs.ukb = -bs.ukb;
           bs.core_shear = -bs.core_shear;
+          bs.core_bend = -bs.core_bend;
         }
       }
       old_first_[q] = a;
@@ -663,7 +664,7 @@ std::size_t System::slot_of(std::int64_t id) const {
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 3;
+constexpr std::uint32_t kStateVersion = 4;
 }
 
 std::string System::save_state() const {
@@ -718,8 +719,8 @@ std::string System::save_state() const {
   for (const BondState& b : bonds_) {
     w.put(b.bonded);
     w.put(b.broken);
-    for (const double v : {b.length_m, b.Fn, b.ukn, b.Mt, b.ukt}) w.put(v);
-    for (const Vec3& v : {b.Fs, b.uks, b.Mb, b.ukb, b.core_shear}) w.put(v);
+    for (const double v : {b.length_m, b.Fn, b.ukn, b.Mt, b.ukt, b.core_twist}) w.put(v);
+    for (const Vec3& v : {b.Fs, b.uks, b.Mb, b.ukb, b.core_shear, b.core_bend}) w.put(v);
   }
   w.put(particles_.core_radius);
   w.put(stored_J_);
@@ -786,8 +787,8 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   for (BondState& b : bonds_) {
     b.bonded = r.get<std::uint8_t>();
     b.broken = r.get<std::uint8_t>();
-    for (double* v : {&b.length_m, &b.Fn, &b.ukn, &b.Mt, &b.ukt}) *v = r.get<double>();
-    for (Vec3* v : {&b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear}) *v = r.get<Vec3>();
+    for (double* v : {&b.length_m, &b.Fn, &b.ukn, &b.Mt, &b.ukt, &b.core_twist}) *v = r.get<double>();
+    for (Vec3* v : {&b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear, &b.core_bend}) *v = r.get<Vec3>();
   }
   r.get(particles_.core_radius);
   stored_J_ = r.get<double>();

@@ -273,3 +273,43 @@ TEST_CASE("evcm: bond strength falls exponentially with temperature when a decay
   CHECK(model.law(0, 0).evcm.strength.tensile_Pa == Approx(20e3 * std::exp(-1.0)));
   CHECK(model.law(0, 0).evcm.strength.shear_Pa == Approx(30e3 * std::exp(-1.0)));
 }
+
+TEST_CASE("evcm: the elastic contact of bare aggregate resists bending and twisting (eq. 13-16)", "[evcm]") {
+  // Two bare aggregate spheres pressed together (core overlap), one turned relative to the other:
+  // the couple is K * angle with K_bend = E_eq I / L_b and K_torq = G_eq J / L_b.
+  const Material grain{"grain", 2.65e9, 52e9, 0.3};  // very dense: the prescribed spins hold within a step
+  ContactModel model({grain});
+  InteractionSpec spec;
+  spec.normal = "evcm";
+  spec.mortar = kMortar150;
+  spec.friction = 0.7;
+  model.set(0, 0, make_pair_law(spec, grain, grain, "test"));
+  for (const bool twist : {false, true}) {
+    Particles p;
+    p.add(Vec3(-kR + 5e-7, 0, 0), kR, grain.density_kg_m3, 0);
+    p.add(Vec3(kR - 5e-7, 0, 0), kR, grain.density_kg_m3, 0);
+    SystemOptions o;
+    o.dt_s = 1e-5;
+    o.gravity = Vec3::Zero();
+    System s(model, p, {}, o);
+    // Opposite spins of equal spheres: the contact point does not slide, so no shear force adds its
+    // lever; the relative rotation rate is w.
+    const double w = 1e-3;
+    const int steps = 1000;
+    for (int i = 0; i < steps; ++i) {
+      for (std::size_t q = 0; q < 2; ++q) {
+        s.particles().v[q].setZero();
+        const double sign = s.particles().id[q] == 1 ? 0.5 : -0.5;
+        s.particles().omega[q] = sign * (twist ? Vec3(w, 0, 0) : Vec3(0, 0, w));
+      }
+      s.step();
+    }
+    const double angle = w * steps * 1e-5;
+    const BondGeometry g = bond_geometry(2 * kR - 1e-6);
+    const double e_eq = effective_youngs_modulus(grain, grain), g_eq = effective_shear_modulus(grain, grain);
+    const double expected = (twist ? g_eq * g.J_m4 : e_eq * g.I_m4) / g.length_m * angle;
+    const Vec3 torque = s.particles().torque[s.slot_of(1)];
+    INFO((twist ? "twist" : "bend") << ": couple " << torque.transpose() << ", expected " << expected);
+    CHECK(std::abs(twist ? torque.x() : torque.z()) == Approx(expected).epsilon(0.02));
+  }
+}

@@ -9,7 +9,8 @@
 //   increments; bond damping (eq. 33-36); the bond carries tension beyond S_c until it breaks by
 //   eq. 31-32. When both cores are aggregate and d < S_a, an elastic core contact (eq. 7-10:
 //   K_n = E_eq A_b / L_b, K_s = G_eq A_b / L_b, Coulomb slip) acts in parallel, so the force is
-//   continuous when the cores meet. A mortar core (Material::mortar_core) has no elastic contact.
+//   continuous when the cores meet; with elastic bending and torsion moments (eq. 13-16:
+//   K_bend = E_eq I / L_b, K_torq = G_eq J / L_b, incremental). A mortar core has no elastic contact.
 // - Mortar-aggregate bonds (one side bare, lambda = 1): the Maxwell springs use E_eq of the mortar's
 //   E1 and the aggregate (eq. 25-26).
 // Sign convention: the normal force F_n > 0 compresses the bond; the force on A is -F_n n.
@@ -55,6 +56,8 @@ struct BondState {
   Vec3 Mb = Vec3::Zero(), ukb = Vec3::Zero();       // bending [N m, rad]
   double Mt = 0.0, ukt = 0.0;                       // torsion [N m, rad]
   Vec3 core_shear = Vec3::Zero();                   // tangential spring of the elastic core contact [m]
+  Vec3 core_bend = Vec3::Zero();                    // its bending moment (eq. 14) [N m]
+  double core_twist = 0.0;                          // its torsional moment (eq. 13) [N m]
 };
 
 // The geometry of a pair the EVCM needs beyond ContactState.
@@ -93,6 +96,7 @@ inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, cons
   keep_in_plane(b.Mb, n);
   keep_in_plane(b.ukb, n);
   keep_in_plane(b.core_shear, n);
+  keep_in_plane(b.core_bend, n);
 
   const BondGeometry g = bond_geometry(b.length_m);
   BurgersModes m;
@@ -127,11 +131,17 @@ inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, cons
       b.core_shear *= scale;
       fs *= scale;
     }
+    // Elastic moments (eq. 13-16), incremental: K_torq = G_eq J / L_b, K_bend = E_eq I / L_b.
+    b.core_twist -= p.core_G_eq_Pa * g.J_m4 / g.length_m * wn * h;
+    b.core_bend -= p.core_E_eq_Pa * g.I_m4 / g.length_m * wt * h;
     out.elastic += -fn * n + fs;
+    out.torque += b.core_bend + b.core_twist * n;
     out.normal_force_N += fn;
     out.stored_energy_J += 0.5 * fn * (pair.core_reach_m - pair.distance_m) + 0.5 * ks * b.core_shear.squaredNorm();
   } else {
     b.core_shear.setZero();
+    b.core_bend.setZero();
+    b.core_twist = 0.0;
   }
 
   // Breakage (eq. 31-32): tension is -F_n.
