@@ -4,6 +4,7 @@ add_library(twin_dem
   checkpoint.cpp
   burgers_fit.cpp
   clumps.cpp
+  cooling.cpp
   contact_model.cpp
   insertion.cpp
   laws/restitution.cpp

@@ -9,9 +9,11 @@
 #include <string_view>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "common/csv_table.h"
 #include "common/errors.h"
+#include "dem/cooling.h"
 #include "dem/sample_sizes.h"
 #include "dem/time_step.h"
 
@@ -380,9 +382,53 @@ Scene read_scene(const config::Document& doc) {
   }
   sc.options.track_energy = root.boolean_or("track_energy", false);
 
+  // A cooling model of the mat (PHYSICS.md §6): stages may take its mean temperature at a time
+  // since laying (`cooling_time`).
+  std::optional<MatCooling> cooling;
+  if (const auto cs = root.optional_section("cooling")) {
+    CoolingSpec c;
+    c.mat_thickness_m = cs->quantity_or("mat_thickness", dims::length, "90 mm", Range::positive());
+    c.initial_K = cs->quantity_or("laying_temperature", dims::temperature, "150 C", Range::positive());
+    c.air_K = cs->quantity_or("air_temperature", dims::temperature, "20 C", Range::positive());
+    c.base_K = cs->quantity_or("base_temperature", dims::temperature, "20 C", Range::positive());
+    c.base_thickness_m = cs->quantity_or("base_thickness", dims::length, "300 mm", Range::non_negative());
+    c.convection_W_m2K = cs->quantity_or("convection", dims::energy / dims::time / dims::area / dims::temperature,
+                                         "15 W/m^2/K", Range::non_negative());
+    c.emissivity = cs->number_or("emissivity", 0.9, Range::closed(0.0, 1.0));
+    c.mat_conductivity_W_mK = cs->quantity_or("mat_conductivity", dims::energy / dims::time / dims::length / dims::temperature,
+                                              "1.2 W/m/K", Range::positive());
+    c.mat_heat_capacity_J_m3K = cs->quantity_or("mat_heat_capacity", dims::energy / dims::volume / dims::temperature,
+                                                "2e6 J/m^3/K", Range::positive());
+    c.base_conductivity_W_mK = cs->quantity_or("base_conductivity", dims::energy / dims::time / dims::length / dims::temperature,
+                                               "1.0 W/m/K", Range::positive());
+    c.base_heat_capacity_J_m3K = cs->quantity_or("base_heat_capacity", dims::energy / dims::volume / dims::temperature,
+                                                 "1.8e6 J/m^3/K", Range::positive());
+    try {
+      cooling.emplace(c);
+    } catch (const InputError& e) {
+      cs->fail("mat_thickness", e.what());
+    }
+  }
   for (const auto& st : root.sections("stages")) {
     Stage stage;
     stage.name = st.string("name");
+    if (st.has("cooling_time")) {
+      if (!cooling) st.fail("cooling_time", "needs a top-level cooling: section (the mat's cooling model)");
+      if (st.has("temperature")) st.fail("cooling_time", "give either temperature or cooling_time, not both");
+      const double t = st.quantity("cooling_time", dims::time, Range::non_negative());
+      if (t < cooling->time_s()) st.fail("cooling_time", "must not go back in time from the previous stage's");
+      cooling->advance_to(t);
+      stage.temperature_K = cooling->mean_mat_K();
+      spdlog::info("stage '{}': the mat's mean temperature {:.1f} C after {:.0f} s of cooling", stage.name,
+                   *stage.temperature_K - 273.15, t);
+      if (!sc.mortar_table) st.fail("cooling_time", "a stage temperature needs the scene's temperature (and mortar) first");
+      try {
+        sc.temperature_extrapolated = sc.mortar_table->at(*stage.temperature_K, sc.extrapolation).extrapolated ||
+                                      sc.temperature_extrapolated;
+      } catch (const InputError& e) {
+        st.fail("cooling_time", e.what());
+      }
+    }
     if (st.has("temperature")) {
       if (!sc.mortar_table) st.fail("temperature", "a stage temperature needs the scene's temperature (and mortar) first");
       stage.temperature_K = st.quantity("temperature", dims::temperature, Range::positive());
