@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # Writes data/scenes/plate/*.yaml and their particle files: the plate test of the paper (sec. 4.4,
-# PHYSICS.md §7) for three material cases at 1 mm/s and the coated case at 0.5 and 2 mm/s.
+# PHYSICS.md §7): three material cases at 1 mm/s, the mortar and coated cases also at 0.5 and 2 mm/s.
 # Usage (from the repository root): cd data/scenes && python3 ../../scripts/make_plate_scenes.py
 import os
 R = 12.75  # core radius [mm]
@@ -9,7 +9,7 @@ cases = {
     "aggregate": dict(coat=1.0, mortar_core="false", note="both bare aggregate, lambda = 1 (Fig. 9)"),
     "coated": dict(coat=1.085, mortar_core="false", note="aggregate coated with mortar, lambda = 1.085 (Fig. 10)"),
 }
-runs = [("mortar", 1.0), ("aggregate", 1.0), ("coated", 1.0), ("coated", 0.5), ("coated", 2.0)]
+runs = [("mortar", 0.5), ("mortar", 1.0), ("mortar", 2.0), ("aggregate", 1.0), ("coated", 0.5), ("coated", 1.0), ("coated", 2.0)]
 for case, v in runs:
     c = cases[case]
     r = R * c["coat"]

@@ -191,29 +191,37 @@ TEST_CASE("evcm plate: the bundled plate scenes run and write force, overlap and
   CHECK(peak > 100.0);
 }
 
-TEST_CASE("evcm: a bond breaks at the tensile and shear loads of eq. 31-32 within 1 %", "[evcm]") {
+TEST_CASE("evcm: a bond breaks at the tensile, shear and bending loads of eq. 31-32 within 1 %", "[evcm]") {
   const BondStrength strength{20e3, 1e9, 30e3};  // 20 kPa tension, 30 kPa shear (assumed values)
   const double L = 2 * 1.085 * kR - 1e-6;
   const BondGeometry g = bond_geometry(L);
-  for (const bool tension : {true, false}) {
-    System s = pull_system(tension, 2e-4, strength);
+  enum class Load { tension, shear, bending };
+  for (const Load load : {Load::tension, Load::shear, Load::bending}) {
+    System s = pull_system(load == Load::tension, 2e-4, strength);
     REQUIRE(s.bond_count() == 1);
     double last = 0.0;
     for (int i = 0; i < 2'000'000 && s.bond_count() == 1; ++i) {
-      // Grip: both particles keep their prescribed velocities (a displacement-controlled pull).
+      // The bond's load on particle 1: force along x (tension) or y (shear), couple about z (bending).
+      const std::size_t one = s.slot_of(1);
+      last = load == Load::tension ? -s.particles().force[one].x()
+             : load == Load::shear ? -s.particles().force[one].y()
+                                   : -s.particles().torque[one].z();
+      // Grip: prescribed motions (a displacement-controlled test). Bending: opposite spins of the two
+      // equal spheres, so the contact point does not slide and only the bending couple acts.
       for (std::size_t q = 0; q < 2; ++q) {
         const double sign = s.particles().id[q] == 0 ? -1.0 : 1.0;
-        s.particles().v[q] = sign * (tension ? Vec3(1e-4, 0, 0) : Vec3(0, 1e-4, 0));
-        s.particles().omega[q].setZero();
+        const Vec3 v = load == Load::tension ? Vec3(1e-4, 0, 0) : load == Load::shear ? Vec3(0, 1e-4, 0) : Vec3(0, 0, 0);
+        const Vec3 w = load == Load::bending ? Vec3(0, 0, 5e-3) : Vec3(0, 0, 0);
+        s.particles().v[q] = sign * v;
+        s.particles().omega[q] = sign * w;
       }
-      // The bond's force on particle 1: along x in tension, along y in shear.
-      const Vec3 f = s.particles().force[s.slot_of(1)];
-      last = tension ? -f.x() : -f.y();
       s.step();
     }
     REQUIRE(s.bond_count() == 0);
-    const double expected = (tension ? strength.tensile_Pa : strength.shear_Pa) * g.area_m2;
-    INFO((tension ? "tension" : "shear") << ": broke at " << last << " N, eq. 31-32 give " << expected << " N");
+    const double expected = load == Load::tension ? strength.tensile_Pa * g.area_m2
+                            : load == Load::shear ? strength.shear_Pa * g.area_m2
+                                                  : strength.tensile_Pa * g.I_m4 / g.radius_m;
+    INFO("load " << static_cast<int>(load) << ": broke at " << last << ", eq. 31-32 give " << expected);
     CHECK(std::abs(last) == Approx(expected).epsilon(0.01));
   }
 }
