@@ -13,7 +13,7 @@ runs = [("mortar", 0.5), ("mortar", 1.0), ("mortar", 2.0), ("aggregate", 1.0), (
 for case, v in runs:
     c = cases[case]
     r = R * c["coat"]
-    close = 4.0  # s at v: each plate moves 4 v mm, the gap shrinks by 8 v mm
+    close = 4.0 / v  # s: every speed closes the gap by the same 8 mm (4 s at 1 mm/s, PHYSICS.md §7)
     name = f"plate_{case}_{str(v).replace('.', 'p')}mm_s"
     os.makedirs("plate", exist_ok=True)
     with open(f"plate/{name}_particles.csv", "w") as f:
@@ -21,7 +21,7 @@ for case, v in runs:
         f.write("x [mm],y [mm],z [mm],radius [mm]\n")
         f.write(f"{-r + 0.0005:.6f},0,0,{r:.6f}\n{r - 0.0005:.6f},0,0,{r:.6f}\n")
     with open(f"plate/{name}.yaml", "w") as f:
-        f.write(f"""# Plate test (paper sec. 4.4): {c['note']}; plates close at {v} mm/s each for 4 s,
+        f.write(f"""# Plate test (paper sec. 4.4): {c['note']}; plates close at {v} mm/s each for {close:g} s (8 mm),
 # hold 1 s, then open at {v} mm/s. The history's pair columns give force, overlap and time (Fig. 8-11).
 # Written by scripts/make_plate_scenes.py; aggregate stiffness unscaled (52 GPa).
 name: {name}

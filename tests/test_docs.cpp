@@ -24,3 +24,16 @@ TEST_CASE("docs: the example scene of docs/scenes.md is a valid scene", "[docs]"
   s.run(10);
   CHECK(s.step_count() == 10);
 }
+
+TEST_CASE("docs: every bundled scene reads", "[docs]") {
+  const auto root = std::filesystem::path(PAVETWIN_TEST_DATA_DIR) / "scenes";
+  int count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.path().extension() != ".yaml") continue;
+    INFO(entry.path().string());
+    const auto doc = config::Document::load(entry.path());
+    CHECK_NOTHROW(dem::read_scene(doc));
+    ++count;
+  }
+  CHECK(count >= 10);
+}

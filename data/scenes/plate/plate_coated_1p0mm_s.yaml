@@ -1,4 +1,4 @@
-# Plate test (paper sec. 4.4): aggregate coated with mortar, lambda = 1.085 (Fig. 10); plates close at 1.0 mm/s each for 4 s,
+# Plate test (paper sec. 4.4): aggregate coated with mortar, lambda = 1.085 (Fig. 10); plates close at 1.0 mm/s each for 4 s (8 mm),
 # hold 1 s, then open at 1.0 mm/s. The history's pair columns give force, overlap and time (Fig. 8-11).
 # Written by scripts/make_plate_scenes.py; aggregate stiffness unscaled (52 GPa).
 name: plate_coated_1p0mm_s

@@ -1,4 +1,4 @@
-# Plate test (paper sec. 4.4): aggregate coated with mortar, lambda = 1.085 (Fig. 10); plates close at 2.0 mm/s each for 4 s,
+# Plate test (paper sec. 4.4): aggregate coated with mortar, lambda = 1.085 (Fig. 10); plates close at 2.0 mm/s each for 2 s (8 mm),
 # hold 1 s, then open at 2.0 mm/s. The history's pair columns give force, overlap and time (Fig. 8-11).
 # Written by scripts/make_plate_scenes.py; aggregate stiffness unscaled (52 GPa).
 name: plate_coated_2p0mm_s
@@ -20,7 +20,7 @@ gravity: [0 m/s^2, 0 m/s^2, 0 m/s^2]
 time: {step_fraction: 0.2}
 stages:
   - name: close
-    duration: 4.0 s
+    duration: 2.0 s
     walls:
       - {wall: left, velocity: [2.0 mm/s, 0 mm/s, 0 mm/s]}
       - {wall: right, velocity: [-2.0 mm/s, 0 mm/s, 0 mm/s]}
@@ -30,7 +30,7 @@ stages:
       - {wall: left, velocity: [0 mm/s, 0 mm/s, 0 mm/s]}
       - {wall: right, velocity: [0 mm/s, 0 mm/s, 0 mm/s]}
   - name: open
-    duration: 5.0 s
+    duration: 3.0 s
     walls:
       - {wall: left, velocity: [-2.0 mm/s, 0 mm/s, 0 mm/s]}
       - {wall: right, velocity: [2.0 mm/s, 0 mm/s, 0 mm/s]}
