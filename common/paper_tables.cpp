@@ -74,17 +74,21 @@ ParticleTable load_particles(const std::filesystem::path& file) {
 
 }  // namespace
 
+std::vector<BurgersRow> load_burgers_table(const std::filesystem::path& file) {
+  const auto t = CsvTable::load(file);
+  std::vector<BurgersRow> rows;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    rows.push_back({t.number(i, "temperature", dims::temperature), t.number(i, "E1", dims::pressure),
+                    t.number(i, "eta1", dims::viscosity), t.number(i, "E2", dims::pressure),
+                    t.number(i, "eta2", dims::viscosity)});
+  }
+  return rows;
+}
+
 Tables load_tables(const std::filesystem::path& dir) {
   Tables tables;
   tables.mortar_gradation = load_gradation(dir / "table1_mortar_gradation.csv");
-  {
-    const auto t = CsvTable::load(dir / "table2_burgers.csv");
-    for (std::size_t i = 0; i < t.rows(); ++i) {
-      tables.burgers.push_back({t.number(i, "temperature", dims::temperature), t.number(i, "E1", dims::pressure),
-                                t.number(i, "eta1", dims::viscosity), t.number(i, "E2", dims::pressure),
-                                t.number(i, "eta2", dims::viscosity)});
-    }
-  }
+  tables.burgers = load_burgers_table(dir / "table2_burgers.csv");
   tables.aggregate_gradation = load_gradation(dir / "table3_aggregate_gradation.csv");
   {
     const auto t = CsvTable::load(dir / "table4_materials.csv");

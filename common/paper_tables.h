@@ -87,6 +87,10 @@ struct Tables {
   const InteractionRow& interaction(const std::string& pair) const;
 };
 
+// Reads a Burgers table in Table 2's layout (temperature, E1, eta1, E2, eta2 with units) from any
+// file: the paper's, or a user's own fits.
+std::vector<BurgersRow> load_burgers_table(const std::filesystem::path& file);
+
 // Loads every table from `dir` (normally data/paper); throws InputError naming the file and line.
 Tables load_tables(const std::filesystem::path& dir);
 

@@ -83,28 +83,30 @@ std::vector<Vec3> insert_random(const InsertionRegion& region, const std::vector
   return out;
 }
 
-SettleResult settle(System& s, const SettleOptions& options) {
+double kinetic_ratio(const System& s) {
   const Particles& p = s.particles();
+  if (p.size() == 0) return 0.0;
+  double ke = 0.0, mass = 0.0, d = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+    mass += p.mass[i];
+    d += 2.0 * p.radius[i];
+  }
+  const double n = static_cast<double>(p.size());
+  const double g = std::max(s.options().gravity.norm(), 1e-12);
+  return (ke / n) / ((mass / n) * g * (d / n));
+}
+
+SettleResult settle(System& s, const SettleOptions& options) {
   SettleResult out;
-  if (p.size() == 0) {
+  if (s.particles().size() == 0) {
     out.settled = true;
     return out;
   }
-  double mass = 0.0, diameter = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    mass += p.mass[i];
-    diameter += 2.0 * p.radius[i];
-  }
-  mass /= static_cast<double>(p.size());
-  diameter /= static_cast<double>(p.size());
-  const double g = std::max(s.options().gravity.norm(), 1e-12);
-  const double scale = mass * g * diameter;
   const double t0 = s.time_s();
   while (s.time_s() - t0 < options.max_time_s && !cancel_requested()) {
     s.run(options.check_every);
-    double ke = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
-    out.kinetic_ratio = ke / static_cast<double>(p.size()) / scale;
+    out.kinetic_ratio = kinetic_ratio(s);
     if (out.kinetic_ratio < options.kinetic_ratio) {
       out.settled = true;
       break;

@@ -38,6 +38,10 @@ struct SettleResult {
   bool settled = false;
 };
 
+// Mean kinetic energy per particle over m g d of the mean particle: the dimensionless "at rest"
+// measure of settling (0 for an empty system).
+double kinetic_ratio(const System& s);
+
 // Runs the system until settled (or max time, or a cancellation request).
 SettleResult settle(System& s, const SettleOptions& options);
 

@@ -334,15 +334,8 @@ Scene read_scene(const config::Document& doc) {
         if (table_file.is_relative()) table_file = base / table_file;
       }
     }
-    std::vector<paper::BurgersRow> rows;
     try {
-      const CsvTable t = CsvTable::load(table_file);
-      for (std::size_t i = 0; i < t.rows(); ++i) {
-        rows.push_back({t.number(i, "temperature", dims::temperature), t.number(i, "E1", dims::pressure),
-                        t.number(i, "eta1", dims::viscosity), t.number(i, "E2", dims::pressure),
-                        t.number(i, "eta2", dims::viscosity)});
-      }
-      sc.mortar_table.emplace(rows, poisson);
+      sc.mortar_table.emplace(paper::load_burgers_table(table_file), poisson);
       const auto at = sc.mortar_table->at(*sc.temperature_K, sc.extrapolation);
       mortar = at.burgers;
       sc.temperature_extrapolated = at.extrapolated;

@@ -14,6 +14,7 @@
 #include "common/errors.h"
 #include "common/progress.h"
 #include "dem/checkpoint.h"
+#include "dem/insertion.h"
 #include "dem/time_step.h"
 #include "dem/vtk_output.h"
 
@@ -86,19 +87,6 @@ void apply_motions(System& s, const Stage& stage) {
   }
 }
 
-double kinetic_ratio(const System& s) {
-  const Particles& p = s.particles();
-  if (p.size() == 0) return 0.0;
-  double ke = 0.0, mass = 0.0, d = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
-    mass += p.mass[i];
-    d += 2.0 * p.radius[i];
-  }
-  const double n = static_cast<double>(p.size());
-  const double g = std::max(s.options().gravity.norm(), 1e-12);
-  return (ke / n) / ((mass / n) * g * (d / n));
-}
 
 }  // namespace
 

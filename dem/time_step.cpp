@@ -37,6 +37,8 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
     }
     mmin[m] = std::min(mmin[m], p.mass[i]);
   }
+  double rmax = 0.0;
+  for (double r : p.radius) rmax = std::max(rmax, r);
   for (std::uint16_t a = 0; a < mats.size(); ++a) {
     if (!std::isfinite(rmin[a])) continue;
     for (const std::uint16_t b : partners) {
@@ -50,8 +52,6 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
         // Unbonded: Hertz on the coats; bonded: the elastic core contact E_eq A_b / L_b (eq. 9) of
         // the lightest sphere on the longest plausible bond, the larger stiffness of the two.
         const double rayleigh = rayleigh_time_step(rmin[a], rho[a], mats[a]);
-        double rmax = 0.0;
-        for (double r : p.radius) rmax = std::max(rmax, r);
         const double k_core = law.evcm.core_E_eq_Pa * std::numbers::pi * (rmin[a] + rmax) / 4.0;
         const double bonded = std::sqrt(mmin[a] / k_core);
         dt = std::min(rayleigh, bonded);

@@ -2,6 +2,8 @@
 // are stateless free functions over these (the per-contact history they need is passed to them).
 #pragma once
 
+#include <cmath>
+
 #include "dem/vec.h"
 
 namespace pavetwin::dem {
@@ -28,5 +30,16 @@ struct ContactForce {
   double stored_energy_J = 0.0;     // elastic energy held by the contact's springs
   Vec3 force() const { return elastic + dissipative; }
 };
+
+// Turns a contact's vector state (a tangential spring, a bond's shear or bending state) into the
+// current tangent plane of normal n, keeping its length (LIGGGHTS' shear rotation).
+inline void keep_in_plane(Vec3& v, const Vec3& n) {
+  const double off = v.dot(n);
+  if (off == 0.0) return;
+  const double len2 = v.squaredNorm();
+  v -= off * n;
+  const double new2 = v.squaredNorm();
+  if (new2 > 0.0) v *= std::sqrt(len2 / new2);
+}
 
 }  // namespace pavetwin::dem

@@ -70,16 +70,6 @@ struct EvcmPair {
   double inertia_eq = 0.0;         // (1/I_A + 1/I_B)^-1 [kg m^2], for the moment damping
 };
 
-// Turns a vector state into the current tangent plane, keeping its length.
-inline void keep_in_plane(Vec3& v, const Vec3& n) {
-  const double off = v.dot(n);
-  if (off == 0.0) return;
-  const double len2 = v.squaredNorm();
-  v -= off * n;
-  const double new2 = v.squaredNorm();
-  if (new2 > 0.0) v *= std::sqrt(len2 / new2);
-}
-
 // One step of a bonded pair; returns the force and couple on A and whether the bond broke (then
 // the state is cleared to an unbonded one). `dissipated` gains the Burgers dashpots' energy.
 inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, const EvcmPair& pair, BondState& b,

@@ -55,14 +55,7 @@ double hertz_restitution_for_eta(double eta);
   if (!p.tangential) return out;
 
   const Vec3 vt = c.v_rel - vn * n;
-  // Keep the spring in the current tangent plane with its length (LIGGGHTS' shear rotation).
-  const double off_plane = shear.dot(n);
-  if (off_plane != 0.0) {
-    const double len2 = shear.squaredNorm();
-    shear -= off_plane * n;
-    const double len2_new = shear.squaredNorm();
-    if (len2_new > 0.0) shear *= std::sqrt(len2 / len2_new);
-  }
+  keep_in_plane(shear, n);
   shear += vt * c.dt_s;
   const double s_t = 8.0 * p.G_eff_Pa * sqrt_rd;
   Vec3 ft_el = -s_t * shear;

@@ -35,10 +35,7 @@ double linear_zeta_for_restitution(double e);
   if (!p.tangential) return out;
 
   const Vec3 vt = c.v_rel - vn * n;
-  const double len = shear.norm();
-  shear -= shear.dot(n) * n;
-  const double len_new = shear.norm();
-  if (len_new > 0.0) shear *= len / len_new;
+  keep_in_plane(shear, n);
   shear += vt * c.dt_s;
   Vec3 ft_el = -p.k_t_N_m * shear;
   const double ft_max = p.friction * out.normal_force_N;
