@@ -58,6 +58,33 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   j["temperature_extrapolated"] = scene.temperature_extrapolated;
   if (scene.temperature_extrapolated) spdlog::warn("the mortar's constants are extrapolated outside its table in this run");
   j["finished"] = s.finished;
+  // Speed-ups bought (PHYSICS.md §9), repeated in every output of the run.
+  j["speedup"] = {{"stiffness_scale", scene.speedup.stiffness_scale},
+                  {"density_scale", scene.speedup.density_scale},
+                  {"time_compression", scene.speedup.time_compression},
+                  {"materials", scene.speedup.materials},
+                  {"description", scene.speedup.describe()}};
+  if (scene.gyratory || scene.roller) {
+    j["inertial_number"] = s.inertial_number;
+    j["quasi_static"] = s.inertial_number <= dem::kQuasiStaticInertialNumber;
+  }
+  for (const auto& g : s.gyrations) {
+    j["gyrations"].push_back({{"gyration", g.gyration},
+                              {"height_mm", g.height_m * 1e3},
+                              {"mean_ram_pressure_kPa", g.mean_pressure_Pa * 1e-3},
+                              {"air_void", g.air_void},
+                              {"escaped", g.escaped}});
+  }
+  if (scene.gyratory) j["stop_height_reached"] = s.stop_height_reached;
+  for (const auto& p : s.passes) {
+    j["passes"].push_back({{"pass", p.pass},
+                           {"direction", p.direction},
+                           {"mean_drum_contact_force_N", p.mean_contact_force_N},
+                           {"steady_drum_contact_force_N", p.steady_contact_force_N},
+                           {"drum_load_N", scene.roller->load_N},
+                           {"air_void", p.air_void},
+                           {"tracked_mm", {p.tracked.x() * 1e3, p.tracked.y() * 1e3, p.tracked.z() * 1e3}}});
+  }
   for (const auto& st : s.stages) j["stages"].push_back({{"name", st.name}, {"end_time_s", st.end_time_s}, {"settled", st.settled}});
   write_file_atomically(s.folder / "summary.json", j.dump(2) + "\n");
   spdlog::info("{} steps in {:.2f} s: {:.3g} particle-steps/s on {} threads; outputs in {}", s.steps, s.loop_wall_s,

@@ -5,16 +5,20 @@ add_library(twin_dem
   burgers_fit.cpp
   clumps.cpp
   cooling.cpp
+  gyratory.cpp
   contact_model.cpp
   insertion.cpp
   laws/restitution.cpp
   material.cpp
   mortar_temperature.cpp
   neighbor_list.cpp
+  packing_voids.cpp
   sample_sizes.cpp
   scene.cpp
+  speedup.cpp
   simulation.cpp
   particles.cpp
+  roller.cpp
   system.cpp
   time_step.cpp
   vtk_output.cpp

@@ -14,7 +14,7 @@ namespace pavetwin::dem {
 namespace {
 
 constexpr char kMagic[4] = {'P', 'T', 'C', 'K'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 std::uint32_t crc(std::string_view bytes) {
   uLong c = crc32(0L, Z_NULL, 0);
@@ -29,10 +29,12 @@ std::uint32_t crc(std::string_view bytes) {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& file, const System& s, const RunProgress& progress) {
+void write_checkpoint(const std::filesystem::path& file, const System& s, const RunProgress& progress,
+                      const std::string& device) {
   BinaryWriter payload;
   payload.put(progress);
   payload.put(s.save_state());
+  payload.put(device);
   BinaryWriter head;
   head.put(kMagic);
   head.put(kVersion);
@@ -41,7 +43,7 @@ void write_checkpoint(const std::filesystem::path& file, const System& s, const 
   write_file_atomically(file, head.bytes() + payload.bytes());
 }
 
-void read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& progress) {
+std::string read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& progress) {
   const std::string bytes = read_file(file);
   const std::string name = file.string();
   BinaryReader head(bytes, name);
@@ -61,6 +63,9 @@ void read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& 
   progress = r.get<RunProgress>();
   const std::string state = r.get_string();
   s.restore_state(state, name);
+  std::string device = r.get_string();
+  if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
+  return device;
 }
 
 }  // namespace pavetwin::dem

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "dem/system.h"
 
@@ -20,9 +21,11 @@ struct RunProgress {
   double next_checkpoint_s = 0.0;
 };
 
-void write_checkpoint(const std::filesystem::path& file, const System& s, const RunProgress& progress);
-// Restores `s` and `progress`; throws InputError when the file is corrupt (checksum), of another
-// scene or of another version.
-void read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& progress);
+// `device`: the compaction device's recorder state (gyrations, passes), opaque here.
+void write_checkpoint(const std::filesystem::path& file, const System& s, const RunProgress& progress,
+                      const std::string& device = {});
+// Restores `s` and `progress` and returns the device state; throws InputError when the file is
+// corrupt (checksum), of another scene or of another version.
+std::string read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& progress);
 
 }  // namespace pavetwin::dem

@@ -107,7 +107,7 @@ SettleResult settle(System& s, const SettleOptions& options) {
   while (s.time_s() - t0 < options.max_time_s && !cancel_requested()) {
     s.run(options.check_every);
     out.kinetic_ratio = kinetic_ratio(s);
-    if (out.kinetic_ratio < options.kinetic_ratio) {
+    if (s.time_s() - t0 >= options.min_time_s && out.kinetic_ratio < options.kinetic_ratio) {
       out.settled = true;
       break;
     }

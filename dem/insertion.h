@@ -26,6 +26,7 @@ std::vector<Vec3> insert_random(const InsertionRegion& region, const std::vector
 
 struct SettleOptions {
   double max_time_s = 5.0;
+  double min_time_s = 0.0;  // never settled before this (a pour starts at rest)
   // Stop when the mean kinetic energy per particle is below this fraction of m g d of the mean
   // particle (a dimensionless "at rest" measure).
   double kinetic_ratio = 1e-6;

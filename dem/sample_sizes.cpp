@@ -23,20 +23,32 @@ double volume_of(const std::vector<double>& d) {
 SampleSizes sample_sizes(const paper::ParticleTable& table, const SampleSpec& spec) {
   SampleSizes out;
   double coarse = 0.0;
-  for (const auto& b : table.bands) coarse += spec.sample == Sample::lab ? b.lab_volume_m3 : b.field_volume_m3;
   out.mortar_m3 = spec.sample == Sample::lab ? table.lab_mortar_m3 : table.field_mortar_m3;
+  auto is_fines = [&](const paper::ParticleBand& b) { return b.upper_m <= spec.fines_cutoff_m * (1.0 + 1e-9); };
+  for (const auto& b : table.bands) {
+    (is_fines(b) ? out.mortar_m3 : coarse) += spec.sample == Sample::lab ? b.lab_volume_m3 : b.field_volume_m3;
+  }
+  if (!(coarse > 0.0)) {
+    throw InputError(fmt::format("fines cut-off {} mm leaves no particle band; lower it", spec.fines_cutoff_m * 1e3));
+  }
   out.coat_derived = !spec.coat_factor.has_value();
   out.coat_factor = spec.coat_factor ? *spec.coat_factor : paper::implied_coat_factor(out.mortar_m3, coarse);
   if (!(out.coat_factor >= 1.0)) throw InputError(fmt::format("coat factor {} is below 1; the coat cannot be negative", out.coat_factor));
+  if (!(spec.fraction > 0.0 && spec.fraction <= 1.0)) {
+    throw InputError(fmt::format("sample fraction {} must be in (0, 1]", spec.fraction));
+  }
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   for (const auto& b : table.bands) {
+    if (is_fines(b)) continue;
     BandSample s;
     s.lower_m = b.lower_m;
     s.upper_m = b.upper_m;
-    s.table_count = spec.sample == Sample::lab ? b.lab_count : b.field_count;
-    s.table_volume_m3 = spec.sample == Sample::lab ? b.lab_volume_m3 : b.field_volume_m3;
-    s.table_coated_volume_m3 = spec.sample == Sample::lab ? b.lab_coated_volume_m3 : b.field_coated_volume_m3;
+    const long printed = spec.sample == Sample::lab ? b.lab_count : b.field_count;
+    s.table_count = std::lround(static_cast<double>(printed) * spec.fraction);
+    const double kept = printed > 0 ? static_cast<double>(s.table_count) / static_cast<double>(printed) : 0.0;
+    s.table_volume_m3 = kept * (spec.sample == Sample::lab ? b.lab_volume_m3 : b.field_volume_m3);
+    s.table_coated_volume_m3 = kept * (spec.sample == Sample::lab ? b.lab_coated_volume_m3 : b.field_coated_volume_m3);
     std::vector<double> u(static_cast<std::size_t>(s.table_count));
     for (auto& x : u) x = uniform(rng);
     auto draw = [&](double p) {

@@ -23,6 +23,13 @@ struct SampleSpec {
   Sample sample = Sample::lab;
   std::optional<double> coat_factor;  // empty: derived from the mortar volume
   std::uint64_t seed = 1;
+  // A smaller sample of the same gradation (small demo scenes): each band's count times this
+  // fraction, rounded, with the band's volume scaled by the count so the mean size is kept.
+  double fraction = 1.0;
+  // Fines cut-off (a speed-up, PHYSICS.md §9): bands whose upper sieve is at or below it are not
+  // particles; their volume joins the mortar, so a derived lambda grows and the coated volume is kept.
+  // 0: every band of the table is a particle band.
+  double fines_cutoff_m = 0.0;
 };
 
 struct BandSample {
@@ -30,17 +37,17 @@ struct BandSample {
   std::vector<double> diameters_m;     // aggregate (core) diameters
   double volume_m3;                    // of the cores, = Table 5 "original"
   double coated_volume_m3;             // of the coated spheres
-  double table_volume_m3;              // Table 5 "original"
-  double table_coated_volume_m3;       // Table 5 "increased"
-  long table_count;
+  double table_volume_m3;              // Table 5 "original" (times the count's fraction)
+  double table_coated_volume_m3;       // Table 5 "increased" (likewise)
+  long table_count;                    // printed count (times the fraction)
   double exponent;                     // p of the size distribution in the band
 };
 
 struct SampleSizes {
   double coat_factor;
   bool coat_derived;
-  std::vector<BandSample> bands;       // coarse to fine
-  double mortar_m3;                    // Table 5's mortar volume
+  std::vector<BandSample> bands;       // coarse to fine (bands below the fines cut-off left out)
+  double mortar_m3;                    // Table 5's mortar volume, plus the cut fines
   // All coated radii with their band index, coarse bands first.
   std::vector<double> coated_radii_m() const;
   std::vector<int> band_of_radius() const;

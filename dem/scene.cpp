@@ -41,7 +41,7 @@ Vec3 read_direction(const Section& s, std::string_view key) {
   return v.normalized();
 }
 
-std::vector<Material> read_materials(const Section& root) {
+std::vector<Material> read_materials(const Section& root, const SpeedUp& speedup) {
   std::vector<Material> out;
   for (const auto& m : root.sections("materials")) {
     Material mat;
@@ -50,12 +50,21 @@ std::vector<Material> read_materials(const Section& root) {
     mat.youngs_modulus_Pa = m.quantity("youngs_modulus", dims::pressure, Range::positive());
     mat.poisson_ratio = m.number("poisson_ratio", Range{-1.0, 0.5, true, true});
     mat.mortar_core = m.boolean_or("mortar_core", false);
+    if (speedup.scales(mat.name)) {
+      mat.youngs_modulus_Pa *= speedup.stiffness_scale;
+      mat.density_kg_m3 *= speedup.density_scale;
+    }
     for (const auto& other : out) {
       if (other.name == mat.name) m.fail("name", fmt::format("material '{}' is defined twice", mat.name));
     }
     out.push_back(mat);
   }
   if (out.empty()) root.fail("materials", "is required: list at least one material (name, density, youngs_modulus, poisson_ratio)");
+  for (const auto& name : speedup.materials) {
+    if (std::none_of(out.begin(), out.end(), [&](const Material& m) { return m.name == name; })) {
+      root.section("speedup").fail("materials", fmt::format("no material named '{}'", name));
+    }
+  }
   return out;
 }
 
@@ -175,6 +184,8 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     spec.sample = table5->choice("sample", kSamples) == "lab" ? Sample::lab : Sample::field;
     spec.coat_factor = table5->optional_quantity("coat_factor", dims::none, Range{1.0, 2.0, false, false});
     spec.seed = seed;
+    spec.fraction = table5->number_or("fraction", 1.0, Range{0.0, 1.0, true, true});
+    spec.fines_cutoff_m = table5->quantity_or("fines_cutoff", dims::length, "0 mm", Range::non_negative());
     const auto mat = material_at(model, *table5, "material");
     const SampleSizes sizes = sample_sizes(paper::load_tables(paper::data_dir() / "paper").particles, spec);
     for (const double r : sizes.coated_radii_m()) {
@@ -232,7 +243,7 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   }
 }
 
-std::vector<Wall> read_walls(const Section& root, const ContactModel& model) {
+std::vector<Wall> read_walls(const Section& root, const ContactModel& model, double rate_scale) {
   static constexpr std::array<std::string_view, 3> kShapes{"plane", "cylinder", "drum"};
   std::vector<Wall> out;
   for (const auto& s : root.sections("walls")) {
@@ -254,30 +265,32 @@ std::vector<Wall> read_walls(const Section& root, const ContactModel& model) {
       w.radius_m = s.quantity("radius", dims::length, Range::positive());
       if (const auto len = s.optional_quantity("length", dims::length, Range::positive())) w.half_length_m = 0.5 * *len;
     }
-    if (auto v = read_optional_vec3(s, "velocity", dims::velocity)) w.velocity = *v;
-    if (auto v = read_optional_vec3(s, "angular_velocity", dims::angular_velocity)) w.omega = *v;
+    if (auto v = read_optional_vec3(s, "velocity", dims::velocity)) w.velocity = rate_scale * *v;
+    if (auto v = read_optional_vec3(s, "angular_velocity", dims::angular_velocity)) w.omega = rate_scale * *v;
     out.push_back(w);
   }
   return out;
 }
 
-WallMotion read_motion(const Section& s, const std::vector<Wall>& walls) {
+WallMotion read_motion(const Section& s, const std::vector<Wall>& walls, double rate_scale) {
   WallMotion m;
   m.wall = s.string("wall");
   const auto it = std::find_if(walls.begin(), walls.end(), [&](const Wall& w) { return w.name == m.wall; });
   if (it == walls.end()) s.fail("wall", fmt::format("no wall named '{}'", m.wall));
   m.velocity = read_optional_vec3(s, "velocity", dims::velocity);
   m.omega = read_optional_vec3(s, "angular_velocity", dims::angular_velocity);
+  if (m.velocity) *m.velocity *= rate_scale;
+  if (m.omega) *m.omega *= rate_scale;
   if (const auto servo = s.optional_section("servo")) {
     if (it->shape != WallShape::plane) s.fail("servo", "force control is for planes only");
     const double pressure = servo->quantity("pressure", dims::pressure, Range::positive());
     const double area = servo->quantity("area", dims::area, Range::positive());
     m.servo_force_N = pressure * area;
-    m.servo_max_speed_m_s = servo->quantity("max_speed", dims::velocity, Range::positive());
+    m.servo_max_speed_m_s = rate_scale * servo->quantity("max_speed", dims::velocity, Range::positive());
     // Default gain: the maximum speed at a force error equal to the target.
-    m.servo_gain_m_per_Ns = servo->quantity_or("gain", units::dims::velocity / units::dims::force,
-                                               fmt::format("{} m/s/N", m.servo_max_speed_m_s / *m.servo_force_N),
-                                               Range::positive());
+    m.servo_gain_m_per_Ns = rate_scale * servo->quantity_or("gain", units::dims::velocity / units::dims::force,
+                                                            fmt::format("{} m/s/N", m.servo_max_speed_m_s / rate_scale / *m.servo_force_N),
+                                                            Range::positive());
   }
   m.stop_servo = s.boolean_or("stop_servo", false);
   return m;
@@ -317,7 +330,9 @@ Scene read_scene(const config::Document& doc) {
   sc.file = doc.name();
   const std::filesystem::path base = sc.file.parent_path();
   sc.name = root.string_or("name", sc.file.stem().string());
-  sc.model = ContactModel(read_materials(root));
+  sc.speedup = read_speedup(root);
+  const double compress = sc.speedup.time_compression;
+  sc.model = ContactModel(read_materials(root, sc.speedup));
   // The mortar's temperature and its Burgers table (PHYSICS.md §6), read before the laws need them.
   BurgersMaterial mortar{};
   if (root.has("temperature")) {
@@ -337,7 +352,7 @@ Scene read_scene(const config::Document& doc) {
     try {
       sc.mortar_table.emplace(paper::load_burgers_table(table_file), poisson);
       const auto at = sc.mortar_table->at(*sc.temperature_K, sc.extrapolation);
-      mortar = at.burgers;
+      mortar = sc.speedup.compress(at.burgers);
       sc.temperature_extrapolated = at.extrapolated;
     } catch (const InputError& e) {
       root.fail("temperature", e.what());
@@ -345,12 +360,18 @@ Scene read_scene(const config::Document& doc) {
   }
   read_interactions(root, sc.model, mortar, sc.temperature_K.value_or(293.15));
   read_particles(root, sc.model, base, sc.particles, sc.clumps);
-  sc.walls = read_walls(root, sc.model);
+  sc.walls = read_walls(root, sc.model, compress);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);
 
   const auto g = root.quantity_list_or("gravity", dims::acceleration, "[0 m/s^2, 0 m/s^2, -9.81 m/s^2]");
   if (g.size() != 3) root.fail("gravity", "needs 3 components [x, y, z]");
-  sc.options.gravity = Vec3(g[0], g[1], g[2]);
+  // Density scaling keeps weights physical: gravity / m on m times the mass.
+  sc.options.gravity = Vec3(g[0], g[1], g[2]) / sc.speedup.density_scale;
+  if (const auto gs = root.optional_section("gyratory")) sc.gyratory = read_gyratory(*gs, sc.walls, compress, sc.options.gravity);
+  if (const auto rs = root.optional_section("roller")) {
+    if (sc.gyratory) rs->fail("drum", "a scene has one compaction device: gyratory or roller");
+    sc.roller = read_roller(*rs, sc.walls, compress, Vec3(g[0], g[1], g[2]));
+  }
   const Section time = root.section("time");
   if (time.has("step") == time.has("step_fraction")) {
     time.fail("step", "give exactly one of 'step' (e.g. 1e-6 s) or 'step_fraction' (of the critical step, e.g. 0.2)");
@@ -432,17 +453,39 @@ Scene read_scene(const config::Document& doc) {
         st.fail("temperature", e.what());
       }
     }
-    if (st.has("duration") == st.has("settle")) st.fail("duration", "give exactly one of 'duration' or 'settle'");
+    const int kinds = int(st.has("duration")) + int(st.has("settle")) + int(st.has("gyrate")) + int(st.has("pass"));
+    if (kinds != 1) st.fail("duration", "give exactly one of 'duration', 'settle', 'gyrate' or 'pass'");
     if (st.has("duration")) {
-      stage.duration_s = st.quantity("duration", dims::time, Range::positive());
+      stage.duration_s = st.quantity("duration", dims::time, Range::positive()) / compress;
+    } else if (st.has("gyrate")) {
+      if (!sc.gyratory) st.fail("gyrate", "needs a top-level gyratory: section (mould, ram, base, angle, speed, pressure)");
+      const Section gy = st.section("gyrate");
+      stage.gyrations = gy.integer("gyrations", Range::closed(1, 1e6));
+      stage.stop_height_m = gy.optional_quantity("stop_height", dims::length, Range::positive());
+      // One step of slack so the last gyration's phase is reached.
+      stage.duration_s = static_cast<double>(stage.gyrations) * sc.gyratory->period_s() + 2.0 * sc.options.dt_s;
+    } else if (st.has("pass")) {
+      if (!sc.roller) st.fail("pass", "needs a top-level roller: section (drum, load, travel, mat)");
+      static constexpr std::array<std::string_view, 3> kDirections{"forward", "backward", "rest"};
+      const std::string kind = st.choice("pass", kDirections);
+      if (kind == "rest") {
+        // The drum rests on the mat without rolling (seating before the first pass).
+        stage.drum_rest = true;
+        stage.duration_s = st.quantity("rest_duration", dims::time, Range::positive()) / compress;
+      } else {
+        stage.pass = kind == "forward" ? 1 : -1;
+        stage.duration_s = sc.roller->pass_duration_s();
+      }
     } else {
       const Section s = st.section("settle");
       SettleOptions so;
       so.kinetic_ratio = s.number_or("kinetic_ratio", 1e-5, Range::positive());
       so.max_time_s = s.quantity_or("max_time", dims::time, "5 s", Range::positive());
+      so.min_time_s = s.quantity_or("min_time", dims::time, "0 s", Range::non_negative());
+      if (so.min_time_s >= so.max_time_s) s.fail("min_time", "must be below max_time");
       stage.settle = so;
     }
-    for (const auto& m : st.sections("walls")) stage.walls.push_back(read_motion(m, sc.walls));
+    for (const auto& m : st.sections("walls")) stage.walls.push_back(read_motion(m, sc.walls, compress));
     sc.stages.push_back(stage);
   }
   if (sc.stages.empty()) root.fail("stages", "is required: list at least one stage (name and duration, or name and settle)");

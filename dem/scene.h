@@ -1,6 +1,7 @@
 // A DEM scene file (YAML, see docs/scenes.md): materials, interactions per material pair,
-// particles (inserted at random from size groups, or read from a CSV file), walls, gravity, the time
-// step, neighbour-list settings, stages (settle, or run for a duration with wall motions) and
+// particles (inserted at random from size groups or Table 5, or read from a CSV file), walls, gravity,
+// the time step, speed-ups, a compaction device (gyratory compactor or roller), neighbour-list
+// settings, stages (settle, run for a duration with wall motions, gyrate, or a roller pass) and
 // output settings. read_scene() turns the file into the parts of a System; every value is checked
 // by the common reader (units, ranges, unknown keys) and the resolved file is kept.
 #pragma once
@@ -12,8 +13,11 @@
 
 #include "common/config.h"
 #include "dem/contact_model.h"
+#include "dem/gyratory.h"
 #include "dem/insertion.h"
 #include "dem/mortar_temperature.h"
+#include "dem/roller.h"
+#include "dem/speedup.h"
 #include "dem/system.h"
 
 namespace pavetwin::dem {
@@ -32,8 +36,12 @@ struct WallMotion {
 struct Stage {
   std::string name;
   std::optional<double> temperature_K;     // the mortar's temperature from this stage on
-  double duration_s = 0.0;                 // run this long, or
-  std::optional<SettleOptions> settle;     // run until settled
+  double duration_s = 0.0;                 // run this long (time compression applied), or
+  std::optional<SettleOptions> settle;     // run until settled, or
+  long gyrations = 0;                      // gyrate (the scene's gyratory device) this many times,
+  std::optional<double> stop_height_m;     //   stopping early at this sample height, or
+  int pass = 0;                            // +1 / -1: one roller pass forward / backward, or
+  bool drum_rest = false;                  // the drum rests on the mat (floating, not rolling)
   std::vector<WallMotion> walls;
 };
 
@@ -56,6 +64,9 @@ struct Scene {
   SystemOptions options;
   bool force_time_step = false;
   std::optional<double> step_fraction;  // time step as a fraction of the critical one
+  SpeedUp speedup;
+  std::optional<GyratorySpec> gyratory;
+  std::optional<RollerSpec> roller;
   std::vector<Stage> stages;
   OutputSettings output;
   // The mortar over temperature (Table 2 unless the scene names a table), when a temperature is set.

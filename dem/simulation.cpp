@@ -1,9 +1,11 @@
 // The stage loop with outputs, checkpoints and resume.
 #include "dem/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -87,6 +89,44 @@ void apply_motions(System& s, const Stage& stage) {
   }
 }
 
+// The mortar temperature in force at stage `index`: the last stage up to it that sets one, else
+// the scene's (0 when the scene has none).
+double temperature_at(const Scene& scene, std::size_t index) {
+  for (std::size_t k = index + 1; k-- > 0;) {
+    if (scene.stages[k].temperature_K) return *scene.stages[k].temperature_K;
+  }
+  return scene.temperature_K.value_or(0.0);
+}
+
+double mean_diameter_m(const Particles& p) {
+  double sum = 0.0;
+  for (const double r : p.radius) sum += 2.0 * r;
+  return p.size() > 0 ? sum / static_cast<double>(p.size()) : 0.0;
+}
+
+double max_density(const ContactModel& model) {
+  double rho = 0.0;
+  for (const auto& m : model.materials()) rho = std::max(rho, m.density_kg_m3);
+  return rho;
+}
+
+// Inertial number of the device's loading (dem/speedup.h): the gyratory's shear rate is the tilt
+// times the gyration rate under the ram pressure; the roller's is the drum's rotation rate under
+// its load spread over the drum's width and a contact arc of a tenth of its radius (an estimate).
+double device_inertial_number(const Scene& scene, const System& sys) {
+  const double d = mean_diameter_m(sys.particles());
+  const double rho = max_density(sys.model());
+  if (scene.gyratory) {
+    return inertial_number(scene.gyratory->tilt_rad * scene.gyratory->rate_rad_s, d, rho, scene.gyratory->pressure_Pa);
+  }
+  if (scene.roller) {
+    const Wall& drum = sys.walls()[scene.roller->drum];
+    const double width = std::isfinite(drum.half_length_m) ? 2.0 * drum.half_length_m : 0.2;
+    const double pressure = scene.roller->load_N / (width * 0.1 * drum.radius_m);
+    return inertial_number(scene.roller->speed_m_s / drum.radius_m, d, rho, pressure);
+  }
+  return 0.0;
+}
 
 }  // namespace
 
@@ -105,12 +145,34 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   summary.particles = sys.particles().size();
   const double dt = scene.options.dt_s;
 
+  // The compaction device's recorder, when the scene has one.
+  const std::string comment = fmt::format("# scene {}; {}{}\n", scene.name, scene.speedup.describe(),
+                                          scene.temperature_extrapolated ? "; mortar constants EXTRAPOLATED outside their table" : "");
+  std::optional<GyrationRecorder> gyratory;
+  std::optional<RollerRecorder> roller;
+  if (scene.gyratory) gyratory.emplace(*scene.gyratory, folder / "gyrations.csv", comment);
+  if (scene.roller) roller.emplace(*scene.roller, folder, comment);
+  auto device_state = [&] { return gyratory ? gyratory->save() : roller ? roller->save() : std::string(); };
+  if (scene.gyratory || scene.roller) {
+    summary.inertial_number = device_inertial_number(scene, sys);
+    if (summary.inertial_number > kQuasiStaticInertialNumber) {
+      spdlog::warn("inertial number {:.2g} > {:g}: the loading is no longer quasi-static ({}); lower the time compression "
+                   "or the density scale",
+                   summary.inertial_number, kQuasiStaticInertialNumber, scene.speedup.describe());
+    }
+  }
+
   const auto checkpoint = folder / "checkpoint.bin";
   const auto history = folder / "history.csv";
   PvdSeries pvd(folder / "particles.pvd");
   RunProgress progress;
   if (options.resume && std::filesystem::exists(checkpoint)) {
-    read_checkpoint(checkpoint, sys, progress);
+    const std::string device = read_checkpoint(checkpoint, sys, progress);
+    if (gyratory) {
+      gyratory->restore(device);
+      gyratory->write_table();
+    }
+    if (roller) roller->restore(device);
     pvd.load();
     pvd.truncate_after(sys.time_s());
     trim_history(history, sys.step_count());
@@ -124,6 +186,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     progress.next_snapshot_s = scene.output.snapshot_every_s;
     progress.next_history_s = scene.output.history_every_s;
     progress.next_checkpoint_s = scene.output.checkpoint_every_s;
+    if (gyratory) gyratory->write_table();
   }
   std::ofstream history_out(history, std::ios::app);
 
@@ -136,19 +199,26 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   };
   auto save = [&] {
     history_out.flush();
-    write_checkpoint(checkpoint, sys, progress);
+    write_checkpoint(checkpoint, sys, progress, device_state());
   };
   bool stopped = false;
   for (; progress.stage < scene.stages.size() && !stopped; ++progress.stage, progress.stage_started = false) {
     const Stage& stage = scene.stages[progress.stage];
-    if (stage.temperature_K) {
-      const auto at = scene.mortar_table->at(*stage.temperature_K, scene.extrapolation);
+    const double temperature_K = temperature_at(scene, progress.stage);
+    // On resume the temperature of the stage (or the last stage before it that set one) is set again.
+    if (stage.temperature_K || (summary.resumed && scene.mortar_table && temperature_K != scene.temperature_K.value_or(0.0))) {
+      const auto at = scene.mortar_table->at(temperature_K, scene.extrapolation);
       if (at.extrapolated) spdlog::warn("stage '{}': {:.1f} C is outside the mortar table; its constants are extrapolated",
-                                        stage.name, *stage.temperature_K - 273.15);
-      sys.set_mortar(at.burgers, *stage.temperature_K);
+                                        stage.name, temperature_K - 273.15);
+      sys.set_mortar(scene.speedup.compress(at.burgers), temperature_K);
     }
     if (!progress.stage_started) {
       apply_motions(sys, stage);
+      if (stage.gyrations > 0) {
+        gyratory->start(sys);
+        gyratory->begin_stage();
+      }
+      if (stage.pass != 0 || stage.drum_rest) roller->start_pass(sys, stage.pass, temperature_K);
       progress.stage_started = true;
       progress.stage_start_s = sys.time_s();
     }
@@ -159,6 +229,9 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     StageResult result{stage.name, 0.0, false};
     while (sys.step_count() - start_step < stage_steps) {
       sys.step();
+      // The device sees every step before any checkpoint of it, so a resumed run sums the same.
+      if (stage.gyrations > 0 && gyratory->after_step(sys, stage.gyrations, stage.stop_height_m, temperature_K)) break;
+      if (stage.pass != 0) roller->after_step(sys);
       const long long taken = sys.step_count() - start_step;
       const bool every_100 = sys.step_count() % 100 == 0;
       if (scene.output.history_every_s > 0 ? sys.time_s() >= progress.next_history_s - 0.5 * dt : every_100) {
@@ -174,7 +247,8 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
         save();
       }
       if (every_100) bar.update(static_cast<double>(taken));
-      if (stage.settle && taken % stage.settle->check_every == 0 && kinetic_ratio(sys) < stage.settle->kinetic_ratio) {
+      if (stage.settle && taken % stage.settle->check_every == 0 && static_cast<double>(taken) * dt >= stage.settle->min_time_s &&
+          kinetic_ratio(sys) < stage.settle->kinetic_ratio) {
         result.settled = true;
         break;
       }
@@ -194,6 +268,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
       spdlog::warn("stage '{}' did not settle within {} s (kinetic ratio {:.3g} > {:.3g})", stage.name, length,
                    kinetic_ratio(sys), stage.settle->kinetic_ratio);
     }
+    if (stage.pass != 0) roller->end_pass(sys, temperature_K);
     result.end_time_s = sys.time_s();
     summary.stages.push_back(result);
     spdlog::info("stage '{}' done at t = {:.6g} s", stage.name, sys.time_s());
@@ -202,6 +277,11 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   summary.steps = sys.step_count() - first_step;
   summary.simulated_s = sys.time_s();
   summary.finished = !stopped;
+  if (gyratory) {
+    summary.gyrations = gyratory->rows();
+    summary.stop_height_reached = gyratory->stop_reached();
+  }
+  if (roller) summary.passes = roller->rows();
   summary.particle_steps_per_s =
       summary.loop_wall_s > 0 ? static_cast<double>(summary.steps) * static_cast<double>(summary.particles) / summary.loop_wall_s : 0.0;
   if (stopped) {

@@ -1,5 +1,6 @@
 // Runs a scene's stages with its outputs: ParaView snapshots (.pvd of .vtp), a CSV history (time,
-// energy, contacts, every wall's position and force), the resolved scene, and atomic checkpoints.
+// energy, contacts, every wall's position and force), the resolved scene, atomic checkpoints, and
+// the compaction device's tables (gyrations.csv; passes.csv and sector_voids.csv).
 // A run stopped by Ctrl-C writes a checkpoint and throws Cancelled; `resume` continues a killed or
 // stopped run from its last checkpoint, bit for bit, trimming outputs written after it.
 #pragma once
@@ -40,6 +41,10 @@ struct RunSummary {
   bool finished = false;          // false when max_steps stopped it
   std::size_t particles = 0;
   std::vector<StageResult> stages;
+  double inertial_number = 0.0;         // the device's estimate (0 without a device)
+  std::vector<GyrationRow> gyrations;   // with a gyratory device (also gyrations.csv)
+  std::vector<PassRow> passes;          // with a roller (also passes.csv, sector_voids.csv)
+  bool stop_height_reached = false;
 };
 
 RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunOptions& options);

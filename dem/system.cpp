@@ -664,7 +664,7 @@ std::size_t System::slot_of(std::int64_t id) const {
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 4;
+constexpr std::uint32_t kStateVersion = 5;
 }
 
 std::string System::save_state() const {
@@ -708,8 +708,18 @@ std::string System::save_state() const {
     w.put(wall.servo_target_N);
     w.put(wall.servo_gain_m_per_Ns);
     w.put(wall.servo_max_speed_m_s);
+    w.put(wall.servo_integral_time_s);
+    w.put(wall.servo_integral_Ns);
     w.put(wall.force);
     w.put(wall.torque);
+    w.put(wall.gyrating);
+    w.put(wall.gyration_up);
+    w.put(wall.gyration_ref);
+    for (const double v : {wall.gyration_tilt_rad, wall.gyration_rate_rad_s, wall.gyration_phase_rad}) w.put(v);
+    w.put(wall.floating);
+    w.put(wall.float_axis);
+    w.put(wall.float_mass_kg);
+    w.put(wall.float_load_N);
   }
   neighbors_.save(w);
   w.put(shear_);
@@ -776,8 +786,18 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
     wall.servo_target_N = r.get<double>();
     wall.servo_gain_m_per_Ns = r.get<double>();
     wall.servo_max_speed_m_s = r.get<double>();
+    wall.servo_integral_time_s = r.get<double>();
+    wall.servo_integral_Ns = r.get<double>();
     wall.force = r.get<Vec3>();
     wall.torque = r.get<Vec3>();
+    wall.gyrating = r.get<bool>();
+    wall.gyration_up = r.get<Vec3>();
+    wall.gyration_ref = r.get<Vec3>();
+    for (double* v : {&wall.gyration_tilt_rad, &wall.gyration_rate_rad_s, &wall.gyration_phase_rad}) *v = r.get<double>();
+    wall.floating = r.get<bool>();
+    wall.float_axis = r.get<Vec3>();
+    wall.float_mass_kg = r.get<double>();
+    wall.float_load_N = r.get<double>();
   }
   neighbors_.restore(r);
   r.get(shear_);

@@ -1,7 +1,12 @@
 // Rigid walls the particles touch: infinite planes, the inner wall of a cylinder (a mould) and the
-// outer surface of a finite drum (a roller). Walls move with a prescribed velocity and rotation, or,
-// for planes, under force control: a servo that moves the plane along its normal to hold a force
-// (a pressure times an area). Forces and torques from the particles are recorded on every wall.
+// outer surface of a finite drum (a roller, with flat ends and rims). Walls move with a prescribed velocity and rotation, or
+// - for planes, under force control: a servo that moves the plane along its normal to hold a force
+//   (a pressure times an area), the gyratory compactor's ram;
+// - for cylinders, gyrating: the axis tilted from the vertical by a fixed angle, the tilt's direction
+//   turning about the vertical without spin (the gyratory mould, PHYSICS.md §7);
+// - for any wall, floating: free to move along one direction as a body of given mass under a load and
+//   the particles' push (the roller drum under its weight).
+// Forces and torques from the particles are recorded on every wall.
 // Triangle-mesh (STL) walls are not supported yet (docs/dem.md).
 #pragma once
 
@@ -27,12 +32,32 @@ struct Wall {
   Vec3 velocity = Vec3::Zero();  // translation of `point` [m/s]
   Vec3 omega = Vec3::Zero();     // rotation about `point` [rad/s]
 
-  // Force control (planes): the plane moves along `axis` at v = gain (F_target - F) clamped to
-  // max speed, where F is the particles' push on it along -axis.
+  // Force control (planes): the plane moves along `axis` at v = gain (e + integral(e dt) / T_i)
+  // clamped to max speed, where e = F_target - F and F is the particles' push on it along -axis.
+  // T_i = 0 is a proportional servo (it lags by v / gain while the sample yields); with T_i the
+  // error's mean goes to zero (the integral stops while the speed is clamped: no wind-up).
   bool servo = false;
   double servo_target_N = 0.0;
   double servo_gain_m_per_Ns = 0.0;
   double servo_max_speed_m_s = 0.0;
+  double servo_integral_time_s = 0.0;
+  double servo_integral_Ns = 0.0;
+
+  // Gyration (cylinders): axis = cos(tilt) up + sin(tilt) (cos(phase) ref + sin(phase) up x ref),
+  // phase advancing at `gyration_rate_rad_s`; the mould turns with omega = rate (up - axis), the
+  // rotation that carries the axis round without spinning the mould about it.
+  bool gyrating = false;
+  Vec3 gyration_up = Vec3::UnitZ();
+  Vec3 gyration_ref = Vec3::UnitX();   // unit, normal to up: the tilt's direction at phase 0
+  double gyration_tilt_rad = 0.0;
+  double gyration_rate_rad_s = 0.0;
+  double gyration_phase_rad = 0.0;      // cumulative (2 pi per gyration)
+
+  // Floating: the velocity along `float_axis` (unit) follows m dv/dt = F_particles . axis - load.
+  bool floating = false;
+  Vec3 float_axis = Vec3::UnitZ();
+  double float_mass_kg = 0.0;
+  double float_load_N = 0.0;            // pushes along -float_axis (a weight: m g)
 
   // Recorded each step: total force and torque (about `point`) that the particles exert on it.
   Vec3 force = Vec3::Zero();
@@ -61,11 +86,31 @@ inline bool touch_wall(const Wall& w, const Vec3& x, double r, double range, Wal
     case WallShape::drum: {
       const Vec3 rel = x - w.point;
       const double axial = rel.dot(w.axis);
-      if (std::abs(axial) > w.half_length_m) return false;
       const Vec3 radial = rel - axial * w.axis;
       const double rho = radial.norm();
       if (rho <= 0.0) return false;
       const Vec3 unit = radial / rho;
+      const double beyond = std::abs(axial) - w.half_length_m;  // > 0: past an end of the wall
+      if (beyond > 0.0) {
+        // A mould is open at its ends; a drum is a solid of finite width: its flat end faces and
+        // their rims push spheres beside it (the roller slice's edges).
+        if (w.shape == WallShape::cylinder || beyond >= r + range) return false;
+        const Vec3 end_centre = w.point + std::copysign(w.half_length_m, axial) * w.axis;
+        if (rho <= w.radius_m) {
+          out.overlap_m = r - beyond;
+          out.normal = std::copysign(1.0, -axial) * w.axis;
+          out.point = end_centre + radial;
+        } else {
+          const Vec3 rim = end_centre + w.radius_m * unit;
+          const Vec3 to_rim = rim - x;
+          const double d = to_rim.norm();
+          if (d <= 0.0) return false;
+          out.overlap_m = r - d;
+          out.normal = to_rim / d;
+          out.point = rim;
+        }
+        return out.overlap_m > -range;
+      }
       if (w.shape == WallShape::cylinder) {
         out.overlap_m = r - (w.radius_m - rho);
         out.normal = unit;

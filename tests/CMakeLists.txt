@@ -27,6 +27,7 @@ add_executable(pavetwin_tests
   test_sample_sizes.cpp
   test_evcm_plate.cpp
   test_cooling.cpp
+  test_compaction.cpp
 )
 pavetwin_target(pavetwin_tests)
 target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem Catch2::Catch2)
