@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   app::add_simulate_command(app, global, outcome);
   app::add_fit_burgers_command(app, outcome);
   app::add_generate_command(app, outcome);
+  app::add_imaging_commands(app, outcome);
   app::add_planned_commands(app, outcome);
 
   install_interrupt_handler();

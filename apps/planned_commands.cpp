@@ -20,9 +20,7 @@ struct Planned {
 };
 
 constexpr std::array kPlanned{
-    Planned{"segment", "CT slice stack -> void/mortar/aggregate phases and air-void profiles", "issue 3 (imaging)"},
     Planned{"grains", "label aggregate grains of a segmented stack in 3D", "issue 3 (imaging)"},
-    Planned{"phantom", "write a synthetic CT stack with known voids and grains", "issue 3 (imaging)"},
     Planned{"reconstruct", "grains -> clusters of overlapping spheres with a measured shape error", "issue 6 (reconstruction)"},
     Planned{"compare", "lab versus simulated void profiles and compaction curves", "issue 8 (compare)"},
     Planned{"report", "one self-contained HTML report of a run", "issue 8 (compare)"},

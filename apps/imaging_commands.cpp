@@ -1,0 +1,214 @@
+// `pavetwin segment` (CT stack -> phases and air-void profiles) and `pavetwin phantom` (a synthetic CT
+// stack of a random coated-sphere packing with its exact voids). Thin over imaging/.
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "apps/commands.h"
+#include "common/atomic_file.h"
+#include "common/csv_table.h"
+#include "common/errors.h"
+#include "common/units.h"
+#include "dem/insertion.h"
+#include "imaging/phantom.h"
+#include "imaging/slice_stack.h"
+#include "imaging/void_profile.h"
+
+namespace pavetwin::app {
+namespace {
+
+struct SegmentArgs {
+  std::string stack, out = "out/segment", voxel, glob, core = "cylinder", method = "otsu3", denoise = "none";
+  std::vector<double> circle, thresholds;
+  std::vector<int> raw_size, overlays;
+  int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;
+  double inset = 2.0;
+  bool no_trim = false;
+};
+
+int run_segment(const SegmentArgs& a) {
+  imaging::StackOptions so;
+  so.glob = a.glob;
+  so.first = a.first;
+  so.last = a.last;
+  if (!a.raw_size.empty()) {
+    if (a.raw_size.size() != 3) throw InputError("--raw-size needs WIDTH HEIGHT DEPTH");
+    so.raw_width = a.raw_size[0];
+    so.raw_height = a.raw_size[1];
+    so.raw_depth = a.raw_size[2];
+  }
+  so.raw_bits = a.raw_bits;
+  if (!a.voxel.empty()) so.voxel_m = units::parse_quantity(a.voxel, units::dims::length);
+  const auto stack = imaging::SliceStack::open(a.stack, so);
+  imaging::SegmentOptions o;
+  o.core = a.core == "none" ? imaging::CoreMode::none : a.core == "circle" ? imaging::CoreMode::circle : imaging::CoreMode::cylinder;
+  if (o.core == imaging::CoreMode::circle) {
+    if (a.circle.size() != 3) throw InputError("--core circle needs --core-circle CX CY R (pixels)");
+    o.circle_cx = a.circle[0];
+    o.circle_cy = a.circle[1];
+    o.circle_r = a.circle[2];
+  }
+  o.inset_px = a.inset;
+  o.trim_ends = !a.no_trim;
+  o.method = a.method == "otsu2" ? imaging::ThresholdMethod::otsu2
+             : a.method == "manual" ? imaging::ThresholdMethod::manual
+                                    : imaging::ThresholdMethod::otsu3;
+  o.thresholds = a.thresholds;
+  o.denoise = a.denoise == "median" ? imaging::Denoise::median
+              : a.denoise == "bilateral" ? imaging::Denoise::bilateral
+              : a.denoise == "nlmeans" ? imaging::Denoise::nlmeans
+                                       : imaging::Denoise::none;
+  o.bins = a.bins;
+  o.rings = a.rings;
+  o.sectors = a.sectors;
+  const imaging::VoidProfile p = imaging::segment_stack(stack, o);
+  const std::filesystem::path out = a.out;
+  const auto voxel = stack.voxel_m();
+  std::string csv = voxel ? "slice,z_mid [mm],void [%],mortar [%],aggregate [%],core_pixels\n" : "slice,void [%],mortar [%],aggregate [%],core_pixels\n";
+  for (const auto& s : p.slices) {
+    const std::string z = voxel ? fmt::format("{:.4f},", (s.index - p.first_kept + 0.5) * *voxel * 1e3) : std::string();
+    csv += fmt::format("{},{}{:.4f},{:.4f},{:.4f},{}\n", s.index, z, 100 * s.void_fraction, p.two_phase ? 0.0 : 100 * s.mortar_fraction,
+                       100 * (p.two_phase ? s.mortar_fraction : s.aggregate_fraction), s.core_pixels);
+  }
+  write_file_atomically(out / "profile.csv", csv);
+  std::string binned = "bin,height_from [-],height_to [-],void [%]\n";
+  for (std::size_t b = 0; b < p.binned_void.size(); ++b) {
+    binned += fmt::format("{},{:.5f},{:.5f},{:.4f}\n", b + 1, double(b) / p.binned_void.size(), double(b + 1) / p.binned_void.size(),
+                          100 * p.binned_void[b]);
+  }
+  write_file_atomically(out / "binned_profile.csv", binned);
+  std::string radial = "ring,r_from [-],r_to [-],void [%]\n";
+  for (std::size_t i = 0; i < p.ring_void.size(); ++i) {
+    radial += fmt::format("{},{:.4f},{:.4f},{:.4f}\n", i + 1, double(i) / p.ring_void.size(), double(i + 1) / p.ring_void.size(),
+                          100 * p.ring_void[i]);
+  }
+  write_file_atomically(out / "radial_profile.csv", radial);
+  nlohmann::json j;
+  j["stack"] = stack.name();
+  j["slices"] = stack.depth();
+  j["slices_kept"] = {p.first_kept, p.last_kept};
+  j["size_px"] = {stack.width(), stack.height()};
+  j["bits"] = stack.bits();
+  j["voxel_m"] = voxel ? nlohmann::json(*voxel) : nlohmann::json(nullptr);
+  j["core"] = {{"mode", a.core}, {"cx_px", p.core.cx}, {"cy_px", p.core.cy}, {"r_px", p.core.r}, {"inset_px", o.inset_px}};
+  j["method"] = p.method;
+  j["thresholds"] = p.thresholds;
+  j["denoise"] = a.denoise;
+  j["total_void"] = p.total_void;
+  j["binned_void"] = p.binned_void;
+  j["ring_void"] = p.ring_void;
+  j["sector_void"] = p.sector_void;
+  write_file_atomically(out / "summary.json", j.dump(2) + "\n");
+  std::vector<int> overlays = a.overlays;
+  if (overlays.empty()) overlays = {p.first_kept, (p.first_kept + p.last_kept) / 2, p.last_kept};
+  for (int k : overlays) imaging::write_overlay_png(stack, k, p, o, out / fmt::format("overlay_{:04}.png", k));
+  fmt::print("{}: {} slices ({} kept), {}; thresholds {}; mean air void {:.2f} %\n", stack.name(), stack.depth(),
+             p.last_kept - p.first_kept + 1, p.method, fmt::join(p.thresholds, ", "), 100 * p.total_void);
+  spdlog::info("wrote {}", out.string());
+  return 0;
+}
+
+struct PhantomArgs {
+  std::string out = "out/phantom", voxel = "0.5 mm";
+  std::vector<int> size{200, 200, 60};
+  int count = 600, bits = 8, subsamples = 3;
+  double dmin_mm = 3.0, dmax_mm = 8.0, coat = 1.25, noise = 8.0, blur = 0.7, beam = 0.0, ring_gap_mm = 0.0;
+  unsigned long long seed = 1;
+};
+
+int run_phantom(const PhantomArgs& a) {
+  if (a.size.size() != 3) throw InputError("--size needs WIDTH HEIGHT DEPTH (voxels)");
+  imaging::PhantomOptions o;
+  o.voxel_m = units::parse_quantity(a.voxel, units::dims::length);
+  o.width = a.size[0];
+  o.height = a.size[1];
+  o.depth = a.size[2];
+  o.core_radius_m = 0.45 * std::min(o.width, o.height) * o.voxel_m;
+  o.noise_grey = a.noise;
+  o.blur_px = a.blur;
+  o.beam_hardening = a.beam;
+  o.bits = a.bits;
+  o.subsamples = a.subsamples;
+  o.ring_gap_m = a.ring_gap_mm * 1e-3;
+  o.seed = a.seed;
+  // A random packing in the specimen (dem's insertion of the cores without overlap; the coats may
+  // overlap, as mortar bridges do).
+  std::mt19937_64 rng(a.seed);
+  std::uniform_real_distribution<double> u(a.dmin_mm, a.dmax_mm);
+  std::vector<double> radii;
+  for (int i = 0; i < a.count; ++i) radii.push_back(0.5e-3 * u(rng));
+  dem::InsertionRegion region;
+  region.shape = dem::InsertionRegion::Shape::cylinder;
+  region.centre = dem::Vec3(0.5 * o.width * o.voxel_m, 0.5 * o.height * o.voxel_m, 0.0);
+  region.radius_m = o.core_radius_m;
+  region.lo = dem::Vec3(0, 0, 0);
+  region.hi = dem::Vec3(0, 0, o.depth * o.voxel_m);
+  const auto centres = dem::insert_random(region, radii, a.seed);
+  std::vector<imaging::PhantomSphere> spheres;
+  std::string csv = "x [mm],y [mm],z [mm],radius [mm],core_radius [mm]\n";
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    spheres.push_back({centres[i].x(), centres[i].y(), centres[i].z(), radii[i] * a.coat, radii[i]});
+    csv += fmt::format("{:.5f},{:.5f},{:.5f},{:.5f},{:.5f}\n", centres[i].x() * 1e3, centres[i].y() * 1e3, centres[i].z() * 1e3,
+                       radii[i] * a.coat * 1e3, radii[i] * 1e3);
+  }
+  const imaging::PhantomTruth t = imaging::write_phantom(spheres, o, a.out);
+  write_file_atomically(std::filesystem::path(a.out) / "spheres.csv", csv);
+  fmt::print("{}: {} slices of {}x{} px at {} mm, {} spheres; true air void {:.2f} % (truth.csv)\n", a.out, o.depth, o.width,
+             o.height, o.voxel_m * 1e3, spheres.size(), 100 * t.total_void);
+  return 0;
+}
+
+}  // namespace
+
+void add_imaging_commands(CLI::App& app, Outcome& outcome) {
+  auto s = std::make_shared<SegmentArgs>();
+  CLI::App* seg = app.add_subcommand("segment", "CT slice stack -> void/mortar/aggregate phases and air-void profiles");
+  seg->add_option("stack", s->stack, "folder of slices, multi-page TIFF, .mhd/.mha or .raw")->required();
+  seg->add_option("--out", s->out, "output folder");
+  seg->add_option("--voxel", s->voxel, "voxel size with its unit, e.g. \"0.1 mm\" (default: the stack's metadata)");
+  seg->add_option("--glob", s->glob, "file-name pattern in a folder, e.g. \"*.tif\"");
+  seg->add_option("--first", s->first, "first slice (after sorting)");
+  seg->add_option("--last", s->last, "last slice (inclusive; -1: the end)");
+  seg->add_option("--raw-size", s->raw_size, "raw files: WIDTH HEIGHT DEPTH")->expected(3);
+  seg->add_option("--raw-bits", s->raw_bits, "raw files: 8 or 16");
+  seg->add_option("--core", s->core, "specimen cross-section: cylinder (found), circle (given), none (the whole frame)")
+      ->check(CLI::IsMember({"cylinder", "circle", "none"}));
+  seg->add_option("--core-circle", s->circle, "CX CY R in pixels, with --core circle")->expected(3);
+  seg->add_option("--inset", s->inset, "margin inside the core's edge [px]");
+  seg->add_flag("--no-trim", s->no_trim, "keep empty or partial end slices");
+  seg->add_option("--method", s->method, "otsu3 (void|mortar|aggregate), otsu2 (void|solid) or manual")
+      ->check(CLI::IsMember({"otsu3", "otsu2", "manual"}));
+  seg->add_option("--thresholds", s->thresholds, "manual grey thresholds (1 or 2)");
+  seg->add_option("--denoise", s->denoise, "none, median, bilateral, nlmeans")->check(CLI::IsMember({"none", "median", "bilateral", "nlmeans"}));
+  seg->add_option("--bins", s->bins, "slices of the binned profile (the paper: 30)");
+  seg->add_option("--rings", s->rings, "radial rings");
+  seg->add_option("--sectors", s->sectors, "angular sectors");
+  seg->add_option("--overlay", s->overlays, "slices to draw as PNG overlays (default: first, middle, last kept)");
+  seg->callback([s, &outcome] { outcome.exit_code = run_segment(*s); });
+
+  auto p = std::make_shared<PhantomArgs>();
+  CLI::App* ph = app.add_subcommand("phantom", "write a synthetic CT stack of a coated-sphere packing with its exact voids");
+  ph->add_option("--out", p->out, "output folder (slices, truth.csv, spheres.csv)");
+  ph->add_option("--size", p->size, "WIDTH HEIGHT DEPTH in voxels")->expected(3);
+  ph->add_option("--voxel", p->voxel, "voxel size with its unit");
+  ph->add_option("--count", p->count, "spheres");
+  ph->add_option("--min-diameter", p->dmin_mm, "aggregate core diameter range [mm]");
+  ph->add_option("--max-diameter", p->dmax_mm, "[mm]");
+  ph->add_option("--coat", p->coat, "mortar coat factor (coat radius / core radius)");
+  ph->add_option("--noise", p->noise, "Gaussian noise sigma [grey levels of 8 bit]");
+  ph->add_option("--blur", p->blur, "in-plane Gaussian blur sigma [px]");
+  ph->add_option("--beam-hardening", p->beam, "cupping b: intensity x (1 + b (r/R)^2)");
+  ph->add_option("--ring-gap", p->ring_gap_mm, "a container ring this far outside the specimen [mm] (0: none)");
+  ph->add_option("--bits", p->bits, "8 or 16")->check(CLI::IsMember({8, 16}));
+  ph->add_option("--subsamples", p->subsamples, "partial-volume sub-samples per voxel edge");
+  ph->add_option("--seed", p->seed, "random seed");
+  ph->callback([p, &outcome] { outcome.exit_code = run_phantom(*p); });
+}
+
+}  // namespace pavetwin::app

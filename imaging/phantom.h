@@ -1,0 +1,47 @@
+// Synthetic CT stacks of a sphere packing with known phases: the ground truth for the imaging tests
+// and a sample stack until a real asphalt scan ships. Each sphere is an aggregate core of radius
+// `core_m` inside a mortar coat of radius `radius_m`; everything else inside the specimen cylinder
+// is air void; outside it is air (and, optionally, a container ring separated by an air gap).
+// Partial volume: every voxel is the mean of s^3 sub-samples; then an in-plane Gaussian blur, a
+// radial "cupping" of beam hardening (intensity x (1 + b (r/R)^2)) and Gaussian noise. The exact
+// void fraction of every slice inside the specimen is counted from the same sub-samples and
+// written beside the slices (truth.csv).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace pavetwin::imaging {
+
+struct PhantomSphere {
+  double x_m, y_m, z_m;
+  double radius_m;  // the coat (mortar) radius
+  double core_m;    // the aggregate core radius (<= radius_m)
+};
+
+struct PhantomOptions {
+  double voxel_m = 0.5e-3;
+  int width = 200, height = 200, depth = 60;   // voxels; z of slice k spans [k, k+1) voxels from z = 0
+  double core_radius_m = 0.045;                // specimen cylinder about the frame's centre
+  double ring_gap_m = 0.0;                     // > 0: a container ring this far outside the specimen
+  double ring_thickness_m = 0.003;
+  int subsamples = 3;
+  double void_grey = 40, mortar_grey = 120, aggregate_grey = 200, ring_grey = 235;
+  double blur_px = 0.7;                        // Gaussian sigma, in-plane
+  double noise_grey = 8.0;                     // Gaussian sigma
+  double beam_hardening = 0.0;                 // b of the cupping
+  int bits = 8;                                // 8 or 16 (16: greys x 257)
+  std::uint64_t seed = 1;
+};
+
+struct PhantomTruth {
+  std::vector<double> void_fraction;  // per slice, inside the specimen cylinder
+  double total_void = 0;
+};
+
+// Writes slice_0000.tif ... and truth.csv into `folder`; returns the truth.
+PhantomTruth write_phantom(const std::vector<PhantomSphere>& spheres, const PhantomOptions& options,
+                           const std::filesystem::path& folder);
+
+}  // namespace pavetwin::imaging

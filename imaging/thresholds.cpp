@@ -1,0 +1,101 @@
+// Otsu thresholds on binned histograms.
+#include "imaging/thresholds.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common/errors.h"
+
+namespace pavetwin::imaging {
+
+double Histogram::bin_width() const { return static_cast<double>(hi - lo + 1) / static_cast<double>(counts.size()); }
+
+std::uint64_t Histogram::total() const {
+  std::uint64_t n = 0;
+  for (auto c : counts) n += c;
+  return n;
+}
+
+Histogram make_histogram(std::uint32_t lo, std::uint32_t hi, int bins) {
+  Histogram h;
+  h.lo = lo;
+  h.hi = std::max(hi, lo);
+  h.counts.assign(static_cast<std::size_t>(std::clamp<long>(bins, 1, static_cast<long>(h.hi - h.lo + 1))), 0);
+  return h;
+}
+
+void add_to_histogram(Histogram& h, std::uint16_t v) {
+  if (v < h.lo || v > h.hi) return;
+  const auto b = static_cast<std::size_t>((v - h.lo) / h.bin_width());
+  ++h.counts[std::min(b, h.counts.size() - 1)];
+}
+
+namespace {
+
+struct Prefix {
+  std::vector<double> w, m;  // cumulative counts and first moments (by bin centre)
+  double class_var(std::size_t a, std::size_t b) const {  // between-class term of bins [a, b)
+    const double n = w[b] - w[a];
+    if (n <= 0.0) return 0.0;
+    const double mu = m[b] - m[a];
+    return mu * mu / n;
+  }
+};
+
+Prefix prefix(const Histogram& h) {
+  Prefix p;
+  p.w.assign(h.counts.size() + 1, 0.0);
+  p.m.assign(h.counts.size() + 1, 0.0);
+  for (std::size_t b = 0; b < h.counts.size(); ++b) {
+    p.w[b + 1] = p.w[b] + static_cast<double>(h.counts[b]);
+    p.m[b + 1] = p.m[b] + static_cast<double>(h.counts[b]) * (static_cast<double>(b) + 0.5);
+  }
+  return p;
+}
+
+std::uint32_t grey_at_bin(const Histogram& h, std::size_t b) {
+  return static_cast<std::uint32_t>(std::lround(h.value_of(static_cast<double>(b))));
+}
+
+}  // namespace
+
+std::uint32_t otsu_threshold(const Histogram& h) {
+  if (h.total() == 0) throw InputError("Otsu threshold: the histogram is empty (no voxels inside the mask)");
+  const Prefix p = prefix(h);
+  const std::size_t n = h.counts.size();
+  double best = -1.0;
+  std::size_t at = 1;
+  for (std::size_t t = 1; t < n; ++t) {
+    const double v = p.class_var(0, t) + p.class_var(t, n);
+    if (v > best) {
+      best = v;
+      at = t;
+    }
+  }
+  return grey_at_bin(h, at);
+}
+
+std::vector<std::uint32_t> multi_otsu_3(const Histogram& h) {
+  if (h.total() == 0) throw InputError("multi-level Otsu: the histogram is empty (no voxels inside the mask)");
+  const Prefix p = prefix(h);
+  const std::size_t n = h.counts.size();
+  if (n < 3) throw InputError("multi-level Otsu: fewer than 3 grey levels; the stack cannot hold three phases");
+  double best = -1.0;
+  std::size_t a0 = 1, a1 = 2;
+  for (std::size_t t0 = 1; t0 + 1 < n; ++t0) {
+    const double first = p.class_var(0, t0);
+    for (std::size_t t1 = t0 + 1; t1 < n; ++t1) {
+      const double v = first + p.class_var(t0, t1) + p.class_var(t1, n);
+      if (v > best) {
+        best = v;
+        a0 = t0;
+        a1 = t1;
+      }
+    }
+  }
+  return {grey_at_bin(h, a0), grey_at_bin(h, a1)};
+}
+
+}  // namespace pavetwin::imaging

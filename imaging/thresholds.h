@@ -1,0 +1,30 @@
+// Grey-level thresholds from a histogram of the whole volume (never per slice, so intensity drift
+// is not hidden): Otsu's two-class threshold and the three-class multi-level Otsu (exhaustive over
+// a binned histogram: 256 bins for 8-bit data, 1024 for 16-bit, so a 16-bit volume's threshold
+// costs milliseconds, not the minutes of a 65 536-bin search).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace pavetwin::imaging {
+
+struct Histogram {
+  std::uint32_t lo = 0, hi = 0;        // grey range covered: bin b holds [lo + b w, lo + (b+1) w)
+  std::vector<std::uint64_t> counts;
+  double bin_width() const;
+  double value_of(double bin) const { return lo + bin * bin_width(); }
+  std::uint64_t total() const;
+};
+
+// A histogram of `bins` bins over [lo, hi] (inclusive).
+Histogram make_histogram(std::uint32_t lo, std::uint32_t hi, int bins);
+void add_to_histogram(Histogram& h, std::uint16_t value);
+
+// Thresholds as grey values t: class k holds values v with t[k-1] <= v < t[k].
+// Two classes (Otsu 1979, between-class variance maximised).
+std::uint32_t otsu_threshold(const Histogram& h);
+// Three classes: two thresholds (t0 < t1), exhaustive multi-level Otsu.
+std::vector<std::uint32_t> multi_otsu_3(const Histogram& h);
+
+}  // namespace pavetwin::imaging

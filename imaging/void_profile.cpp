@@ -1,0 +1,268 @@
+// Core detection, global segmentation and void profiles (OpenCV for filters and contours).
+#include "imaging/void_profile.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
+
+#include "common/errors.h"
+#include "imaging/thresholds.h"
+
+namespace pavetwin::imaging {
+namespace {
+
+cv::Mat to_mat(const Slice& s) {
+  cv::Mat m(s.height, s.width, CV_16U);
+  for (int y = 0; y < s.height; ++y) std::copy_n(s.pixels.data() + static_cast<std::size_t>(y) * s.width, s.width, m.ptr<std::uint16_t>(y));
+  return m;
+}
+
+// Denoising on a slice (16-bit data goes through 8 bits for the filters that need it only when the
+// data is 8-bit; otherwise median works on 16 bits and the others on float).
+Slice denoise(const Slice& s, Denoise d, int bits) {
+  if (d == Denoise::none) return s;
+  cv::Mat m = to_mat(s), out;
+  if (d == Denoise::median) {
+    cv::medianBlur(m, out, 3);
+  } else if (d == Denoise::bilateral) {
+    cv::Mat f;
+    m.convertTo(f, CV_32F);
+    cv::Mat g;
+    cv::bilateralFilter(f, g, 5, bits == 8 ? 20.0 : 20.0 * 257.0, 2.0);
+    g.convertTo(out, CV_16U);
+  } else {
+    if (bits != 8) throw InputError("non-local means denoising is for 8-bit stacks here; use median or bilateral for 16-bit");
+    cv::Mat m8, o8;
+    m.convertTo(m8, CV_8U);
+    cv::fastNlMeansDenoising(m8, o8, 10.0f, 5, 15);
+    o8.convertTo(out, CV_16U);
+  }
+  Slice r = s;
+  for (int y = 0; y < s.height; ++y) std::copy_n(out.ptr<std::uint16_t>(y), s.width, r.pixels.data() + static_cast<std::size_t>(y) * s.width);
+  return r;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+std::optional<CoreCircle> detect_core_in_slice(const Slice& s, double solid_threshold) {
+  cv::Mat bin(s.height, s.width, CV_8U);
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) bin.at<std::uint8_t>(y, x) = s.at(x, y) >= solid_threshold ? 255 : 0;
+  }
+  // Bridge the voids so the specimen is one region.
+  const int k = std::max(3, std::min(s.width, s.height) / 20) | 1;
+  cv::morphologyEx(bin, bin, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {k, k}));
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> tree;
+  cv::findContours(bin, contours, tree, cv::RETR_TREE, cv::CHAIN_APPROX_SIMPLE);
+  double best = 0.0;
+  int at = -1;
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    const double area = std::abs(cv::contourArea(contours[i]));
+    // A ring (a container wall) has a hole nearly its own size: skip it.
+    bool ring = false;
+    for (int c = tree[i][2]; c >= 0; c = tree[static_cast<std::size_t>(c)][0]) {
+      if (std::abs(cv::contourArea(contours[static_cast<std::size_t>(c)])) > 0.5 * area) ring = true;
+    }
+    if (!ring && area > best) {
+      best = area;
+      at = static_cast<int>(i);
+    }
+  }
+  if (at < 0 || best < 0.01 * s.width * s.height) return std::nullopt;
+  cv::Point2f c;
+  float r = 0;
+  cv::minEnclosingCircle(contours[static_cast<std::size_t>(at)], c, r);
+  return CoreCircle{c.x, c.y, r};
+}
+
+VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
+  if (stack.depth() == 0) throw InputError(fmt::format("{}: the stack is empty", stack.name()));
+  VoidProfile out;
+  const int w = stack.width(), h = stack.height();
+  const std::uint32_t top = stack.bits() == 8 ? 255u : 65535u;
+  // Pass 1a: the core.
+  if (o.core == CoreMode::circle) {
+    if (!(o.circle_r > 0)) throw InputError("core circle: the radius must be positive (pixels)");
+    out.core = {o.circle_cx, o.circle_cy, o.circle_r};
+  } else if (o.core == CoreMode::cylinder) {
+    // The solid/background split from a histogram of sampled slices.
+    Histogram hs = make_histogram(0, top, stack.bits() == 8 ? 256 : 1024);
+    for (int k = 0; k < stack.depth(); k += std::max(1, o.sample_every)) {
+      for (auto v : stack.read(k).pixels) add_to_histogram(hs, v);
+    }
+    const double t = otsu_threshold(hs);
+    std::vector<double> cx, cy, r;
+    for (int k = 0; k < stack.depth(); k += std::max(1, o.sample_every)) {
+      if (const auto c = detect_core_in_slice(denoise(stack.read(k), Denoise::median, stack.bits()), t)) {
+        cx.push_back(c->cx);
+        cy.push_back(c->cy);
+        r.push_back(c->r);
+      }
+    }
+    if (r.empty()) {
+      throw InputError(fmt::format("{}: no specimen cross-section found in the sampled slices; give --core none (a crop inside "
+                                   "the material) or --core-circle CX CY R (pixels)",
+                                   stack.name()));
+    }
+    out.core = {median(cx), median(cy), median(r)};
+  }
+  const bool masked = o.core != CoreMode::none;
+  const double rin = masked ? out.core.r - o.inset_px : 0.0;
+  if (masked && rin <= 1.0) throw InputError(fmt::format("{}: the core radius after the inset is below one pixel", stack.name()));
+  auto inside = [&](int x, int y) {
+    if (!masked) return true;
+    const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
+    return dx * dx + dy * dy <= rin * rin;
+  };
+  // Pass 1b: the histogram of the whole volume inside the core.
+  Histogram hist = make_histogram(0, top, stack.bits() == 8 ? 256 : 1024);
+  for (int k = 0; k < stack.depth(); ++k) {
+    const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (inside(x, y)) add_to_histogram(hist, s.at(x, y));
+      }
+    }
+  }
+  if (hist.total() == 0) throw InputError(fmt::format("{}: no voxels inside the core; check the core circle or inset", stack.name()));
+  switch (o.method) {
+    case ThresholdMethod::otsu2:
+      out.thresholds = {static_cast<double>(otsu_threshold(hist))};
+      out.method = "Otsu, 2 classes (void | solid), whole-volume histogram";
+      break;
+    case ThresholdMethod::otsu3: {
+      const auto t = multi_otsu_3(hist);
+      out.thresholds = {static_cast<double>(t[0]), static_cast<double>(t[1])};
+      out.method = "multi-level Otsu, 3 classes (void | mortar | aggregate), whole-volume histogram";
+      break;
+    }
+    case ThresholdMethod::manual:
+      if (o.thresholds.empty() || o.thresholds.size() > 2 || (o.thresholds.size() == 2 && o.thresholds[0] >= o.thresholds[1])) {
+        throw InputError("manual thresholds: give one (void | solid) or two increasing values (void | mortar | aggregate)");
+      }
+      out.thresholds = o.thresholds;
+      out.method = "manual thresholds";
+      break;
+  }
+  out.two_phase = out.thresholds.size() == 1;
+  // Pass 2: classify and count.
+  const int rings = masked ? std::max(1, o.rings) : 0;
+  const int sectors = masked ? std::max(1, o.sectors) : 0;
+  std::vector<double> ring_void(static_cast<std::size_t>(rings), 0.0), ring_all(static_cast<std::size_t>(rings), 0.0);
+  std::vector<double> sec_void(static_cast<std::size_t>(sectors), 0.0), sec_all(static_cast<std::size_t>(sectors), 0.0);
+  std::vector<SliceResult> all;
+  for (int k = 0; k < stack.depth(); ++k) {
+    const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+    SliceResult r;
+    r.index = k;
+    long n_void = 0, n_mortar = 0, n_agg = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (!inside(x, y)) continue;
+        const double v = s.at(x, y);
+        const int phase = v < out.thresholds[0] ? 0 : (out.two_phase || v < out.thresholds[1] ? 1 : 2);
+        (phase == 0 ? n_void : phase == 1 ? n_mortar : n_agg) += 1;
+      }
+    }
+    r.core_pixels = n_void + n_mortar + n_agg;
+    if (r.core_pixels > 0) {
+      r.void_fraction = static_cast<double>(n_void) / static_cast<double>(r.core_pixels);
+      r.mortar_fraction = static_cast<double>(n_mortar) / static_cast<double>(r.core_pixels);
+      r.aggregate_fraction = static_cast<double>(n_agg) / static_cast<double>(r.core_pixels);
+    }
+    all.push_back(r);
+  }
+  // Trim empty or partial end slices (their solid below half of the median).
+  int first = 0, last = stack.depth() - 1;
+  if (o.trim_ends) {
+    std::vector<double> solid;
+    for (const auto& r : all) solid.push_back(1.0 - r.void_fraction);
+    const double med = median(solid);
+    while (first < last && 1.0 - all[static_cast<std::size_t>(first)].void_fraction < 0.5 * med) ++first;
+    while (last > first && 1.0 - all[static_cast<std::size_t>(last)].void_fraction < 0.5 * med) --last;
+  }
+  out.first_kept = first;
+  out.last_kept = last;
+  out.slices.assign(all.begin() + first, all.begin() + last + 1);
+  // Rings and sectors over the kept slices (a third pass over those only).
+  if (masked) {
+    for (int k = first; k <= last; ++k) {
+      const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          if (!inside(x, y)) continue;
+          const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
+          const auto ring = std::min<std::size_t>(static_cast<std::size_t>(std::sqrt(dx * dx + dy * dy) / rin * rings), rings - 1);
+          double ang = std::atan2(-dy, dx);  // image y runs down
+          if (ang < 0) ang += 2 * std::numbers::pi;
+          const auto sec = std::min<std::size_t>(static_cast<std::size_t>(ang / (2 * std::numbers::pi) * sectors), sectors - 1);
+          const bool is_void = s.at(x, y) < out.thresholds[0];
+          ring_all[ring] += 1;
+          sec_all[sec] += 1;
+          if (is_void) {
+            ring_void[ring] += 1;
+            sec_void[sec] += 1;
+          }
+        }
+      }
+    }
+    for (int i = 0; i < rings; ++i) out.ring_void.push_back(ring_all[i] > 0 ? ring_void[i] / ring_all[i] : 0.0);
+    for (int i = 0; i < sectors; ++i) out.sector_void.push_back(sec_all[i] > 0 ? sec_void[i] / sec_all[i] : 0.0);
+  }
+  // Binned profile and total, voxel-weighted.
+  const int n = static_cast<int>(out.slices.size());
+  const int bins = std::clamp(o.bins, 1, n);
+  out.binned_void.assign(static_cast<std::size_t>(bins), 0.0);
+  std::vector<double> bin_pixels(static_cast<std::size_t>(bins), 0.0);
+  double tv = 0, tp = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto b = static_cast<std::size_t>(std::min(bins - 1, i * bins / n));
+    const auto& r = out.slices[static_cast<std::size_t>(i)];
+    out.binned_void[b] += r.void_fraction * r.core_pixels;
+    bin_pixels[b] += r.core_pixels;
+    tv += r.void_fraction * r.core_pixels;
+    tp += r.core_pixels;
+  }
+  for (int b = 0; b < bins; ++b) out.binned_void[b] = bin_pixels[b] > 0 ? out.binned_void[b] / bin_pixels[b] : 0.0;
+  out.total_void = tp > 0 ? tv / tp : 0.0;
+  return out;
+}
+
+void write_overlay_png(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o,
+                       const std::filesystem::path& file) {
+  const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+  cv::Mat img(s.height, s.width, CV_8UC3);
+  const double scale = stack.bits() == 8 ? 1.0 : 1.0 / 257.0;
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      const double v = s.at(x, y);
+      const auto g = static_cast<std::uint8_t>(std::clamp(v * scale, 0.0, 255.0));
+      cv::Vec3b c(g, g, g);
+      if (v < p.thresholds[0]) {
+        c = cv::Vec3b(40, 40, 220);  // void: red (BGR)
+      } else if (!p.two_phase && v < p.thresholds[1]) {
+        c = cv::Vec3b(0, 140, 255);  // mortar: orange
+      }
+      img.at<cv::Vec3b>(y, x) = c;
+    }
+  }
+  if (p.core.r > 0) {
+    cv::circle(img, cv::Point(static_cast<int>(p.core.cx), static_cast<int>(p.core.cy)), static_cast<int>(p.core.r - o.inset_px),
+               cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
+  }
+  std::filesystem::create_directories(file.parent_path());
+  if (!cv::imwrite(file.string(), img)) throw InputError(fmt::format("{}: cannot be written", file.string()));
+}
+
+}  // namespace pavetwin::imaging

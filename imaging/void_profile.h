@@ -1,0 +1,72 @@
+// Air voids of a CT stack: the specimen's cross-section (core mask), a global segmentation into void,
+// mortar and aggregate, and the profiles a comparison needs: per slice, binned into N slices (the
+// paper uses 30), radial rings and sectors, and the total. Two passes over the stack, one slice in
+// memory at a time: (1) core detection on sampled slices and the histogram inside the core, (2)
+// classification and counting.
+//
+// Core modes: `none` (the whole frame is specimen: a crop inside the material), `cylinder` (found
+// from the data: in sampled slices the largest bright region that is not a ring, after a morphological
+// closing that bridges voids; its enclosing circle, the median over slices, inset by a margin), or
+// `circle` (given centre and radius in pixels). End slices whose solid inside the core falls below
+// half of the median are trimmed (empty or partial caps).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imaging/slice_stack.h"
+
+namespace pavetwin::imaging {
+
+enum class CoreMode { none, cylinder, circle };
+enum class ThresholdMethod { otsu2, otsu3, manual };
+enum class Denoise { none, median, bilateral, nlmeans };
+
+struct SegmentOptions {
+  CoreMode core = CoreMode::cylinder;
+  double circle_cx = 0, circle_cy = 0, circle_r = 0;  // [px], for CoreMode::circle
+  double inset_px = 2.0;                               // margin inside the core's edge
+  bool trim_ends = true;
+  ThresholdMethod method = ThresholdMethod::otsu3;
+  std::vector<double> thresholds;                      // manual: 1 (void|solid) or 2 (void|mortar|aggregate)
+  Denoise denoise = Denoise::none;
+  int bins = 30;                                       // binned profile
+  int rings = 5;                                       // radial rings of equal width
+  int sectors = 4;                                     // angular sectors from +x, counter-clockwise
+  int sample_every = 5;                                // core detection on every n-th slice
+};
+
+struct CoreCircle {
+  double cx = 0, cy = 0, r = 0;  // [px]; r = 0: the whole frame (CoreMode::none)
+};
+
+struct SliceResult {
+  int index = 0;                 // in the stack
+  long core_pixels = 0;
+  double void_fraction = 0, mortar_fraction = 0, aggregate_fraction = 0;
+};
+
+struct VoidProfile {
+  CoreCircle core;
+  std::vector<double> thresholds;     // grey values: 1 or 2
+  std::string method;                 // what produced them
+  int first_kept = 0, last_kept = 0;  // after trimming
+  std::vector<SliceResult> slices;    // kept slices, bottom (slice 0) up
+  std::vector<double> binned_void;    // `bins` values over the kept slices
+  std::vector<double> ring_void;      // per ring, inner to outer (cylinder/circle cores)
+  std::vector<double> sector_void;
+  double total_void = 0;              // voxel-weighted over the kept slices
+  bool two_phase = false;             // void | solid only
+};
+
+VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& options);
+
+// The core of one slice (cylinder mode's per-slice step), for tests and overlays.
+std::optional<CoreCircle> detect_core_in_slice(const Slice& s, double solid_threshold);
+
+// A PNG of slice k: phases in colour (void black, mortar orange, aggregate grey), the core circle.
+void write_overlay_png(const SliceStack& stack, int k, const VoidProfile& profile, const SegmentOptions& options,
+                       const std::filesystem::path& file);
+
+}  // namespace pavetwin::imaging
