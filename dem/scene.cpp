@@ -359,6 +359,8 @@ Scene read_scene(const config::Document& doc) {
     }
   }
   read_interactions(root, sc.model, mortar, sc.temperature_K.value_or(293.15));
+  // Bond strengths at the scene's temperature (their decay from strength_temperature, Fig. 7).
+  if (sc.temperature_K) sc.model.update_mortar(mortar, *sc.temperature_K);
   read_particles(root, sc.model, base, sc.particles, sc.clumps);
   sc.walls = read_walls(root, sc.model, compress);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);

@@ -98,4 +98,35 @@ std::vector<std::uint32_t> multi_otsu_3(const Histogram& h) {
   return {grey_at_bin(h, a0), grey_at_bin(h, a1)};
 }
 
+std::vector<double> class_peaks(const Histogram& h, const std::vector<double>& thresholds) {
+  const std::size_t n = h.counts.size();
+  std::vector<double> smooth(n, 0.0);
+  for (std::size_t b = 0; b < n; ++b) {
+    for (std::size_t k = b >= 2 ? b - 2 : 0; k <= std::min(n - 1, b + 2); ++k) smooth[b] += static_cast<double>(h.counts[k]);
+  }
+  std::vector<double> edges{static_cast<double>(h.lo)};
+  edges.insert(edges.end(), thresholds.begin(), thresholds.end());
+  edges.push_back(static_cast<double>(h.hi) + 1.0);
+  std::vector<double> peaks;
+  for (std::size_t c = 0; c + 1 < edges.size(); ++c) {
+    double best = -1.0, at = 0.5 * (edges[c] + edges[c + 1]);
+    for (std::size_t b = 0; b < n; ++b) {
+      const double centre = h.value_of(static_cast<double>(b) + 0.5);
+      if (centre < edges[c] || centre >= edges[c + 1]) continue;
+      if (smooth[b] > best) {
+        best = smooth[b];
+        at = centre;
+      }
+    }
+    peaks.push_back(at);
+  }
+  return peaks;
+}
+
+std::vector<double> midpoint_thresholds(const std::vector<double>& peaks) {
+  std::vector<double> t;
+  for (std::size_t c = 0; c + 1 < peaks.size(); ++c) t.push_back(0.5 * (peaks[c] + peaks[c + 1]));
+  return t;
+}
+
 }  // namespace pavetwin::imaging

@@ -155,6 +155,16 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
       out.method = "manual thresholds";
       break;
   }
+  if (o.method != ThresholdMethod::manual) {
+    out.otsu_thresholds = out.thresholds;
+    out.phase_peaks = class_peaks(hist, out.thresholds);
+    if (o.midpoint) {
+      out.thresholds = midpoint_thresholds(out.phase_peaks);
+      out.method += "; thresholds moved half-way between the phases' peak grey levels";
+    }
+  } else {
+    out.phase_peaks = class_peaks(hist, out.thresholds);
+  }
   out.two_phase = out.thresholds.size() == 1;
   // Pass 2: classify and count.
   const int rings = masked ? std::max(1, o.rings) : 0;

@@ -30,6 +30,9 @@ struct SegmentOptions {
   bool trim_ends = true;
   ThresholdMethod method = ThresholdMethod::otsu3;
   std::vector<double> thresholds;                      // manual: 1 (void|solid) or 2 (void|mortar|aggregate)
+  // Otsu's thresholds define the classes; then each threshold moves half-way between the adjacent
+  // classes' peak grey levels (thresholds.h: unbiased under partial volume). Off: Otsu's values.
+  bool midpoint = true;
   Denoise denoise = Denoise::none;
   int bins = 30;                                       // binned profile
   int rings = 5;                                       // radial rings of equal width
@@ -49,7 +52,9 @@ struct SliceResult {
 
 struct VoidProfile {
   CoreCircle core;
-  std::vector<double> thresholds;     // grey values: 1 or 2
+  std::vector<double> thresholds;     // grey values used: 1 or 2
+  std::vector<double> otsu_thresholds;  // Otsu's, before the midpoint step (empty for manual)
+  std::vector<double> phase_peaks;    // grey level of each class's peak
   std::string method;                 // what produced them
   int first_kept = 0, last_kept = 0;  // after trimming
   std::vector<SliceResult> slices;    // kept slices, bottom (slice 0) up

@@ -32,7 +32,7 @@ fi
 if [[ $what == temperature || $what == all ]]; then
   for t in 150 125 100; do
     sed -e "s/^temperature: 150 C/temperature: $t C/" \
-        -e "s/gyrate: {gyrations: 60, stop_height: 55 mm}/gyrate: {gyrations: 1500, stop_height: $target mm}/" \
+        -e "s/gyrate: {gyrations: 60, stop_height: 55 mm}/gyrate: {gyrations: 600, stop_height: $target mm}/" \
         data/scenes/gyratory_small.yaml > "$work/gyratory_$t.yaml"
     # The scene's relative paths (none) and data dir do not depend on its folder.
     "$exe" -q simulate "$work/gyratory_$t.yaml" --out "$work/t$t" --threads "${THREADS:-1}" &

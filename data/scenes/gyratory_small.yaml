@@ -26,7 +26,7 @@ interactions:
     compressive_strength: 300 kPa
     shear_strength: 30 kPa
     strength_temperature: 150 C
-    strength_decay: 0.05 1/K
+    strength_decay: 0.02 1/K
   - {between: [aggregate, steel], restitution: 0.5, friction: 0.3, rolling: constant_torque, rolling_friction: 0.01}
 particles:
   region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 37.5 mm, bottom: 0 mm, top: 130 mm}

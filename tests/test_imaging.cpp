@@ -1,0 +1,217 @@
+// Imaging: slice stacks and their errors, thresholds, core detection, and the void profile of
+// phantoms against their exact voids (issue 3).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "imaging/phantom.h"
+#include "imaging/slice_stack.h"
+#include "imaging/thresholds.h"
+#include "imaging/void_profile.h"
+
+using namespace pavetwin;
+using namespace pavetwin::imaging;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("pavetwin_imaging_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// Random coated spheres (cores 2-4 mm) filling a 27 mm cylinder 15 mm high; overlapping coats and
+// cores count once (a union), about a third of the volume is void.
+std::vector<PhantomSphere> random_spheres(int n, std::uint64_t seed, double cx, double cy, double R, double H) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<PhantomSphere> out;
+  while (static_cast<int>(out.size()) < n) {
+    const double x = (2 * u(rng) - 1) * R, y = (2 * u(rng) - 1) * R;
+    if (x * x + y * y > R * R) continue;
+    const double core = 1e-3 + 1e-3 * u(rng);
+    out.push_back({cx + x, cy + y, u(rng) * H, 1.25 * core, core});
+  }
+  return out;
+}
+
+PhantomOptions small_phantom() {
+  PhantomOptions o;
+  o.voxel_m = 0.25e-3;
+  o.width = o.height = 120;
+  o.depth = 40;
+  o.core_radius_m = 0.45 * 120 * 0.25e-3;
+  o.noise_grey = 5.0;
+  o.blur_px = 0.7;
+  return o;
+}
+
+std::string open_error(const std::filesystem::path& p, const StackOptions& o = {}) {
+  try {
+    SliceStack::open(p, o).read(SliceStack::open(p, o).depth() - 1);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("imaging: the phantom's per-slice air void is recovered within 1 point, the mean within 0.5", "[imaging]") {
+  const auto dir = fresh_dir("phantom");
+  const PhantomOptions o = small_phantom();
+  const double c = 0.5 * o.width * o.voxel_m;
+  const auto spheres = random_spheres(300, 11, c, c, o.core_radius_m, o.depth * o.voxel_m);
+  const PhantomTruth truth = write_phantom(spheres, o, dir);
+  REQUIRE(truth.void_fraction.size() == 40);
+  CHECK(truth.total_void > 0.2);
+  CHECK(truth.total_void < 0.5);
+  const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
+  SegmentOptions so;
+  so.core = CoreMode::circle;
+  so.circle_cx = so.circle_cy = 60.0;
+  so.circle_r = 54.0;
+  so.inset_px = 0.0;
+  so.trim_ends = false;
+  const VoidProfile p = segment_stack(stack, so);
+  REQUIRE(p.slices.size() == 40);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < 40; ++k) worst = std::max(worst, std::abs(p.slices[k].void_fraction - truth.void_fraction[k]));
+  CHECK(worst < 0.01);
+  CHECK(std::abs(p.total_void - truth.total_void) < 0.005);
+  REQUIRE(p.thresholds.size() == 2);
+  CHECK(p.thresholds[0] > o.void_grey);
+  CHECK(p.thresholds[0] < o.mortar_grey);
+  CHECK(p.thresholds[1] > o.mortar_grey);
+  CHECK(p.thresholds[1] < o.aggregate_grey);
+  CHECK(p.binned_void.size() == 30);
+  CHECK(p.ring_void.size() == 5);
+  CHECK(p.sector_void.size() == 4);
+  // Two classes on a two-phase phantom (bare aggregate, no mortar) recover its voids too.
+  auto bare = spheres;
+  for (auto& b : bare) b.radius_m = b.core_m;
+  const auto dir2 = fresh_dir("phantom_bare");
+  const PhantomTruth truth2 = write_phantom(bare, o, dir2);
+  so.method = ThresholdMethod::otsu2;
+  const VoidProfile p2 = segment_stack(SliceStack::open(dir2, {.glob = "*.tif", .voxel_m = {}}), so);
+  CHECK(p2.two_phase);
+  CHECK(std::abs(p2.total_void - truth2.total_void) < 0.005);
+}
+
+TEST_CASE("imaging: the core is found inside a container ring, and outside air is not void", "[imaging]") {
+  const auto dir = fresh_dir("ring");
+  PhantomOptions o = small_phantom();
+  o.ring_gap_m = 3e-3;
+  o.depth = 12;
+  const double c = 0.5 * o.width * o.voxel_m;
+  write_phantom(random_spheres(300, 3, c, c, o.core_radius_m, o.depth * o.voxel_m), o, dir);
+  const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
+  SegmentOptions so;
+  so.sample_every = 3;
+  const VoidProfile p = segment_stack(stack, so);
+  CHECK(p.core.cx == Approx(60.0).margin(1.5));
+  CHECK(p.core.cy == Approx(60.0).margin(1.5));
+  CHECK(p.core.r == Approx(54.0).margin(2.5));  // the specimen, not the ring at 58-70 px
+  // With no core the air outside and the ring's gap would count as void.
+  so.core = CoreMode::none;
+  CHECK(segment_stack(stack, so).total_void > p.total_void + 0.1);
+}
+
+TEST_CASE("imaging: multi-level Otsu splits three grey populations at their valleys, on 8 and 16 bits", "[imaging]") {
+  for (const int bits : {8, 16}) {
+    const double scale = bits == 8 ? 1.0 : 257.0;
+    Histogram h = make_histogram(0, bits == 8 ? 255 : 65535, bits == 8 ? 256 : 1024);
+    std::mt19937_64 rng(1);
+    for (const auto& [mean, n] : std::vector<std::pair<double, int>>{{40, 30000}, {120, 50000}, {200, 20000}}) {
+      std::normal_distribution<double> g(mean * scale, 6 * scale);
+      for (int i = 0; i < n; ++i) add_to_histogram(h, static_cast<std::uint16_t>(std::clamp(g(rng), 0.0, 255.0 * scale)));
+    }
+    const auto t = multi_otsu_3(h);
+    // Each threshold lies in its valley, three standard deviations clear of both populations,
+    // and the classes' peaks are the populations' means.
+    CHECK(t[0] / scale > 40 + 3 * 6);
+    CHECK(t[0] / scale < 120 - 3 * 6);
+    CHECK(t[1] / scale > 120 + 3 * 6);
+    CHECK(t[1] / scale < 200 - 3 * 6);
+    const auto peaks = class_peaks(h, {double(t[0]), double(t[1])});
+    CHECK(peaks[0] / scale == Approx(40).margin(2));
+    CHECK(peaks[1] / scale == Approx(120).margin(2));
+    CHECK(peaks[2] / scale == Approx(200).margin(2));
+    const auto mid = midpoint_thresholds(peaks);
+    CHECK(mid[0] / scale == Approx(80).margin(2));
+    CHECK(otsu_threshold(h) / scale > 40);
+  }
+  CHECK_THROWS_WITH(otsu_threshold(make_histogram(0, 255, 256)), Contains("empty"));
+}
+
+TEST_CASE("imaging: stacks sort naturally, read MetaImage and raw, and refuse bad input by name", "[imaging]") {
+  const auto dir = fresh_dir("stacks");
+  PhantomOptions o = small_phantom();
+  o.depth = 3;
+  o.width = o.height = 20;
+  write_phantom({}, o, dir / "ok");
+  // Natural order: slice_2 before slice_10.
+  std::filesystem::create_directories(dir / "nat");
+  std::filesystem::copy_file(dir / "ok" / "slice_0000.tif", dir / "nat" / "s10.tif");
+  std::filesystem::copy_file(dir / "ok" / "slice_0001.tif", dir / "nat" / "s2.tif");
+  const auto nat = SliceStack::open(dir / "nat");
+  CHECK_THAT(nat.slice_name(0), Contains("s2.tif"));
+  CHECK_THAT(nat.slice_name(1), Contains("s10.tif"));
+
+  CHECK_THAT(open_error(dir / "missing"), Contains("no such file"));
+  std::filesystem::create_directories(dir / "empty");
+  CHECK_THAT(open_error(dir / "empty"), Contains("no slice images"));
+  write_file_atomically(dir / "ok" / "notes.tif.txt", "x");
+  write_file_atomically(dir / "ok" / "slice_9999.tif", "this is not a TIFF");
+  CHECK_THAT(open_error(dir / "ok", {.glob = "slice_*", .voxel_m = {}}), Contains("notes") || Contains("slice_9999"));
+  CHECK_THAT(open_error(dir / "ok", {.glob = "slice_*.tif", .voxel_m = {}}), Contains("slice_9999.tif") && Contains("cannot be read"));
+  std::filesystem::remove(dir / "ok" / "slice_9999.tif");
+  // A slice of another size.
+  PhantomOptions big = o;
+  big.width = 24;
+  write_phantom({}, big, dir / "big");
+  std::filesystem::copy_file(dir / "big" / "slice_0000.tif", dir / "ok" / "slice_0003.tif");
+  CHECK_THAT(open_error(dir / "ok", {.glob = "slice_*.tif", .voxel_m = {}}), Contains("slice_0003.tif") && Contains("24x20") && Contains("one size"));
+  const auto ok = SliceStack::open(dir / "ok", {.glob = "slice_*.tif", .last = 2, .voxel_m = {}});
+  CHECK(ok.depth() == 3);
+  CHECK_THAT([&] {
+    try {
+      ok.require_voxel_m("the air-void height profile");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }(), Contains("--voxel"));
+
+  // MetaImage with a raw file: 4 x 3 x 2, 16-bit little endian, spacing 0.1 mm.
+  std::string raw;
+  for (int i = 0; i < 24; ++i) {
+    raw.push_back(static_cast<char>((i * 1000) & 0xff));
+    raw.push_back(static_cast<char>((i * 1000) >> 8));
+  }
+  write_file_atomically(dir / "v.raw", raw);
+  write_file_atomically(dir / "v.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementType = MET_USHORT\n"
+                                       "ElementSpacing = 0.1 0.1 0.1\nElementDataFile = v.raw\n");
+  const auto mhd = SliceStack::open(dir / "v.mhd");
+  CHECK(mhd.depth() == 2);
+  CHECK(mhd.bits() == 16);
+  CHECK(mhd.voxel_m().value() == Approx(1e-4));
+  CHECK(mhd.read(1).at(3, 2) == 23000);
+  StackOptions ro;
+  ro.raw_width = 4;
+  ro.raw_height = 3;
+  ro.raw_depth = 3;
+  CHECK_THAT(open_error(dir / "v.raw", ro), Contains("bytes") && Contains("need"));
+  ro.raw_depth = 2;
+  CHECK(SliceStack::open(dir / "v.raw", ro).read(0).at(1, 0) == 1000);
+  CHECK_THAT(open_error(dir / "v.raw"), Contains("--raw-size"));
+  // The phantom refuses impossible spheres.
+  CHECK_THROWS_WITH(write_phantom({{0, 0, 0, -1e-3, 0}}, o, dir / "bad"), Contains("radii must be positive"));
+}
