@@ -1,5 +1,6 @@
 // `pavetwin segment` (CT stack -> phases and air-void profiles) and `pavetwin phantom` (a synthetic CT
 // stack of a random coated-sphere packing with its exact voids). Thin over imaging/.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -14,8 +15,10 @@
 #include "common/atomic_file.h"
 #include "common/csv_table.h"
 #include "common/errors.h"
+#include "common/paper_tables.h"
 #include "common/units.h"
 #include "dem/insertion.h"
+#include "imaging/grains.h"
 #include "imaging/phantom.h"
 #include "imaging/slice_stack.h"
 #include "imaging/void_profile.h"
@@ -29,10 +32,11 @@ struct SegmentArgs {
   std::vector<int> raw_size, overlays;
   int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;
   double inset = 2.0;
-  bool no_trim = false;
+  bool no_trim = false, otsu_only = false;
+  double max_memory_gib = 8.0;
 };
 
-int run_segment(const SegmentArgs& a) {
+imaging::SliceStack open_stack(const SegmentArgs& a) {
   imaging::StackOptions so;
   so.glob = a.glob;
   so.first = a.first;
@@ -45,7 +49,10 @@ int run_segment(const SegmentArgs& a) {
   }
   so.raw_bits = a.raw_bits;
   if (!a.voxel.empty()) so.voxel_m = units::parse_quantity(a.voxel, units::dims::length);
-  const auto stack = imaging::SliceStack::open(a.stack, so);
+  return imaging::SliceStack::open(a.stack, so);
+}
+
+imaging::SegmentOptions segment_options(const SegmentArgs& a) {
   imaging::SegmentOptions o;
   o.core = a.core == "none" ? imaging::CoreMode::none : a.core == "circle" ? imaging::CoreMode::circle : imaging::CoreMode::cylinder;
   if (o.core == imaging::CoreMode::circle) {
@@ -60,6 +67,7 @@ int run_segment(const SegmentArgs& a) {
              : a.method == "manual" ? imaging::ThresholdMethod::manual
                                     : imaging::ThresholdMethod::otsu3;
   o.thresholds = a.thresholds;
+  o.midpoint = !a.otsu_only;
   o.denoise = a.denoise == "median" ? imaging::Denoise::median
               : a.denoise == "bilateral" ? imaging::Denoise::bilateral
               : a.denoise == "nlmeans" ? imaging::Denoise::nlmeans
@@ -67,6 +75,12 @@ int run_segment(const SegmentArgs& a) {
   o.bins = a.bins;
   o.rings = a.rings;
   o.sectors = a.sectors;
+  return o;
+}
+
+int run_segment(const SegmentArgs& a) {
+  const auto stack = open_stack(a);
+  const imaging::SegmentOptions o = segment_options(a);
   const imaging::VoidProfile p = imaging::segment_stack(stack, o);
   const std::filesystem::path out = a.out;
   const auto voxel = stack.voxel_m();
@@ -99,6 +113,8 @@ int run_segment(const SegmentArgs& a) {
   j["core"] = {{"mode", a.core}, {"cx_px", p.core.cx}, {"cy_px", p.core.cy}, {"r_px", p.core.r}, {"inset_px", o.inset_px}};
   j["method"] = p.method;
   j["thresholds"] = p.thresholds;
+  j["otsu_thresholds"] = p.otsu_thresholds;
+  j["phase_peaks"] = p.phase_peaks;
   j["denoise"] = a.denoise;
   j["total_void"] = p.total_void;
   j["binned_void"] = p.binned_void;
@@ -111,6 +127,65 @@ int run_segment(const SegmentArgs& a) {
   fmt::print("{}: {} slices ({} kept), {}; thresholds {}; mean air void {:.2f} %\n", stack.name(), stack.depth(),
              p.last_kept - p.first_kept + 1, p.method, fmt::join(p.thresholds, ", "), 100 * p.total_void);
   spdlog::info("wrote {}", out.string());
+  return 0;
+}
+
+int run_grains(const SegmentArgs& a) {
+  const auto stack = open_stack(a);
+  const imaging::SegmentOptions o = segment_options(a);
+  const imaging::VoidProfile p = imaging::segment_stack(stack, o);
+  imaging::GrainOptions go;
+  go.max_bytes = static_cast<std::uint64_t>(a.max_memory_gib * 1073741824.0);
+  spdlog::info("labelling grains of {} x {} x {} voxels ({:.2f} GiB)", stack.width(), stack.height(), p.last_kept - p.first_kept + 1,
+               9.0 * stack.width() * stack.height() * (p.last_kept - p.first_kept + 1) / 1073741824.0);
+  const imaging::GrainLabels g = imaging::label_grains(stack, p, o, go);
+  const double h = stack.require_voxel_m("grain sizes in mm (and the gradation against Table 3)");
+  const std::filesystem::path out = a.out;
+  std::string csv = "grain,voxels,volume [mm^3],equivalent_diameter [mm],x [mm],y [mm],z [mm],long_axis [mm],"
+                    "intermediate_axis [mm],short_axis [mm],sieve_size [mm],cut_by_edge\n";
+  const double mm = h * 1e3;
+  for (const auto& gr : g.grains) {
+    csv += fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{}\n", gr.label, gr.voxels,
+                       gr.voxels * mm * mm * mm, gr.equivalent_diameter_px * mm, gr.centroid_px[0] * mm, gr.centroid_px[1] * mm,
+                       (gr.centroid_px[2] + g.first_slice) * mm, gr.axis_lengths_px[0] * mm, gr.axis_lengths_px[1] * mm,
+                       gr.axis_lengths_px[2] * mm, gr.sieve_px * mm, gr.touches_edge ? 1 : 0);
+  }
+  write_file_atomically(out / "grains.csv", csv);
+  // Gradation by volume (one density) of the grains not cut by an edge, per Table 3 coarse band.
+  const auto tables = paper::load_tables(paper::data_dir() / "paper");
+  std::string grad = "upper [mm],lower [mm],ct_share_of_coarse [%],table3_share_of_coarse [%],ct_grains\n";
+  double coarse_table = 0.0, coarse_ct = 0.0;
+  for (const auto& r : tables.aggregate_gradation) {
+    if (r.fraction == "coarse") coarse_table += r.retained;
+  }
+  for (const auto& gr : g.grains) {
+    if (!gr.touches_edge && gr.sieve_px * h >= 2e-3) coarse_ct += gr.voxels;
+  }
+  for (const auto& r : tables.aggregate_gradation) {
+    if (r.fraction != "coarse") continue;
+    double v = 0.0;
+    long count = 0;
+    for (const auto& gr : g.grains) {
+      const double sieve = gr.sieve_px * h;
+      if (gr.touches_edge || sieve < *r.lower_m || sieve >= *r.upper_m) continue;
+      v += gr.voxels;
+      ++count;
+    }
+    grad += fmt::format("{:.1f},{:.1f},{:.3f},{:.3f},{}\n", *r.upper_m * 1e3, *r.lower_m * 1e3, coarse_ct > 0 ? 100 * v / coarse_ct : 0.0,
+                        100 * r.retained / coarse_table, count);
+  }
+  write_file_atomically(out / "gradation.csv", grad);
+  imaging::write_labels_vti(g, h, out / "labels.vti");
+  nlohmann::json j;
+  j["stack"] = stack.name();
+  j["grains"] = g.grains.size();
+  j["grains_cut_by_edge"] = std::count_if(g.grains.begin(), g.grains.end(), [](const auto& gr) { return gr.touches_edge; });
+  j["memory_bytes"] = g.bytes_needed;
+  j["method"] = p.method + "; grains: watershed on the 3D distance transform, h-maxima markers (h = 1 voxel), 6-connected";
+  j["sieve_size"] = "intermediate principal axis of the equivalent ellipsoid";
+  write_file_atomically(out / "grains.json", j.dump(2) + "\n");
+  fmt::print("{}: {} grains ({} cut by an edge); grains.csv, gradation.csv, labels.vti in {}\n", stack.name(), g.grains.size(),
+             j["grains_cut_by_edge"].get<long>(), out.string());
   return 0;
 }
 
@@ -164,33 +239,46 @@ int run_phantom(const PhantomArgs& a) {
   return 0;
 }
 
+void add_stack_options(CLI::App* sub, SegmentArgs& a) {
+  sub->add_option("stack", a.stack, "folder of slices, multi-page TIFF, .mhd/.mha or .raw")->required();
+  sub->add_option("--out", a.out, "output folder");
+  sub->add_option("--voxel", a.voxel, "voxel size with its unit, e.g. \"0.1 mm\" (default: the stack's metadata)");
+  sub->add_option("--glob", a.glob, "file-name pattern in a folder, e.g. \"*.tif\"");
+  sub->add_option("--first", a.first, "first slice (after sorting)");
+  sub->add_option("--last", a.last, "last slice (inclusive; -1: the end)");
+  sub->add_option("--raw-size", a.raw_size, "raw files: WIDTH HEIGHT DEPTH")->expected(3);
+  sub->add_option("--raw-bits", a.raw_bits, "raw files: 8 or 16");
+  sub->add_option("--core", a.core, "specimen cross-section: cylinder (found), circle (given), none (the whole frame)")
+      ->check(CLI::IsMember({"cylinder", "circle", "none"}));
+  sub->add_option("--core-circle", a.circle, "CX CY R in pixels, with --core circle")->expected(3);
+  sub->add_option("--inset", a.inset, "margin inside the core's edge [px]");
+  sub->add_flag("--no-trim", a.no_trim, "keep empty or partial end slices");
+  sub->add_option("--method", a.method, "otsu3 (void|mortar|aggregate), otsu2 (void|solid) or manual")
+      ->check(CLI::IsMember({"otsu3", "otsu2", "manual"}));
+  sub->add_option("--thresholds", a.thresholds, "manual grey thresholds (1 or 2)");
+  sub->add_option("--denoise", a.denoise, "none, median, bilateral, nlmeans")->check(CLI::IsMember({"none", "median", "bilateral", "nlmeans"}));
+  sub->add_option("--bins", a.bins, "slices of the binned profile (the paper: 30)");
+  sub->add_option("--rings", a.rings, "radial rings");
+  sub->add_option("--sectors", a.sectors, "angular sectors");
+  sub->add_flag("--otsu-only", a.otsu_only, "use Otsu's thresholds as found (no move to the phases' peak midpoints)");
+}
+
 }  // namespace
 
 void add_imaging_commands(CLI::App& app, Outcome& outcome) {
   auto s = std::make_shared<SegmentArgs>();
   CLI::App* seg = app.add_subcommand("segment", "CT slice stack -> void/mortar/aggregate phases and air-void profiles");
-  seg->add_option("stack", s->stack, "folder of slices, multi-page TIFF, .mhd/.mha or .raw")->required();
-  seg->add_option("--out", s->out, "output folder");
-  seg->add_option("--voxel", s->voxel, "voxel size with its unit, e.g. \"0.1 mm\" (default: the stack's metadata)");
-  seg->add_option("--glob", s->glob, "file-name pattern in a folder, e.g. \"*.tif\"");
-  seg->add_option("--first", s->first, "first slice (after sorting)");
-  seg->add_option("--last", s->last, "last slice (inclusive; -1: the end)");
-  seg->add_option("--raw-size", s->raw_size, "raw files: WIDTH HEIGHT DEPTH")->expected(3);
-  seg->add_option("--raw-bits", s->raw_bits, "raw files: 8 or 16");
-  seg->add_option("--core", s->core, "specimen cross-section: cylinder (found), circle (given), none (the whole frame)")
-      ->check(CLI::IsMember({"cylinder", "circle", "none"}));
-  seg->add_option("--core-circle", s->circle, "CX CY R in pixels, with --core circle")->expected(3);
-  seg->add_option("--inset", s->inset, "margin inside the core's edge [px]");
-  seg->add_flag("--no-trim", s->no_trim, "keep empty or partial end slices");
-  seg->add_option("--method", s->method, "otsu3 (void|mortar|aggregate), otsu2 (void|solid) or manual")
-      ->check(CLI::IsMember({"otsu3", "otsu2", "manual"}));
-  seg->add_option("--thresholds", s->thresholds, "manual grey thresholds (1 or 2)");
-  seg->add_option("--denoise", s->denoise, "none, median, bilateral, nlmeans")->check(CLI::IsMember({"none", "median", "bilateral", "nlmeans"}));
-  seg->add_option("--bins", s->bins, "slices of the binned profile (the paper: 30)");
-  seg->add_option("--rings", s->rings, "radial rings");
-  seg->add_option("--sectors", s->sectors, "angular sectors");
+  add_stack_options(seg, *s);
   seg->add_option("--overlay", s->overlays, "slices to draw as PNG overlays (default: first, middle, last kept)");
   seg->callback([s, &outcome] { outcome.exit_code = run_segment(*s); });
+
+  auto gs = std::make_shared<SegmentArgs>();
+  gs->out = "out/grains";
+  gs->method = "otsu3";
+  CLI::App* gr = app.add_subcommand("grains", "label the aggregate grains of a CT stack in 3D: sizes, axes, gradation, labels.vti");
+  add_stack_options(gr, *gs);
+  gr->add_option("--max-memory", gs->max_memory_gib, "refuse 3D labelling above this many GiB");
+  gr->callback([gs, &outcome] { outcome.exit_code = run_grains(*gs); });
 
   auto p = std::make_shared<PhantomArgs>();
   CLI::App* ph = app.add_subcommand("phantom", "write a synthetic CT stack of a coated-sphere packing with its exact voids");

@@ -20,7 +20,6 @@ struct Planned {
 };
 
 constexpr std::array kPlanned{
-    Planned{"grains", "label aggregate grains of a segmented stack in 3D", "issue 3 (imaging)"},
     Planned{"reconstruct", "grains -> clusters of overlapping spheres with a measured shape error", "issue 6 (reconstruction)"},
     Planned{"compare", "lab versus simulated void profiles and compaction curves", "issue 8 (compare)"},
     Planned{"report", "one self-contained HTML report of a run", "issue 8 (compare)"},

@@ -1,4 +1,5 @@
-# twin_imaging: CT slice stacks, core masks, segmentation, void profiles, phantoms. OpenCV is private.
+# twin_imaging: CT slice stacks, core masks, segmentation, void profiles, grain labels, phantoms.
+# OpenCV, VTK and Eigen are private.
 # Debian's per-module OpenCV packages (libopencv-{core,imgproc,imgcodecs,photo}-dev) ship headers and
 # libraries but no CMake config (that comes with libopencv-dev, which pulls in every module and a GUI
 # stack), so the four modules are found directly.
@@ -8,12 +9,16 @@ foreach(module core imgproc imgcodecs photo)
   find_library(OPENCV_${module}_LIBRARY NAMES opencv_${module} REQUIRED)
   list(APPEND OPENCV_MODULE_LIBS ${OPENCV_${module}_LIBRARY})
 endforeach()
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 add_library(twin_imaging
+  grains.cpp
+  labels_vti.cpp
   phantom.cpp
   slice_stack.cpp
   thresholds.cpp
   void_profile.cpp
 )
 pavetwin_target(twin_imaging)
-target_link_libraries(twin_imaging PUBLIC twin_common PRIVATE ${OPENCV_MODULE_LIBS} fmt::fmt)
+target_link_libraries(twin_imaging PUBLIC twin_common PRIVATE ${OPENCV_MODULE_LIBS} fmt::fmt Eigen3::Eigen ${VTK_LIBRARIES})
 target_include_directories(twin_imaging SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})

@@ -249,21 +249,36 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
   return out;
 }
 
+std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o) {
+  const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+  std::vector<std::uint8_t> out(s.pixels.size(), kOutsideCore);
+  const double rin = p.core.r > 0 ? p.core.r - o.inset_px : 0.0;
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      if (rin > 0) {
+        const double dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
+        if (dx * dx + dy * dy > rin * rin) continue;
+      }
+      const double v = s.at(x, y);
+      out[static_cast<std::size_t>(y) * s.width + x] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
+    }
+  }
+  return out;
+}
+
 void write_overlay_png(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o,
                        const std::filesystem::path& file) {
-  const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+  const Slice s = stack.read(k);
+  const auto phase = phase_slice(stack, k, p, o);
   cv::Mat img(s.height, s.width, CV_8UC3);
   const double scale = stack.bits() == 8 ? 1.0 : 1.0 / 257.0;
   for (int y = 0; y < s.height; ++y) {
     for (int x = 0; x < s.width; ++x) {
-      const double v = s.at(x, y);
-      const auto g = static_cast<std::uint8_t>(std::clamp(v * scale, 0.0, 255.0));
-      cv::Vec3b c(g, g, g);
-      if (v < p.thresholds[0]) {
-        c = cv::Vec3b(40, 40, 220);  // void: red (BGR)
-      } else if (!p.two_phase && v < p.thresholds[1]) {
-        c = cv::Vec3b(0, 140, 255);  // mortar: orange
-      }
+      const auto g = static_cast<std::uint8_t>(std::clamp(s.at(x, y) * scale, 0.0, 255.0));
+      const std::uint8_t ph = phase[static_cast<std::size_t>(y) * s.width + x];
+      cv::Vec3b c(g, g, g);                                // aggregate and outside: the scan's grey
+      if (ph == 0) c = cv::Vec3b(40, 40, 220);              // void: red (BGR)
+      if (ph == 1 && !p.two_phase) c = cv::Vec3b(0, 140, 255);  // mortar: orange
       img.at<cv::Vec3b>(y, x) = c;
     }
   }

@@ -11,6 +11,7 @@
 // half of the median are trimmed (empty or partial caps).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +67,11 @@ struct VoidProfile {
 };
 
 VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& options);
+
+// Phases of slice k of the stack as `segment_stack` classified them: 0 void, 1 mortar (solid in a
+// two-phase segmentation), 2 aggregate, 255 outside the core. Row-major, width x height.
+std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const VoidProfile& profile, const SegmentOptions& options);
+inline constexpr std::uint8_t kOutsideCore = 255;
 
 // The core of one slice (cylinder mode's per-slice step), for tests and overlays.
 std::optional<CoreCircle> detect_core_in_slice(const Slice& s, double solid_threshold);

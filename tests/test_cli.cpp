@@ -48,7 +48,7 @@ TEST_CASE("cli: every subcommand has --help", "[cli]") {
 }
 
 TEST_CASE("cli: stages not built yet say so and exit 2", "[cli]") {
-  const auto r = run("grains some/folder");
+  const auto r = run("reconstruct some/folder");
   CHECK(r.code == 2);
   CHECK_THAT(r.output, Contains("not implemented"));
 }

@@ -9,6 +9,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "imaging/grains.h"
 #include "imaging/phantom.h"
 #include "imaging/slice_stack.h"
 #include "imaging/thresholds.h"
@@ -214,4 +215,83 @@ TEST_CASE("imaging: stacks sort naturally, read MetaImage and raw, and refuse ba
   CHECK_THAT(open_error(dir / "v.raw"), Contains("--raw-size"));
   // The phantom refuses impossible spheres.
   CHECK_THROWS_WITH(write_phantom({{0, 0, 0, -1e-3, 0}}, o, dir / "bad"), Contains("radii must be positive"));
+}
+
+TEST_CASE("grains: the exact distance transform matches brute force", "[imaging][grains]") {
+  const int nx = 9, ny = 7, nz = 5;
+  std::mt19937_64 rng(4);
+  std::vector<std::uint8_t> mask(nx * ny * nz);
+  for (auto& m : mask) m = rng() % 4 != 0;
+  const auto d = squared_distance_3d(mask, nx, ny, nz);
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        double best = 1e30;
+        for (int k = 0; k < nz; ++k)
+          for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+              if (!mask[(k * ny + j) * nx + i]) best = std::min(best, double((x - i) * (x - i) + (y - j) * (y - j) + (z - k) * (z - k)));
+        REQUIRE(d[(z * ny + y) * nx + x] == Approx(best));
+      }
+    }
+  }
+}
+
+TEST_CASE("grains: touching grains are split; counts within 5 %, volumes within 10 %", "[imaging][grains]") {
+  const auto dir = fresh_dir("grains");
+  PhantomOptions o = small_phantom();
+  o.depth = 48;
+  const double h = o.voxel_m;
+  const double c = 0.5 * o.width * h;
+  // Bare aggregate spheres of 10-18 voxels across, apart or touching (in pairs along x), none cut.
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<PhantomSphere> spheres;
+  int tries = 0;
+  while (spheres.size() < 40 && ++tries < 20000) {
+    const double r = (5.0 + 4.0 * u(rng)) * h;
+    const double x = c + (2 * u(rng) - 1) * (o.core_radius_m - r - 2 * h), y = c + (2 * u(rng) - 1) * (o.core_radius_m - r - 2 * h);
+    const double z = r + 2 * h + u(rng) * (o.depth * h - 2 * r - 4 * h);
+    if (std::hypot(x - c, y - c) > o.core_radius_m - r - 2 * h) continue;
+    bool free = true;
+    for (const auto& s : spheres) free = free && std::hypot(s.x_m - x, s.y_m - y, s.z_m - z) > s.radius_m + r + (spheres.size() % 3 == 0 ? 0.0 : 2 * h);
+    // Every third sphere may touch its neighbour (no gap); the others keep two voxels apart.
+    if (free) spheres.push_back({x, y, z, r, r});
+  }
+  REQUIRE(spheres.size() >= 30);
+  write_phantom(spheres, o, dir);
+  const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
+  SegmentOptions so;
+  so.core = CoreMode::circle;
+  so.circle_cx = so.circle_cy = 60.0;
+  so.circle_r = 54.0;
+  so.inset_px = 0.0;
+  so.trim_ends = false;
+  so.method = ThresholdMethod::otsu2;
+  const VoidProfile p = segment_stack(stack, so);
+  const GrainLabels g = label_grains(stack, p, so);
+  CHECK(std::abs(static_cast<double>(g.grains.size()) - static_cast<double>(spheres.size())) <= 0.05 * spheres.size());
+  int matched = 0;
+  for (const auto& s : spheres) {
+    const int x = static_cast<int>(s.x_m / h), y = static_cast<int>(s.y_m / h), z = static_cast<int>(s.z_m / h);
+    const auto l = g.at(x, y, z);
+    REQUIRE(l > 0);
+    const Grain& gr = g.grains[static_cast<std::size_t>(l - 1)];
+    const double exact = 4.0 / 3.0 * M_PI * std::pow(s.radius_m / h, 3);
+    CHECK(static_cast<double>(gr.voxels) == Approx(exact).epsilon(0.10));
+    CHECK(gr.equivalent_diameter_px == Approx(2 * s.radius_m / h).epsilon(0.05));
+    CHECK(gr.axis_lengths_px[0] / gr.axis_lengths_px[2] < 1.2);  // a sphere: equal axes
+    ++matched;
+  }
+  CHECK(matched == static_cast<int>(spheres.size()));
+  // Without the watershed, touching grains merge.
+  GrainOptions plain;
+  plain.split = false;
+  CHECK(label_grains(stack, p, so, plain).grains.size() < g.grains.size());
+  // The memory limit is stated and enforced.
+  GrainOptions tight;
+  tight.max_bytes = 1000;
+  CHECK_THROWS_WITH(label_grains(stack, p, so, tight), Contains("GiB") && Contains("--first/--last"));
+  write_labels_vti(g, h, dir / "labels.vti");
+  CHECK(std::filesystem::file_size(dir / "labels.vti") > 100);
 }

@@ -1,0 +1,60 @@
+// Aggregate grains of a segmented stack, labelled in 3D: the aggregate phase (or the solid of a
+// two-phase segmentation) inside the core, split where grains touch by a marker-controlled
+// watershed on the exact 3D Euclidean distance transform (markers: the h-maxima of the distance, one
+// per grain; h = 1 voxel by default), 6-connected. Per grain: voxels, volume, equivalent diameter,
+// centroid, principal axes and their lengths (those of the solid ellipsoid with the same second
+// moments), and a sieve size (the intermediate axis: the square opening a grain passes is set by its
+// two smaller dimensions). Grains below `min_voxels` are dropped (noise).
+//
+// Memory: the whole kept stack is held, 9 bytes per voxel (mask, distance, label); label_grains()
+// states the need and refuses above `max_bytes` rather than swap.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "imaging/slice_stack.h"
+#include "imaging/void_profile.h"
+
+namespace pavetwin::imaging {
+
+struct GrainOptions {
+  double h_voxels = 1.0;            // h-maxima depth for the markers [voxels of distance]
+  long min_voxels = 8;
+  bool split = true;                // false: plain connected components
+  std::uint64_t max_bytes = 8ull << 30;
+};
+
+struct Grain {
+  int label = 0;
+  long voxels = 0;
+  std::array<double, 3> centroid_px{};     // x, y, z (z: slice within the kept range)
+  std::array<double, 3> axis_lengths_px{}; // full lengths, largest first
+  std::array<std::array<double, 3>, 3> axes{};  // unit directions, matching the lengths
+  double equivalent_diameter_px = 0;
+  double sieve_px = 0;                     // intermediate axis length
+  bool touches_edge = false;               // cut by the core's edge or the stack's ends
+};
+
+struct GrainLabels {
+  int nx = 0, ny = 0, nz = 0;
+  int first_slice = 0;                     // stack index of z = 0
+  std::vector<std::int32_t> labels;        // 0: not a grain; x fastest
+  std::vector<Grain> grains;
+  std::uint64_t bytes_needed = 0;
+  std::int32_t at(int x, int y, int z) const { return labels[(static_cast<std::size_t>(z) * ny + y) * nx + x]; }
+};
+
+GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment,
+                         const GrainOptions& options = {});
+
+// The squared exact Euclidean distance to the nearest background voxel (Felzenszwalb-Huttenlocher),
+// for a mask of nx*ny*nz bytes (nonzero = foreground). Exposed for tests.
+std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz);
+
+// Labels as a ParaView image (.vti), with the voxel size as spacing (1 when unknown).
+void write_labels_vti(const GrainLabels& g, double voxel_m, const std::filesystem::path& file);
+
+}  // namespace pavetwin::imaging
