@@ -98,34 +98,52 @@ std::vector<std::uint32_t> multi_otsu_3(const Histogram& h) {
   return {grey_at_bin(h, a0), grey_at_bin(h, a1)};
 }
 
-std::vector<double> class_peaks(const Histogram& h, const std::vector<double>& thresholds) {
+namespace {
+
+std::vector<double> smoothed(const Histogram& h) {
   const std::size_t n = h.counts.size();
   std::vector<double> smooth(n, 0.0);
   for (std::size_t b = 0; b < n; ++b) {
     for (std::size_t k = b >= 2 ? b - 2 : 0; k <= std::min(n - 1, b + 2); ++k) smooth[b] += static_cast<double>(h.counts[k]);
   }
+  return smooth;
+}
+
+}  // namespace
+
+std::vector<ClassPeak> class_peaks(const Histogram& h, const std::vector<double>& thresholds) {
+  const std::vector<double> smooth = smoothed(h);
   std::vector<double> edges{static_cast<double>(h.lo)};
   edges.insert(edges.end(), thresholds.begin(), thresholds.end());
   edges.push_back(static_cast<double>(h.hi) + 1.0);
-  std::vector<double> peaks;
+  std::vector<ClassPeak> peaks;
   for (std::size_t c = 0; c + 1 < edges.size(); ++c) {
-    double best = -1.0, at = 0.5 * (edges[c] + edges[c + 1]);
-    for (std::size_t b = 0; b < n; ++b) {
+    ClassPeak p;
+    p.grey = 0.5 * (edges[c] + edges[c + 1]);
+    for (std::size_t b = 0; b < smooth.size(); ++b) {
       const double centre = h.value_of(static_cast<double>(b) + 0.5);
-      if (centre < edges[c] || centre >= edges[c + 1]) continue;
-      if (smooth[b] > best) {
-        best = smooth[b];
-        at = centre;
-      }
+      if (centre < edges[c] || centre >= edges[c + 1] || smooth[b] <= p.height) continue;
+      p.height = smooth[b];
+      p.bin = static_cast<long>(b);
+      p.grey = centre;
     }
-    peaks.push_back(at);
+    peaks.push_back(p);
   }
   return peaks;
 }
 
-std::vector<double> midpoint_thresholds(const std::vector<double>& peaks) {
+std::vector<double> midpoint_thresholds(const Histogram& h, const std::vector<ClassPeak>& peaks, const std::vector<double>& fallback) {
+  const std::vector<double> smooth = smoothed(h);
   std::vector<double> t;
-  for (std::size_t c = 0; c + 1 < peaks.size(); ++c) t.push_back(0.5 * (peaks[c] + peaks[c + 1]));
+  for (std::size_t c = 0; c + 1 < peaks.size(); ++c) {
+    const ClassPeak &a = peaks[c], &b = peaks[c + 1];
+    bool dip = false;
+    if (a.bin >= 0 && b.bin > a.bin + 1) {
+      const double valley = *std::min_element(smooth.begin() + a.bin + 1, smooth.begin() + b.bin);
+      dip = valley < 0.5 * std::min(a.height, b.height);
+    }
+    t.push_back(dip ? 0.5 * (a.grey + b.grey) : fallback[c]);
+  }
   return t;
 }
 

@@ -27,14 +27,23 @@ std::uint32_t otsu_threshold(const Histogram& h);
 // Three classes: two thresholds (t0 < t1), exhaustive multi-level Otsu.
 std::vector<std::uint32_t> multi_otsu_3(const Histogram& h);
 
-// The peak grey level of each class that `thresholds` (increasing) cut the histogram into: the
-// mode of a 5-bin moving average within the class. These are the phases' pure grey levels.
-std::vector<double> class_peaks(const Histogram& h, const std::vector<double>& thresholds);
+// The peak of each class that `thresholds` (increasing) cut the histogram into: the mode of a 5-bin
+// moving average within the class, with its height. These are the phases' pure grey levels when the
+// histogram dips between them (a thin phase, such as a mortar coat a voxel thick, is all partial
+// volume and shows no peak of its own).
+struct ClassPeak {
+  double grey = 0;
+  double height = 0;  // smoothed count at the peak
+  long bin = -1;
+};
+std::vector<ClassPeak> class_peaks(const Histogram& h, const std::vector<double>& thresholds);
 
 // Thresholds half-way between adjacent class peaks. Under linear partial-volume mixing (a voxel's
 // grey is the volume-weighted mean of its phases) a boundary voxel is counted on the side of the
-// phase that fills more than half of it, so the phase's area fraction is unbiased; Otsu's split
-// moves towards the less populous class and biases it.
-std::vector<double> midpoint_thresholds(const std::vector<double>& peaks);
+// phase that fills more than half of it, so the phase's volume fraction is unbiased; Otsu's split
+// moves towards the less populous class and biases it. A threshold moves only where the smoothed
+// histogram between the two peaks dips below half the lower peak (two real phases); elsewhere it
+// stays at `fallback` (Otsu's).
+std::vector<double> midpoint_thresholds(const Histogram& h, const std::vector<ClassPeak>& peaks, const std::vector<double>& fallback);
 
 }  // namespace pavetwin::imaging

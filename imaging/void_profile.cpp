@@ -155,15 +155,14 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
       out.method = "manual thresholds";
       break;
   }
+  const auto peaks = class_peaks(hist, out.thresholds);
+  for (const auto& p : peaks) out.phase_peaks.push_back(p.grey);
   if (o.method != ThresholdMethod::manual) {
     out.otsu_thresholds = out.thresholds;
-    out.phase_peaks = class_peaks(hist, out.thresholds);
     if (o.midpoint) {
-      out.thresholds = midpoint_thresholds(out.phase_peaks);
-      out.method += "; thresholds moved half-way between the phases' peak grey levels";
+      out.thresholds = midpoint_thresholds(hist, peaks, out.thresholds);
+      out.method += "; each threshold moved half-way between its phases' peak grey levels where the histogram dips between them";
     }
-  } else {
-    out.phase_peaks = class_peaks(hist, out.thresholds);
   }
   out.two_phase = out.thresholds.size() == 1;
   // Pass 2: classify and count.

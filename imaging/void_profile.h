@@ -32,7 +32,8 @@ struct SegmentOptions {
   ThresholdMethod method = ThresholdMethod::otsu3;
   std::vector<double> thresholds;                      // manual: 1 (void|solid) or 2 (void|mortar|aggregate)
   // Otsu's thresholds define the classes; then each threshold moves half-way between the adjacent
-  // classes' peak grey levels (thresholds.h: unbiased under partial volume). Off: Otsu's values.
+  // classes' peak grey levels where the histogram dips between them (thresholds.h: unbiased under partial volume).
+  // Off: Otsu's values.
   bool midpoint = true;
   Denoise denoise = Denoise::none;
   int bins = 30;                                       // binned profile

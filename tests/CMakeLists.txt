@@ -29,9 +29,10 @@ add_executable(pavetwin_tests
   test_cooling.cpp
   test_compaction.cpp
   test_imaging.cpp
+  test_compare.cpp
 )
 pavetwin_target(pavetwin_tests)
-target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem twin_imaging Catch2::Catch2)
+target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem twin_imaging twin_compare Catch2::Catch2)
 target_compile_definitions(pavetwin_tests PRIVATE
   PAVETWIN_TEST_DATA_DIR="${PAVETWIN_DATA_DIR}"
   PAVETWIN_EXE="$<TARGET_FILE:pavetwin>")

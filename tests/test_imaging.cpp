@@ -142,11 +142,18 @@ TEST_CASE("imaging: multi-level Otsu splits three grey populations at their vall
     CHECK(t[1] / scale > 120 + 3 * 6);
     CHECK(t[1] / scale < 200 - 3 * 6);
     const auto peaks = class_peaks(h, {double(t[0]), double(t[1])});
-    CHECK(peaks[0] / scale == Approx(40).margin(2));
-    CHECK(peaks[1] / scale == Approx(120).margin(2));
-    CHECK(peaks[2] / scale == Approx(200).margin(2));
-    const auto mid = midpoint_thresholds(peaks);
+    CHECK(peaks[0].grey / scale == Approx(40).margin(2));
+    CHECK(peaks[1].grey / scale == Approx(120).margin(2));
+    CHECK(peaks[2].grey / scale == Approx(200).margin(2));
+    const auto mid = midpoint_thresholds(h, peaks, {double(t[0]), double(t[1])});
     CHECK(mid[0] / scale == Approx(80).margin(2));
+    // A class without a peak of its own (a ramp) keeps Otsu's threshold.
+    Histogram ramp = make_histogram(0, bits == 8 ? 255 : 65535, bits == 8 ? 256 : 1024);
+    for (int v = 0; v < 200; ++v) {
+      for (int k = 0; k < (v < 60 ? 50 : v < 140 ? v : 2000); ++k) add_to_histogram(ramp, static_cast<std::uint16_t>(v * scale));
+    }
+    const auto rp = class_peaks(ramp, {60 * scale, 140 * scale});
+    CHECK(midpoint_thresholds(ramp, rp, {60 * scale, 140 * scale})[0] == Approx(60 * scale));
     CHECK(otsu_threshold(h) / scale > 40);
   }
   CHECK_THROWS_WITH(otsu_threshold(make_histogram(0, 255, 256)), Contains("empty"));

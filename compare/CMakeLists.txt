@@ -1,0 +1,10 @@
+# twin_compare: void profiles of packings (exact and by virtual scan), lab-versus-simulation metrics,
+# and the HTML report. VTK (base64) is private.
+find_package(VTK REQUIRED COMPONENTS CommonCore IOCore)
+add_library(twin_compare
+  html_report.cpp
+  packing_profile.cpp
+  profile_metrics.cpp
+)
+pavetwin_target(twin_compare)
+target_link_libraries(twin_compare PUBLIC twin_common PRIVATE twin_imaging fmt::fmt ${VTK_LIBRARIES})
