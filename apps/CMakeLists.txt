@@ -1,14 +1,16 @@
 # The `pavetwin` command.
 configure_file(version.h.in "${CMAKE_CURRENT_BINARY_DIR}/apps/version.h" @ONLY)
 add_executable(pavetwin
+  compare_commands.cpp
   fit_burgers_command.cpp
   generate_command.cpp
   imaging_commands.cpp
   main.cpp
   planned_commands.cpp
+  run_command.cpp
   simulate_command.cpp
   tables_command.cpp
 )
 pavetwin_target(pavetwin)
 target_include_directories(pavetwin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(pavetwin PRIVATE twin_common twin_dem twin_imaging CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(pavetwin PRIVATE twin_common twin_dem twin_imaging twin_compare CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/commands.h"
+#include "apps/stages.h"
 #include "common/atomic_file.h"
 #include "common/csv_table.h"
 #include "common/errors.h"
@@ -25,16 +26,6 @@
 
 namespace pavetwin::app {
 namespace {
-
-struct SegmentArgs {
-  std::string stack, out = "out/segment", voxel, glob, core = "cylinder", method = "otsu3", denoise = "none";
-  std::vector<double> circle, thresholds;
-  std::vector<int> raw_size, overlays;
-  int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;
-  double inset = 2.0;
-  bool no_trim = false, otsu_only = false;
-  double max_memory_gib = 8.0;
-};
 
 imaging::SliceStack open_stack(const SegmentArgs& a) {
   imaging::StackOptions so;
@@ -77,6 +68,8 @@ imaging::SegmentOptions segment_options(const SegmentArgs& a) {
   o.sectors = a.sectors;
   return o;
 }
+
+}  // namespace
 
 int run_segment(const SegmentArgs& a) {
   const auto stack = open_stack(a);
@@ -189,14 +182,6 @@ int run_grains(const SegmentArgs& a) {
   return 0;
 }
 
-struct PhantomArgs {
-  std::string out = "out/phantom", voxel = "0.5 mm";
-  std::vector<int> size{200, 200, 60};
-  int count = 600, bits = 8, subsamples = 3;
-  double dmin_mm = 3.0, dmax_mm = 8.0, coat = 1.25, noise = 8.0, blur = 0.7, beam = 0.0, ring_gap_mm = 0.0;
-  unsigned long long seed = 1;
-};
-
 int run_phantom(const PhantomArgs& a) {
   if (a.size.size() != 3) throw InputError("--size needs WIDTH HEIGHT DEPTH (voxels)");
   imaging::PhantomOptions o;
@@ -238,6 +223,8 @@ int run_phantom(const PhantomArgs& a) {
              o.height, o.voxel_m * 1e3, spheres.size(), 100 * t.total_void);
   return 0;
 }
+
+namespace {
 
 void add_stack_options(CLI::App* sub, SegmentArgs& a) {
   sub->add_option("stack", a.stack, "folder of slices, multi-page TIFF, .mhd/.mha or .raw")->required();

@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
   app::add_fit_burgers_command(app, outcome);
   app::add_generate_command(app, outcome);
   app::add_imaging_commands(app, outcome);
+  app::add_compare_commands(app, outcome);
+  app::add_run_command(app, global, outcome);
   app::add_planned_commands(app, outcome);
 
   install_interrupt_handler();

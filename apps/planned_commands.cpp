@@ -21,9 +21,6 @@ struct Planned {
 
 constexpr std::array kPlanned{
     Planned{"reconstruct", "grains -> clusters of overlapping spheres with a measured shape error", "issue 6 (reconstruction)"},
-    Planned{"compare", "lab versus simulated void profiles and compaction curves", "issue 8 (compare)"},
-    Planned{"report", "one self-contained HTML report of a run", "issue 8 (compare)"},
-    Planned{"run", "the whole pipeline on a project file (default: the bundled sample)", "issue 8 (compare)"},
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/commands.h"
+#include "apps/stages.h"
 #include "common/atomic_file.h"
 #include "common/config.h"
 #include "dem/scene.h"
@@ -14,15 +15,6 @@
 #include "dem/time_step.h"
 
 namespace pavetwin::app {
-namespace {
-
-struct SimulateOptions {
-  std::string scene;
-  std::string out;
-  bool resume = false;
-  int threads = 0;
-  long long max_steps = 0;
-};
 
 int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
@@ -75,7 +67,11 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
                               {"air_void", g.air_void},
                               {"escaped", g.escaped}});
   }
-  if (scene.gyratory) j["stop_height_reached"] = s.stop_height_reached;
+  if (scene.gyratory) {
+    j["stop_height_reached"] = s.stop_height_reached;
+    j["sample_cylinder_m"] = {{"x", s.sample_x_m}, {"y", s.sample_y_m}, {"radius", s.sample_radius_m},
+                              {"bottom", s.sample_bottom_m}, {"top", s.sample_top_m}};
+  }
   for (const auto& p : s.passes) {
     j["passes"].push_back({{"pass", p.pass},
                            {"direction", p.direction},
@@ -91,8 +87,6 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
                s.particle_steps_per_s, omp_get_max_threads(), s.folder.string());
   return 0;
 }
-
-}  // namespace
 
 void add_simulate_command(CLI::App& app, const GlobalOptions& global, Outcome& outcome) {
   auto opt = std::make_shared<SimulateOptions>();

@@ -280,6 +280,13 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   if (gyratory) {
     summary.gyrations = gyratory->rows();
     summary.stop_height_reached = gyratory->stop_reached();
+    const auto& g = *scene.gyratory;
+    const Vec3 base = sys.walls()[g.base].point;
+    summary.sample_x_m = base.x();
+    summary.sample_y_m = base.y();
+    summary.sample_radius_m = sys.walls()[g.mould].radius_m;
+    summary.sample_bottom_m = base.dot(g.up);
+    summary.sample_top_m = sys.walls()[g.ram].point.dot(g.up);
   }
   if (roller) summary.passes = roller->rows();
   summary.particle_steps_per_s =
@@ -291,6 +298,14 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   history_out << history_row(sys, scene.output.pair);
   history_out.flush();
   snapshot();
+  // The final packing as a table (compare/ reads it): coats and aggregate cores.
+  const Particles& p = sys.particles();
+  std::string packing = "id,x [m],y [m],z [m],radius [m],core_radius [m],clump\n";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    packing += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z(), p.radius[i],
+                           p.core(i), p.clump.empty() ? -1 : p.clump[i]);
+  }
+  write_file_atomically(folder / "particles_final.csv", packing);
   save();
   return summary;
 }

@@ -1,0 +1,219 @@
+// `pavetwin compare` (a lab void profile against a simulated packing, exact and by virtual scan) and
+// `pavetwin report` (one self-contained HTML file of a lab-versus-simulation run). Thin over compare/.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "apps/stages.h"
+#include "common/atomic_file.h"
+#include "common/csv_table.h"
+#include "common/errors.h"
+#include "common/units.h"
+#include "compare/html_report.h"
+#include "compare/packing_profile.h"
+#include "compare/profile_metrics.h"
+
+namespace pavetwin::app {
+namespace {
+
+namespace dims = units::dims;
+
+nlohmann::json read_json(const std::filesystem::path& file) {
+  try {
+    return nlohmann::json::parse(read_file(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not valid JSON ({})", file.string(), e.what()));
+  }
+}
+
+std::vector<double> column(const CsvTable& t, const std::string& name, const units::Dimension& dim = dims::none) {
+  std::vector<double> v;
+  for (std::size_t i = 0; i < t.rows(); ++i) v.push_back(t.number(i, name, dim));
+  return v;
+}
+
+nlohmann::json metrics_json(const compare::ProfileMetrics& m) {
+  return {{"bins", m.bins},           {"mean_lab", m.mean_lab},         {"mean_sim", m.mean_sim},
+          {"bias", m.bias},           {"rmse", m.rmse},                 {"max_abs_diff", m.max_abs_diff},
+          {"max_at_height", m.max_at_height}, {"correlation", m.correlation}};
+}
+
+std::string pct(double v) { return fmt::format("{:.2f} %", 100 * v); }
+
+}  // namespace
+
+int run_compare(const CompareArgs& a) {
+  const std::filesystem::path lab = a.lab, sim = a.sim, out = a.out;
+  const CsvTable profile = CsvTable::load(lab / "profile.csv");
+  const std::vector<double> lab_void = column(profile, "void");  // the unit [%] reads as a fraction
+  const nlohmann::json s = read_json(sim / "summary.json");
+  if (!s.contains("sample_cylinder_m")) {
+    throw InputError(fmt::format("{}: has no sample cylinder; compare needs the output of a gyratory scene", (sim / "summary.json").string()));
+  }
+  const auto& c = s["sample_cylinder_m"];
+  const compare::Cylinder cyl{c["x"], c["y"], c["radius"], c["bottom"], c["top"]};
+  const CsvTable packing = CsvTable::load(sim / "particles_final.csv");
+  std::vector<compare::Sphere> spheres;
+  for (std::size_t i = 0; i < packing.rows(); ++i) {
+    spheres.push_back({packing.number(i, "x", dims::length), packing.number(i, "y", dims::length), packing.number(i, "z", dims::length),
+                       packing.number(i, "radius", dims::length), packing.number(i, "core_radius", dims::length)});
+  }
+  const auto exact = compare::exact_void_profile(spheres, cyl, a.bins);
+  compare::VirtualScanOptions vo;
+  vo.voxel_m = units::parse_quantity(a.voxel, dims::length);
+  const auto scan_dir = out / "virtual_scan";
+  const compare::VirtualScan scan = compare::virtual_scan(spheres, cyl, vo, scan_dir.string());
+  const auto m_exact = compare::compare_profiles(lab_void, exact, a.bins);
+  const auto m_virtual = compare::compare_profiles(lab_void, scan.void_fraction, a.bins);
+  const auto m_agree = compare::compare_profiles(exact, scan.void_fraction, a.bins);
+  std::string csv = "bin,height_mid,lab_void [%],sim_exact_void [%],sim_virtual_scan_void [%]\n";
+  for (int b = 0; b < a.bins; ++b) {
+    csv += fmt::format("{},{:.5f},{:.4f},{:.4f},{:.4f}\n", b + 1, (b + 0.5) / a.bins, 100 * m_exact.lab[b], 100 * m_exact.sim[b],
+                       100 * m_virtual.sim[b]);
+  }
+  write_file_atomically(out / "profiles.csv", csv);
+  nlohmann::json j;
+  j["lab"] = lab.string();
+  j["sim"] = sim.string();
+  j["lab_vs_exact"] = metrics_json(m_exact);
+  j["lab_vs_virtual_scan"] = metrics_json(m_virtual);
+  j["exact_vs_virtual_scan"] = metrics_json(m_agree);
+  j["virtual_scan_voxel_m"] = vo.voxel_m;
+  j["sample_cylinder_m"] = c;
+  write_file_atomically(out / "metrics.json", j.dump(2) + "\n");
+  // The virtual scan through the lab's segmentation command, for its pictures and profile.
+  SegmentArgs seg;
+  seg.stack = scan_dir.string();
+  seg.glob = "slice_*.tif";
+  seg.out = (out / "virtual_segment").string();
+  seg.core = "circle";
+  const double side = std::ceil(2.0 * cyl.radius_m / vo.voxel_m) + 4;
+  seg.circle = {0.5 * side, 0.5 * side, cyl.radius_m / vo.voxel_m};
+  seg.inset = 0.0;
+  seg.no_trim = true;
+  seg.otsu_only = true;
+  seg.voxel = a.voxel;
+  run_segment(seg);
+  fmt::print("lab {} against simulation {}: mean air void {} (lab) / {} (exact) / {} (virtual scan); bias {}, RMSE {}, "
+             "correlation {:.2f}\n",
+             lab.string(), sim.string(), pct(m_exact.mean_lab), pct(m_exact.mean_sim), pct(m_virtual.mean_sim), pct(m_exact.bias),
+             pct(m_exact.rmse), m_exact.correlation);
+  return 0;
+}
+
+int run_report(const ReportArgs& a) {
+  const std::filesystem::path lab = a.lab, sim = a.sim, cmp = a.compare;
+  const nlohmann::json metrics = read_json(cmp / "metrics.json");
+  const nlohmann::json simsum = read_json(sim / "summary.json");
+  const nlohmann::json labsum = read_json(lab / "summary.json");
+  const CsvTable prof = CsvTable::load(cmp / "profiles.csv");
+  compare::HtmlReport r(a.title);
+  r.paragraph(fmt::format("Lab: {} ({}). Simulation: scene '{}' ({} particles). Generated by pavetwin.", labsum["stack"].get<std::string>(),
+                          labsum["method"].get<std::string>(), simsum["scene"].get<std::string>(), simsum["particles"].get<long>()));
+  r.heading("Air-void profiles");
+  const auto h = column(prof, "height_mid");
+  auto percent = [](std::vector<double> v) {
+    for (auto& x : v) x *= 100.0;
+    return v;
+  };
+  compare::Chart pc{"Air void over the sample's height (normalised)", "height [-]", "air void [%]", {}, false, true};
+  pc.series.push_back({"lab (CT)", h, percent(column(prof, "lab_void")), "#d62728"});
+  pc.series.push_back({"simulation, exact", h, percent(column(prof, "sim_exact_void")), "#1f77b4"});
+  pc.series.push_back({"simulation, virtual scan", h, percent(column(prof, "sim_virtual_scan_void")), "#2ca02c", true});
+  r.chart(pc);
+  const auto& me = metrics["lab_vs_exact"];
+  const auto& mv = metrics["lab_vs_virtual_scan"];
+  const auto& ma = metrics["exact_vs_virtual_scan"];
+  auto row = [](const std::string& name, const nlohmann::json& m) {
+    return std::vector<std::string>{name,
+                                    pct(m["mean_lab"].get<double>()),
+                                    pct(m["mean_sim"].get<double>()),
+                                    pct(m["bias"].get<double>()),
+                                    pct(m["rmse"].get<double>()),
+                                    fmt::format("{} at {:.2f}", pct(m["max_abs_diff"].get<double>()), m["max_at_height"].get<double>()),
+                                    fmt::format("{:.3f}", m["correlation"].get<double>())};
+  };
+  r.table({"comparison", "mean (first)", "mean (second)", "bias", "RMSE", "largest difference at height", "correlation"},
+          {row("lab / simulation (exact)", me), row("lab / simulation (virtual scan)", mv), row("exact / virtual scan", ma)});
+  if (std::filesystem::exists(sim / "gyrations.csv")) {
+    r.heading("Compaction curve");
+    const CsvTable g = CsvTable::load(sim / "gyrations.csv");
+    const auto n = column(g, "gyration");
+    std::vector<double> height_mm, pressure_kPa;
+    for (double v : column(g, "height", dims::length)) height_mm.push_back(v * 1e3);
+    for (double v : column(g, "mean_ram_pressure", dims::pressure)) pressure_kPa.push_back(v * 1e-3);
+    r.chart(compare::Chart{"Sample height against gyrations", "gyrations", "height [mm]", {{"simulation", n, height_mm, "#1f77b4"}}, true});
+    r.chart(compare::Chart{"Air void against gyrations", "gyrations", "air void [%]",
+                           {{"simulation", n, percent(column(g, "air_void")), "#1f77b4"}}, true});
+    r.paragraph(fmt::format("{} gyrations; final height {:.2f} mm; the ram pressure averaged per gyration between {:.1f} and {:.1f} kPa.",
+                            g.rows(), height_mm.back(), *std::min_element(pressure_kPa.begin(), pressure_kPa.end()),
+                            *std::max_element(pressure_kPa.begin(), pressure_kPa.end())));
+  }
+  r.heading("CT slice and virtual slice at mid-height");
+  std::vector<std::pair<std::filesystem::path, std::string>> pics;
+  auto middle_png = [](const std::filesystem::path& dir) {
+    std::vector<std::filesystem::path> pngs;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() == ".png") pngs.push_back(e.path());
+    }
+    std::sort(pngs.begin(), pngs.end());
+    return pngs.empty() ? std::filesystem::path() : pngs[pngs.size() / 2];
+  };
+  if (const auto p = middle_png(lab); !p.empty()) pics.push_back({p, "lab CT: void red, mortar orange, core green"});
+  if (const auto p = middle_png(cmp / "virtual_segment"); !p.empty()) pics.push_back({p, "simulated sample, virtual scan"});
+  r.pictures(pics);
+  r.heading("Settings and speed-ups");
+  std::vector<std::vector<std::string>> settings{
+      {"scene", simsum["scene_file"].get<std::string>()},
+      {"speed-up", simsum.contains("speedup") ? simsum["speedup"]["description"].get<std::string>() : "none"},
+      {"time step", fmt::format("{:.3g} s ({:.2f} of the critical)", simsum["time_step_s"].get<double>(),
+                                simsum["time_step_fraction_of_critical"].get<double>())},
+      {"temperature", simsum.contains("temperature_C") ? fmt::format("{:.0f} C", simsum["temperature_C"].get<double>()) : "none"},
+      {"mortar constants extrapolated", simsum["temperature_extrapolated"].get<bool>() ? "YES" : "no"},
+      {"inertial number", simsum.contains("inertial_number") ? fmt::format("{:.2g}", simsum["inertial_number"].get<double>()) : "-"},
+      {"lab thresholds", labsum["thresholds"].dump()},
+      {"lab core", labsum["core"].dump()},
+      {"virtual scan voxel", fmt::format("{:.3g} mm", metrics["virtual_scan_voxel_m"].get<double>() * 1e3)}};
+  for (const auto& n : a.notes) settings.push_back({"note", n});
+  r.table({"setting", "value"}, settings);
+  r.heading("Assumptions");
+  r.list({"Aggregate density 2650 kg/m^3 (not printed in the paper).",
+          "Mortar bond strengths 30 kPa (tension, shear) and 300 kPa (compression) at 150 C, rising 2 % per kelvin of cooling (the paper prints none; Fig. 7's shape).",
+          "Table 2's Burgers constants interpolated log-linearly in temperature; refused outside 100-150 C unless extrapolation is named.",
+          "The simulated profile counts the union of the coated spheres in the mould cylinder; the lab profile counts voxels below the void threshold inside the core.",
+          "Profiles are aligned on normalised height (each sample's bottom 0, top 1) and compared on equal bins.",
+          "Speed-ups change the answer: see bench/ and docs/physics.md for their measured cost."});
+  r.write(a.out);
+  nlohmann::json j = metrics;
+  j["report"] = a.out;
+  j["charts"] = r.charts();
+  write_file_atomically(std::filesystem::path(a.out).replace_extension(".json"), j.dump(2) + "\n");
+  fmt::print("report: {} ({} charts)\n", a.out, r.charts());
+  return 0;
+}
+
+void add_compare_commands(CLI::App& app, Outcome& outcome) {
+  auto c = std::make_shared<CompareArgs>();
+  CLI::App* cmp = app.add_subcommand("compare", "a lab void profile against a simulated gyratory sample (exact and by virtual scan)");
+  cmp->add_option("--lab", c->lab, "output folder of `pavetwin segment` (profile.csv)")->required();
+  cmp->add_option("--sim", c->sim, "output folder of a gyratory `pavetwin simulate` (particles_final.csv, summary.json)")->required();
+  cmp->add_option("--bins", c->bins, "equal bins over the normalised height (the paper: 30)");
+  cmp->add_option("--voxel", c->voxel, "voxel size of the virtual scan, with its unit");
+  cmp->add_option("--out", c->out, "output folder");
+  cmp->callback([c, &outcome] { outcome.exit_code = run_compare(*c); });
+  auto r = std::make_shared<ReportArgs>();
+  CLI::App* rep = app.add_subcommand("report", "one self-contained HTML report of a lab-versus-simulation comparison");
+  rep->add_option("--lab", r->lab, "output folder of `pavetwin segment`")->required();
+  rep->add_option("--sim", r->sim, "output folder of `pavetwin simulate`")->required();
+  rep->add_option("--compare", r->compare, "output folder of `pavetwin compare`")->required();
+  rep->add_option("--out", r->out, "the HTML file to write");
+  rep->callback([r, &outcome] { outcome.exit_code = run_report(*r); });
+}
+
+}  // namespace pavetwin::app

@@ -1,0 +1,54 @@
+// The pipeline's stages as functions over their options, shared by their subcommands and by
+// `pavetwin run`, which calls them in order. Each returns the exit code (0) or throws InputError.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+
+namespace pavetwin::app {
+
+struct SegmentArgs {
+  std::string stack, out = "out/segment", voxel, glob, core = "cylinder", method = "otsu3", denoise = "none";
+  std::vector<double> circle, thresholds;
+  std::vector<int> raw_size, overlays;
+  int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;
+  double inset = 2.0;
+  bool no_trim = false, otsu_only = false;
+  double max_memory_gib = 8.0;
+};
+int run_segment(const SegmentArgs& a);
+int run_grains(const SegmentArgs& a);
+
+struct PhantomArgs {
+  std::string out = "out/phantom", voxel = "0.5 mm";
+  std::vector<int> size{200, 200, 60};
+  int count = 600, bits = 8, subsamples = 3;
+  double dmin_mm = 3.0, dmax_mm = 8.0, coat = 1.25, noise = 8.0, blur = 0.7, beam = 0.0, ring_gap_mm = 0.0;
+  unsigned long long seed = 1;
+};
+int run_phantom(const PhantomArgs& a);
+
+struct SimulateOptions {
+  std::string scene;
+  std::string out;
+  bool resume = false;
+  int threads = 0;
+  long long max_steps = 0;
+};
+int run_simulate(const SimulateOptions& opt, const GlobalOptions& global);
+
+struct CompareArgs {
+  std::string lab, sim, out = "out/compare", voxel = "0.25 mm";
+  int bins = 30;
+};
+int run_compare(const CompareArgs& a);
+
+struct ReportArgs {
+  std::string lab, sim, compare, out = "out/report.html", title = "pavetwin: lab against simulation";
+  std::vector<std::string> notes;  // extra lines for the settings section
+};
+int run_report(const ReportArgs& a);
+
+}  // namespace pavetwin::app
