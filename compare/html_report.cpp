@@ -40,6 +40,18 @@ std::vector<double> ticks(double lo, double hi, int want = 6) {
   return t;
 }
 
+// Ticks of a log10 axis spanning [lo, hi] (in log10 units): 1, 2 and 5 times the powers of ten.
+std::vector<double> log_ticks(double lo, double hi) {
+  std::vector<double> t;
+  for (int k = static_cast<int>(std::floor(lo)); k <= static_cast<int>(std::ceil(hi)); ++k) {
+    for (const double m : {1.0, 2.0, 5.0}) {
+      const double v = std::log10(m) + k;
+      if (v >= lo - 1e-9 && v <= hi + 1e-9) t.push_back(v);
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 std::string svg_chart(const Chart& c, int W, int H) {
@@ -71,13 +83,14 @@ std::string svg_chart(const Chart& c, int W, int H) {
   std::string s = fmt::format(R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {} {}" width="{}" height="{}" role="img">)", W, H, W, H);
   s += fmt::format(R"(<text x="{}" y="20" font-size="15" font-weight="bold">{}</text>)", ml, escape(c.title));
   s += fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#888"/>)", ml, mt, W - ml - mr, H - mt - mb);
-  for (const double t : ticks(h0, h1)) {
-    const bool logx = c.log_x && !c.swap_axes;
+  const bool log_h = c.log_x && !c.swap_axes, log_v = c.log_x && c.swap_axes;
+  for (const double t : log_h ? log_ticks(h0, h1) : ticks(h0, h1)) {
+    const bool logx = log_h;
     s += fmt::format(R"(<line x1="{0:.1f}" y1="{1}" x2="{0:.1f}" y2="{2}" stroke="#eee"/><text x="{0:.1f}" y="{3}" font-size="11" text-anchor="middle">{4}</text>)",
                      px(t), mt, H - mb, H - mb + 16, logx ? fmt::format("{:g}", std::pow(10.0, t)) : fmt::format("{:g}", t));
   }
-  for (const double t : ticks(v0, v1)) {
-    const bool logv = c.log_x && c.swap_axes;
+  for (const double t : log_v ? log_ticks(v0, v1) : ticks(v0, v1)) {
+    const bool logv = log_v;
     s += fmt::format(R"(<line x1="{0}" y1="{1:.1f}" x2="{2}" y2="{1:.1f}" stroke="#eee"/><text x="{3}" y="{4:.1f}" font-size="11" text-anchor="end">{5}</text>)",
                      ml, py(t), W - mr, ml - 6, py(t) + 4, logv ? fmt::format("{:g}", std::pow(10.0, t)) : fmt::format("{:g}", t));
   }

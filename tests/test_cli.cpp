@@ -100,3 +100,73 @@ TEST_CASE("cli: Ctrl-C stops simulate with a checkpoint, and --resume finishes t
   const auto r = run("-q simulate " + scene + " --out " + out + " --resume");
   CHECK(r.code == 0);
 }
+
+TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips finished stages", "[cli][pipeline]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pavetwin_pipeline";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // A tiny gyratory scene: 60 spheres in a 40 mm mould, 3 fast gyrations.
+  {
+    std::FILE* f = std::fopen((dir / "tiny.yaml").c_str(), "w");
+    std::fputs(R"(name: tiny
+speedup: {time_compression: 100}
+materials:
+  - {name: grain, density: 2650 kg/m^3, youngs_modulus: 50 MPa, poisson_ratio: 0.3}
+  - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
+interactions:
+  - {between: [grain, grain], restitution: 0.3, friction: 0.5}
+  - {between: [grain, steel], restitution: 0.5, friction: 0.3}
+particles:
+  region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 20 mm, bottom: 0 mm, top: 60 mm}
+  seed: 2
+  groups: [{count: 60, min_diameter: 6 mm, max_diameter: 8 mm, material: grain, coat_factor: 1.1}]
+walls:
+  - {name: base, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 0, 1], material: steel}
+  - {name: ram, shape: plane, point: [0 mm, 0 mm, 61 mm], normal: [0, 0, -1], material: steel}
+  - {name: mould, shape: cylinder, centre: [0 mm, 0 mm, 15 mm], axis: [0, 0, 1], radius: 20 mm, material: steel}
+gyratory: {mould: mould, ram: ram, base: base, pressure: 50 kPa, ram_max_speed: 20 mm/s}
+time: {step_fraction: 0.2}
+stages:
+  - {name: pour, settle: {kinetic_ratio: 1e-3, min_time: 0.05 s, max_time: 0.3 s}}
+  - {name: seat, duration: 2 s, walls: [{wall: ram, servo: {pressure: 50 kPa, area: 1256.6 mm^2, max_speed: 20 mm/s}}]}
+  - {name: gyrate, gyrate: {gyrations: 3}}
+output: {checkpoint_every: 0.05 s}
+)",
+               f);
+    std::fclose(f);
+    f = std::fopen((dir / "project.yaml").c_str(), "w");
+    std::fprintf(f, "name: tiny_project\noutput: %s\nscan:\n  phantom: {size: [80, 80, 40], voxel: 0.5 mm, seed: 3, count: 40}\n"
+                    "simulate: {scene: tiny.yaml}\ncompare: {bins: 10, voxel: 0.5 mm}\n", (dir / "out").c_str());
+    std::fclose(f);
+  }
+  const auto r = run("-q run " + (dir / "project.yaml").string());
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  const fs::path out = dir / "out";
+  for (const char* f : {"report.html", "report.json", "compare/metrics.json", "compare/profiles.csv", "segment/profile.csv",
+                        "grains/grains.csv", "grains/labels.vti", "simulate/gyrations.csv", "simulate/particles_final.csv"}) {
+    CHECK(fs::exists(out / f));
+  }
+  std::FILE* h = std::fopen((out / "report.html").c_str(), "r");
+  std::string html;
+  for (int c; (c = std::fgetc(h)) != EOF;) html.push_back(static_cast<char>(c));
+  std::fclose(h);
+  std::size_t svgs = 0;
+  for (auto p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) ++svgs;
+  CHECK(svgs == 3);
+  CHECK(html.find("data:image/png;base64,") != std::string::npos);
+  // A rerun after the report was lost: finished stages are skipped, the report comes back.
+  fs::remove(out / "report.html");
+  const auto again = run("run " + (dir / "project.yaml").string());
+  CHECK(again.code == 0);
+  CHECK_THAT(again.output, Contains("done already"));
+  CHECK(fs::exists(out / "report.html"));
+  // A bad project names the key.
+  std::FILE* b = std::fopen((dir / "bad.yaml").c_str(), "w");
+  std::fputs("name: bad\nscan: {stack: nowhere, phantom: {size: [8, 8, 8]}}\nsimulate: {scene: tiny.yaml}\ncompare: {}\n", b);
+  std::fclose(b);
+  const auto bad = run("run " + (dir / "bad.yaml").string());
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Contains("scan.stack") && Contains("exactly one"));
+}
