@@ -184,7 +184,7 @@ int run_report(const ReportArgs& a) {
   r.table({"setting", "value"}, settings);
   r.heading("Assumptions");
   r.list({"Aggregate density 2650 kg/m^3 (not printed in the paper).",
-          "Mortar bond strengths 30 kPa (tension, shear) and 300 kPa (compression) at 150 C, rising 2 % per kelvin of cooling (the paper prints none; Fig. 7's shape).",
+          "Mortar bond strengths 30 kPa (tension, shear) and 300 kPa (compression) at 150 C, rising 1.5 % per kelvin of cooling (the paper prints none; Fig. 7's shape).",
           "Table 2's Burgers constants interpolated log-linearly in temperature; refused outside 100-150 C unless extrapolation is named.",
           "The simulated profile counts the union of the coated spheres in the mould cylinder; the lab profile counts voxels below the void threshold inside the core.",
           "Profiles are aligned on normalised height (each sample's bottom 0, top 1) and compared on equal bins.",

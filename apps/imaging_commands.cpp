@@ -63,6 +63,8 @@ imaging::SegmentOptions segment_options(const SegmentArgs& a) {
               : a.denoise == "bilateral" ? imaging::Denoise::bilateral
               : a.denoise == "nlmeans" ? imaging::Denoise::nlmeans
                                        : imaging::Denoise::none;
+  o.correct_vertical_drift = a.drift == "vertical" || a.drift == "both";
+  o.correct_radial_drift = a.drift == "radial" || a.drift == "both";
   o.bins = a.bins;
   o.rings = a.rings;
   o.sectors = a.sectors;
@@ -96,6 +98,18 @@ int run_segment(const SegmentArgs& a) {
                           100 * p.ring_void[i]);
   }
   write_file_atomically(out / "radial_profile.csv", radial);
+  if (!p.slice_gain.empty() || !p.ring_gain.empty()) {
+    std::string drift = "where,index,void_peak [grey],solid_peak [grey],gain,offset [grey]\n";
+    for (std::size_t k = 0; k < p.slice_gain.size(); ++k) {
+      drift += fmt::format("slice,{},{:.2f},{:.2f},{:.5f},{:.3f}\n", k, p.slice_void_peak[k], p.slice_solid_peak[k], p.slice_gain[k],
+                           p.slice_offset[k]);
+    }
+    for (std::size_t k = 0; k < p.ring_gain.size(); ++k) {
+      drift += fmt::format("ring,{},{:.2f},{:.2f},{:.5f},{:.3f}\n", k, p.ring_void_peak[k], p.ring_solid_peak[k], p.ring_gain[k],
+                           p.ring_offset[k]);
+    }
+    write_file_atomically(out / "drift.csv", drift);
+  }
   nlohmann::json j;
   j["stack"] = stack.name();
   j["slices"] = stack.depth();
@@ -109,6 +123,14 @@ int run_segment(const SegmentArgs& a) {
   j["otsu_thresholds"] = p.otsu_thresholds;
   j["phase_peaks"] = p.phase_peaks;
   j["denoise"] = a.denoise;
+  j["drift_correction"] = a.drift;
+  auto span = [](const std::vector<double>& v) {
+    std::vector<double> f;
+    for (double x : v) if (std::isfinite(x)) f.push_back(x);
+    return f.empty() ? nlohmann::json(nullptr) : nlohmann::json({*std::min_element(f.begin(), f.end()), *std::max_element(f.begin(), f.end())});
+  };
+  if (!p.slice_solid_peak.empty()) j["drift_found"]["slice_solid_peak_range"] = span(p.slice_solid_peak);
+  if (!p.ring_solid_peak.empty()) j["drift_found"]["ring_solid_peak_range"] = span(p.ring_solid_peak);
   j["total_void"] = p.total_void;
   j["binned_void"] = p.binned_void;
   j["ring_void"] = p.ring_void;
@@ -247,6 +269,8 @@ void add_stack_options(CLI::App* sub, SegmentArgs& a) {
   sub->add_option("--bins", a.bins, "slices of the binned profile (the paper: 30)");
   sub->add_option("--rings", a.rings, "radial rings");
   sub->add_option("--sectors", a.sectors, "angular sectors");
+  sub->add_option("--drift", a.drift, "correct intensity drift before the thresholds: none, vertical, radial, both")
+      ->check(CLI::IsMember({"none", "vertical", "radial", "both"}));
   sub->add_flag("--otsu-only", a.otsu_only, "use Otsu's thresholds as found (no move to the phases' peak midpoints)");
 }
 

@@ -10,7 +10,7 @@
 namespace pavetwin::app {
 
 struct SegmentArgs {
-  std::string stack, out = "out/segment", voxel, glob, core = "cylinder", method = "otsu3", denoise = "none";
+  std::string stack, out = "out/segment", voxel, glob, core = "cylinder", method = "otsu3", denoise = "none", drift = "none";
   std::vector<double> circle, thresholds;
   std::vector<int> raw_size, overlays;
   int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;

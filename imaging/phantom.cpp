@@ -95,7 +95,8 @@ PhantomTruth write_phantom(const std::vector<PhantomSphere>& spheres, const Phan
     for (int y = 0; y < o.height; ++y) {
       for (int x = 0; x < o.width; ++x) {
         const double rx = (x + 0.5) * o.voxel_m - cx, ry = (y + 0.5) * o.voxel_m - cy;
-        const double cup = 1.0 + o.beam_hardening * (rx * rx + ry * ry) / (R * R);
+        const double cup = (1.0 + o.beam_hardening * (rx * rx + ry * ry) / (R * R)) *
+                           (1.0 + o.vertical_drift * ((k + 0.5) / o.depth - 0.5));
         const double v = std::clamp((acc.at<double>(y, x) * cup + noise(rng)) * scale, 0.0, o.bits == 8 ? 255.0 : 65535.0);
         if (o.bits == 8) {
           out.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::lround(v));

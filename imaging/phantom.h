@@ -3,7 +3,8 @@
 // `core_m` inside a mortar coat of radius `radius_m`; everything else inside the specimen cylinder
 // is air void; outside it is air (and, optionally, a container ring separated by an air gap).
 // Partial volume: every voxel is the mean of s^3 sub-samples; then an in-plane Gaussian blur, a
-// radial "cupping" of beam hardening (intensity x (1 + b (r/R)^2)) and Gaussian noise. The exact
+// radial "cupping" of beam hardening (intensity x (1 + b (r/R)^2)), a drift along the height
+// (intensity x (1 + d (z/H - 1/2))) and Gaussian noise. The exact
 // void fraction of every slice inside the specimen is counted from the same sub-samples and
 // written beside the slices (truth.csv).
 #pragma once
@@ -31,6 +32,7 @@ struct PhantomOptions {
   double blur_px = 0.7;                        // Gaussian sigma, in-plane
   double noise_grey = 8.0;                     // Gaussian sigma
   double beam_hardening = 0.0;                 // b of the cupping
+  double vertical_drift = 0.0;                 // d: intensity x (1 + d (z/H - 1/2)), a scanner's drift
   int bits = 8;                                // 8 or 16 (16: greys x 257)
   std::uint64_t seed = 1;
 };

@@ -52,7 +52,22 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+std::uint16_t clamp_grey(double v, std::uint32_t top) {
+  return static_cast<std::uint16_t>(std::clamp(std::lround(v), 0L, static_cast<long>(top)));
+}
+
 }  // namespace
+
+double corrected_grey(const VoidProfile& p, int k, int x, int y, double v) {
+  if (!p.ring_gain.empty()) {
+    const auto n = static_cast<int>(p.ring_gain.size());
+    const double d = std::hypot(x + 0.5 - p.drift_cx, y + 0.5 - p.drift_cy);
+    const auto ring = static_cast<std::size_t>(std::min(n - 1, static_cast<int>(d / p.drift_rmax * n)));
+    v = p.ring_gain[ring] * v + p.ring_offset[ring];
+  }
+  if (k >= 0 && !p.slice_gain.empty()) v = p.slice_gain[static_cast<std::size_t>(k)] * v + p.slice_offset[static_cast<std::size_t>(k)];
+  return v;
+}
 
 std::optional<CoreCircle> detect_core_in_slice(const Slice& s, double solid_threshold) {
   cv::Mat bin(s.height, s.width, CV_8U);
@@ -125,44 +140,143 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
     const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
     return dx * dx + dy * dy <= rin * rin;
   };
-  // Pass 1b: the histogram of the whole volume inside the core.
-  Histogram hist = make_histogram(0, top, stack.bits() == 8 ? 256 : 1024);
+  // Drift maps live in `out`; grey() applies them (identity without them).
+  out.drift_cx = masked ? out.core.cx : 0.5 * w;
+  out.drift_cy = masked ? out.core.cy : 0.5 * h;
+  out.drift_rmax = masked ? rin : 0.5 * std::hypot(w, h);
+  const int grey_bins = stack.bits() == 8 ? 256 : 1024;
+  const int drift_rings = 10;
+  auto ring_of = [&](int x, int y) {
+    const double d = std::hypot(x + 0.5 - out.drift_cx, y + 0.5 - out.drift_cy);
+    return std::min(drift_rings - 1, static_cast<int>(d / out.drift_rmax * drift_rings));
+  };
+  // Pass 1b: the histogram of the whole volume inside the core (and per ring for radial drift).
+  Histogram hist = make_histogram(0, top, grey_bins);
+  std::vector<Histogram> ring_hist(o.correct_radial_drift ? drift_rings : 0, make_histogram(0, top, grey_bins));
   for (int k = 0; k < stack.depth(); ++k) {
     const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
-        if (inside(x, y)) add_to_histogram(hist, s.at(x, y));
+        if (!inside(x, y)) continue;
+        add_to_histogram(hist, s.at(x, y));
+        if (o.correct_radial_drift) add_to_histogram(ring_hist[static_cast<std::size_t>(ring_of(x, y))], s.at(x, y));
       }
     }
   }
   if (hist.total() == 0) throw InputError(fmt::format("{}: no voxels inside the core; check the core circle or inset", stack.name()));
-  switch (o.method) {
-    case ThresholdMethod::otsu2:
-      out.thresholds = {static_cast<double>(otsu_threshold(hist))};
-      out.method = "Otsu, 2 classes (void | solid), whole-volume histogram";
-      break;
-    case ThresholdMethod::otsu3: {
-      const auto t = multi_otsu_3(hist);
-      out.thresholds = {static_cast<double>(t[0]), static_cast<double>(t[1])};
-      out.method = "multi-level Otsu, 3 classes (void | mortar | aggregate), whole-volume histogram";
-      break;
-    }
-    case ThresholdMethod::manual:
-      if (o.thresholds.empty() || o.thresholds.size() > 2 || (o.thresholds.size() == 2 && o.thresholds[0] >= o.thresholds[1])) {
-        throw InputError("manual thresholds: give one (void | solid) or two increasing values (void | mortar | aggregate)");
+  auto find_thresholds = [&](const Histogram& hg) {
+    switch (o.method) {
+      case ThresholdMethod::otsu2:
+        out.thresholds = {static_cast<double>(otsu_threshold(hg))};
+        out.method = "Otsu, 2 classes (void | solid), whole-volume histogram";
+        break;
+      case ThresholdMethod::otsu3: {
+        const auto t = multi_otsu_3(hg);
+        out.thresholds = {static_cast<double>(t[0]), static_cast<double>(t[1])};
+        out.method = "multi-level Otsu, 3 classes (void | mortar | aggregate), whole-volume histogram";
+        break;
       }
-      out.thresholds = o.thresholds;
-      out.method = "manual thresholds";
-      break;
-  }
-  const auto peaks = class_peaks(hist, out.thresholds);
-  for (const auto& p : peaks) out.phase_peaks.push_back(p.grey);
-  if (o.method != ThresholdMethod::manual) {
-    out.otsu_thresholds = out.thresholds;
-    if (o.midpoint) {
-      out.thresholds = midpoint_thresholds(hist, peaks, out.thresholds);
-      out.method += "; each threshold moved half-way between its phases' peak grey levels where the histogram dips between them";
+      case ThresholdMethod::manual:
+        if (o.thresholds.empty() || o.thresholds.size() > 2 || (o.thresholds.size() == 2 && o.thresholds[0] >= o.thresholds[1])) {
+          throw InputError("manual thresholds: give one (void | solid) or two increasing values (void | mortar | aggregate)");
+        }
+        out.thresholds = o.thresholds;
+        out.method = "manual thresholds";
+        break;
     }
+    const auto peaks = class_peaks(hg, out.thresholds);
+    out.phase_peaks.clear();
+    for (const auto& p : peaks) out.phase_peaks.push_back(p.grey);
+    if (o.method != ThresholdMethod::manual) {
+      out.otsu_thresholds = out.thresholds;
+      if (o.midpoint) {
+        out.thresholds = midpoint_thresholds(hg, peaks, out.thresholds);
+        out.method += "; each threshold moved half-way between its phases' peak grey levels where the histogram dips between them";
+      }
+    }
+  };
+  find_thresholds(hist);
+  if (o.correct_radial_drift || o.correct_vertical_drift) {
+    // The void and densest phase's peaks of a sub-histogram, in the classes found so far.
+    // A peak at its class's edge is the flank of a neighbour, not a phase: NaN (no estimate there).
+    const std::vector<double> classes = out.thresholds;
+    auto peaks_of = [&](const Histogram& hg) {
+      const auto p = class_peaks(hg, classes);
+      const double margin = 2.0 * hg.bin_width();
+      const bool void_ok = p.front().bin >= 0 && p.front().grey < classes.front() - margin;
+      const bool solid_ok = p.back().bin >= 0 && p.back().grey > classes.back() + margin;
+      return std::pair<double, double>{void_ok ? p.front().grey : NAN, solid_ok ? p.back().grey : NAN};
+    };
+    const auto [ref_void, ref_solid] = peaks_of(hist);
+    // Moving medians (NaN: no voxels of the class there) and the linear maps onto the references.
+    auto smooth = [&](const std::vector<double>& v) {
+      std::vector<double> outv(v.size());
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        std::vector<double> win;
+        const std::size_t half = static_cast<std::size_t>(std::max(0, o.drift_window / 2));
+        for (std::size_t j = i >= half ? i - half : 0; j <= std::min(v.size() - 1, i + half); ++j) {
+          if (std::isfinite(v[j])) win.push_back(v[j]);
+        }
+        outv[i] = win.empty() ? NAN : median(win);
+      }
+      return outv;
+    };
+    auto maps = [&](const std::vector<double>& pv, const std::vector<double>& ps, std::vector<double>& gain, std::vector<double>& off) {
+      gain.assign(pv.size(), 1.0);
+      off.assign(pv.size(), 0.0);
+      for (std::size_t i = 0; i < pv.size(); ++i) {
+        if (!std::isfinite(pv[i]) || !std::isfinite(ps[i]) || !std::isfinite(ref_void) || !std::isfinite(ref_solid) ||
+            ps[i] - pv[i] <= 0.0) {
+          continue;  // no phase peaks to align: left as it is
+        }
+        gain[i] = (ref_solid - ref_void) / (ps[i] - pv[i]);
+        off[i] = ref_void - gain[i] * pv[i];
+      }
+    };
+    if (o.correct_radial_drift) {
+      std::vector<double> pv, ps;
+      for (const auto& rh : ring_hist) {
+        const auto [a, b] = peaks_of(rh);
+        pv.push_back(a);
+        ps.push_back(b);
+      }
+      out.ring_void_peak = pv;
+      out.ring_solid_peak = ps;
+      maps(smooth(pv), smooth(ps), out.ring_gain, out.ring_offset);
+    }
+    if (o.correct_vertical_drift) {
+      std::vector<double> pv, ps;
+      for (int k = 0; k < stack.depth(); ++k) {
+        const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+        Histogram sh = make_histogram(0, top, grey_bins);
+        for (int y = 0; y < h; ++y) {
+          for (int x = 0; x < w; ++x) {
+            if (inside(x, y)) add_to_histogram(sh, clamp_grey(corrected_grey(out, -1, x, y, s.at(x, y)), top));
+          }
+        }
+        const auto [a, b] = peaks_of(sh);
+        pv.push_back(a);
+        ps.push_back(b);
+      }
+      out.slice_void_peak = pv;
+      out.slice_solid_peak = ps;
+      maps(smooth(pv), smooth(ps), out.slice_gain, out.slice_offset);
+    }
+    // The thresholds again, on the corrected volume.
+    Histogram corrected = make_histogram(0, top, grey_bins);
+    for (int k = 0; k < stack.depth(); ++k) {
+      const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          if (inside(x, y)) add_to_histogram(corrected, clamp_grey(corrected_grey(out, k, x, y, s.at(x, y)), top));
+        }
+      }
+    }
+    find_thresholds(corrected);
+    out.method += fmt::format("; {} drift corrected before the thresholds",
+                              o.correct_radial_drift && o.correct_vertical_drift ? "radial and vertical"
+                              : o.correct_radial_drift                           ? "radial"
+                                                                                 : "vertical");
   }
   out.two_phase = out.thresholds.size() == 1;
   // Pass 2: classify and count.
@@ -179,7 +293,7 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         if (!inside(x, y)) continue;
-        const double v = s.at(x, y);
+        const double v = corrected_grey(out, k, x, y, s.at(x, y));
         const int phase = v < out.thresholds[0] ? 0 : (out.two_phase || v < out.thresholds[1] ? 1 : 2);
         (phase == 0 ? n_void : phase == 1 ? n_mortar : n_agg) += 1;
       }
@@ -216,7 +330,7 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
           double ang = std::atan2(-dy, dx);  // image y runs down
           if (ang < 0) ang += 2 * std::numbers::pi;
           const auto sec = std::min<std::size_t>(static_cast<std::size_t>(ang / (2 * std::numbers::pi) * sectors), sectors - 1);
-          const bool is_void = s.at(x, y) < out.thresholds[0];
+          const bool is_void = corrected_grey(out, k, x, y, s.at(x, y)) < out.thresholds[0];
           ring_all[ring] += 1;
           sec_all[sec] += 1;
           if (is_void) {
@@ -258,7 +372,7 @@ std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const Void
         const double dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
         if (dx * dx + dy * dy > rin * rin) continue;
       }
-      const double v = s.at(x, y);
+      const double v = corrected_grey(p, k, x, y, s.at(x, y));
       out[static_cast<std::size_t>(y) * s.width + x] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
     }
   }

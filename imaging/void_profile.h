@@ -36,6 +36,13 @@ struct SegmentOptions {
   // Off: Otsu's values.
   bool midpoint = true;
   Denoise denoise = Denoise::none;
+  // Intensity drift (issue 10): per slice (vertical) and per ring (radial: beam hardening), the
+  // void and the densest phase's peak grey levels are found inside the first pass's classes,
+  // smoothed, and each slice (ring) mapped linearly onto the volume's peaks before the thresholds
+  // are found again and applied.
+  bool correct_vertical_drift = false;
+  bool correct_radial_drift = false;
+  int drift_window = 7;                                // slices (rings) of the moving median
   int bins = 30;                                       // binned profile
   int rings = 5;                                       // radial rings of equal width
   int sectors = 4;                                     // angular sectors from +x, counter-clockwise
@@ -65,7 +72,16 @@ struct VoidProfile {
   std::vector<double> sector_void;
   double total_void = 0;              // voxel-weighted over the kept slices
   bool two_phase = false;             // void | solid only
+  // Drift found (grey levels of the void and the densest phase) per slice and per ring, when corrected.
+  std::vector<double> slice_void_peak, slice_solid_peak, ring_void_peak, ring_solid_peak;
+  // The linear maps applied, grey' = gain * grey + offset, per slice and per ring (empty: none).
+  std::vector<double> slice_gain, slice_offset, ring_gain, ring_offset;
+  double drift_cx = 0, drift_cy = 0, drift_rmax = 1;  // rings: equal widths out to drift_rmax [px]
 };
+
+// A voxel's grey after the drift maps of `p` (radial by its ring, then vertical by its slice k;
+// k < 0: the radial map only).
+double corrected_grey(const VoidProfile& p, int k, int x, int y, double v);
 
 VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& options);
 

@@ -302,3 +302,35 @@ TEST_CASE("grains: touching grains are split; counts within 5 %, volumes within 
   write_labels_vti(g, h, dir / "labels.vti");
   CHECK(std::filesystem::file_size(dir / "labels.vti") > 100);
 }
+
+TEST_CASE("imaging: vertical and radial intensity drift are found and corrected before the thresholds", "[imaging][drift]") {
+  const auto dir = fresh_dir("drift");
+  PhantomOptions o = small_phantom();
+  o.vertical_drift = 0.3;   // grey x 0.85 at the bottom to x 1.15 at the top
+  o.beam_hardening = 0.15;  // x 1.15 at the rim
+  const double c = 0.5 * o.width * o.voxel_m;
+  const PhantomTruth truth = write_phantom(random_spheres(300, 11, c, c, o.core_radius_m, o.depth * o.voxel_m), o, dir);
+  const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
+  SegmentOptions so;
+  so.core = CoreMode::circle;
+  so.circle_cx = so.circle_cy = 60.0;
+  so.circle_r = 54.0;
+  so.inset_px = 0.0;
+  so.trim_ends = false;
+  auto worst = [&](const VoidProfile& p) {
+    double w = 0.0;
+    for (std::size_t k = 0; k < truth.void_fraction.size(); ++k) w = std::max(w, std::abs(p.slices[k].void_fraction - truth.void_fraction[k]));
+    return w;
+  };
+  const VoidProfile raw = segment_stack(stack, so);
+  CHECK(worst(raw) > 0.02);  // visibly wrong without the correction
+  so.correct_vertical_drift = true;
+  so.correct_radial_drift = true;
+  const VoidProfile fixed = segment_stack(stack, so);
+  CHECK(worst(fixed) < 0.01);
+  CHECK(std::abs(fixed.total_void - truth.total_void) < 0.005);
+  // The drift found: the solid peak rises along the height by about the imposed 30 %.
+  REQUIRE(fixed.slice_solid_peak.size() == 40);
+  CHECK(fixed.slice_solid_peak.back() / fixed.slice_solid_peak.front() == Approx(1.15 / 0.85).epsilon(0.06));
+  CHECK(fixed.ring_solid_peak.back() > fixed.ring_solid_peak.front());
+}

@@ -23,12 +23,12 @@ interactions:
     bond_start: 0.5 s          # bonds form once the pour has come to rest
     rebond: true
     # ASSUMPTIONS (the paper prints no strengths): hot mortar bond strengths at 150 C, rising
-    # 2 % per kelvin of cooling (the exponential shape of Fig. 7).
+    # 1.5 % per kelvin of cooling (the exponential shape of Fig. 7).
     tensile_strength: 30 kPa
     compressive_strength: 300 kPa
     shear_strength: 30 kPa
     strength_temperature: 150 C
-    strength_decay: 0.02 1/K
+    strength_decay: 0.015 1/K
   - {between: [aggregate, steel], restitution: 0.5, friction: 0.3, rolling: constant_torque, rolling_friction: 0.01}
   - {between: [aggregate, base_course], restitution: 0.5, friction: 0.3, rolling: constant_torque, rolling_friction: 0.01}
 particles:
