@@ -233,45 +233,36 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
         off[i] = ref_void - gain[i] * pv[i];
       }
     };
-    if (o.correct_radial_drift) {
-      std::vector<double> pv, ps;
-      for (const auto& rh : ring_hist) {
-        const auto [a, b] = peaks_of(rh);
-        pv.push_back(a);
-        ps.push_back(b);
+    // Peaks of each sub-histogram (ring or slice), kept in `vp`, `sp`, and the maps that align them.
+    auto align = [&](const std::vector<Histogram>& parts, std::vector<double>& vp, std::vector<double>& sp, std::vector<double>& gain,
+                     std::vector<double>& offset) {
+      vp.clear();
+      sp.clear();
+      for (const auto& part : parts) {
+        const auto [a, b] = peaks_of(part);
+        vp.push_back(a);
+        sp.push_back(b);
       }
-      out.ring_void_peak = pv;
-      out.ring_solid_peak = ps;
-      maps(smooth(pv), smooth(ps), out.ring_gain, out.ring_offset);
-    }
-    if (o.correct_vertical_drift) {
-      std::vector<double> pv, ps;
-      for (int k = 0; k < stack.depth(); ++k) {
-        const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-        Histogram sh = make_histogram(0, top, grey_bins);
-        for (int y = 0; y < h; ++y) {
-          for (int x = 0; x < w; ++x) {
-            if (inside(x, y)) add_to_histogram(sh, clamp_grey(corrected_grey(out, -1, x, y, s.at(x, y)), top));
-          }
-        }
-        const auto [a, b] = peaks_of(sh);
-        pv.push_back(a);
-        ps.push_back(b);
-      }
-      out.slice_void_peak = pv;
-      out.slice_solid_peak = ps;
-      maps(smooth(pv), smooth(ps), out.slice_gain, out.slice_offset);
-    }
-    // The thresholds again, on the corrected volume.
-    Histogram corrected = make_histogram(0, top, grey_bins);
-    for (int k = 0; k < stack.depth(); ++k) {
+      maps(smooth(vp), smooth(sp), gain, offset);
+    };
+    if (o.correct_radial_drift) align(ring_hist, out.ring_void_peak, out.ring_solid_peak, out.ring_gain, out.ring_offset);
+    // Adds slice k's greys inside the core to `hg`, through the maps (k_map < 0: radial only).
+    auto add_slice = [&](Histogram& hg, int k, int k_map) {
       const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
       for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-          if (inside(x, y)) add_to_histogram(corrected, clamp_grey(corrected_grey(out, k, x, y, s.at(x, y)), top));
+          if (inside(x, y)) add_to_histogram(hg, clamp_grey(corrected_grey(out, k_map, x, y, s.at(x, y)), top));
         }
       }
+    };
+    if (o.correct_vertical_drift) {
+      std::vector<Histogram> slice_hist(static_cast<std::size_t>(stack.depth()), make_histogram(0, top, grey_bins));
+      for (int k = 0; k < stack.depth(); ++k) add_slice(slice_hist[static_cast<std::size_t>(k)], k, -1);
+      align(slice_hist, out.slice_void_peak, out.slice_solid_peak, out.slice_gain, out.slice_offset);
     }
+    // The thresholds again, on the corrected volume.
+    Histogram corrected = make_histogram(0, top, grey_bins);
+    for (int k = 0; k < stack.depth(); ++k) add_slice(corrected, k, k);
     find_thresholds(corrected);
     out.method += fmt::format("; {} drift corrected before the thresholds",
                               o.correct_radial_drift && o.correct_vertical_drift ? "radial and vertical"

@@ -106,36 +106,10 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   const fs::path dir = fs::temp_directory_path() / "pavetwin_pipeline";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  // A tiny gyratory scene: 60 spheres in a 40 mm mould, 3 fast gyrations.
+  // A tiny gyratory scene (tests/fixtures/tiny_gyratory.yaml): 60 spheres in a 40 mm mould, 3 gyrations.
   {
-    std::FILE* f = std::fopen((dir / "tiny.yaml").c_str(), "w");
-    std::fputs(R"(name: tiny
-speedup: {time_compression: 100}
-materials:
-  - {name: grain, density: 2650 kg/m^3, youngs_modulus: 50 MPa, poisson_ratio: 0.3}
-  - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
-interactions:
-  - {between: [grain, grain], restitution: 0.3, friction: 0.5}
-  - {between: [grain, steel], restitution: 0.5, friction: 0.3}
-particles:
-  region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 20 mm, bottom: 0 mm, top: 60 mm}
-  seed: 2
-  groups: [{count: 60, min_diameter: 6 mm, max_diameter: 8 mm, material: grain, coat_factor: 1.1}]
-walls:
-  - {name: base, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 0, 1], material: steel}
-  - {name: ram, shape: plane, point: [0 mm, 0 mm, 61 mm], normal: [0, 0, -1], material: steel}
-  - {name: mould, shape: cylinder, centre: [0 mm, 0 mm, 15 mm], axis: [0, 0, 1], radius: 20 mm, material: steel}
-gyratory: {mould: mould, ram: ram, base: base, pressure: 50 kPa, ram_max_speed: 20 mm/s}
-time: {step_fraction: 0.2}
-stages:
-  - {name: pour, settle: {kinetic_ratio: 1e-3, min_time: 0.05 s, max_time: 0.3 s}}
-  - {name: seat, duration: 2 s, walls: [{wall: ram, servo: {pressure: 50 kPa, area: 1256.6 mm^2, max_speed: 20 mm/s}}]}
-  - {name: gyrate, gyrate: {gyrations: 3}}
-output: {checkpoint_every: 0.05 s}
-)",
-               f);
-    std::fclose(f);
-    f = std::fopen((dir / "project.yaml").c_str(), "w");
+    fs::copy_file(fs::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_gyratory.yaml", dir / "tiny.yaml", fs::copy_options::overwrite_existing);
+    std::FILE* f = std::fopen((dir / "project.yaml").c_str(), "w");
     std::fprintf(f, "name: tiny_project\noutput: %s\nscan:\n  phantom: {size: [80, 80, 40], voxel: 0.5 mm, seed: 3, count: 40}\n"
                     "simulate: {scene: tiny.yaml}\ncompare: {bins: 10, voxel: 0.5 mm}\n", (dir / "out").c_str());
     std::fclose(f);

@@ -205,32 +205,10 @@ TEST_CASE("gyratory: the small scene holds 600 kPa per gyration, keeps every par
 
 namespace {
 
-// A tiny gyratory compactor: 60 hard spheres in a 40 mm mould, 3 fast gyrations under 50 kPa.
+// A tiny gyratory compactor (tests/fixtures/tiny_gyratory.yaml): 60 spheres in a 40 mm mould,
+// fast gyrations under 50 kPa; `gyrate` replaces its gyrate stage's settings.
 std::string tiny_gyratory(const std::string& gyrate) {
-  return R"(name: tiny_gyratory
-speedup: {time_compression: 100}
-materials:
-  - {name: grain, density: 2650 kg/m^3, youngs_modulus: 50 MPa, poisson_ratio: 0.3}
-  - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
-interactions:
-  - {between: [grain, grain], restitution: 0.3, friction: 0.5}
-  - {between: [grain, steel], restitution: 0.5, friction: 0.3}
-particles:
-  region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 20 mm, bottom: 0 mm, top: 60 mm}
-  seed: 2
-  groups: [{count: 60, min_diameter: 6 mm, max_diameter: 8 mm, material: grain}]
-walls:
-  - {name: base, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 0, 1], material: steel}
-  - {name: ram, shape: plane, point: [0 mm, 0 mm, 61 mm], normal: [0, 0, -1], material: steel}
-  - {name: mould, shape: cylinder, centre: [0 mm, 0 mm, 15 mm], axis: [0, 0, 1], radius: 20 mm, material: steel}
-gyratory: {mould: mould, ram: ram, base: base, pressure: 50 kPa, ram_max_speed: 20 mm/s}
-time: {step_fraction: 0.2}
-stages:
-  - {name: pour, settle: {kinetic_ratio: 1e-3, min_time: 0.05 s, max_time: 0.3 s}}
-  - {name: seat, duration: 2 s, walls: [{wall: ram, servo: {pressure: 50 kPa, area: 1256.6 mm^2, max_speed: 20 mm/s}}]}
-  - {name: gyrate, gyrate: )" + gyrate + R"(}
-output: {checkpoint_every: 0.01 s}
-)";
+  return replace(read_file(std::filesystem::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_gyratory.yaml"), "{gyrations: 3}", gyrate);
 }
 
 RunSummary run_text(const std::string& text, const std::filesystem::path& dir, long long max_steps = 0, bool resume = false) {

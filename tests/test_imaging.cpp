@@ -54,6 +54,17 @@ PhantomOptions small_phantom() {
   return o;
 }
 
+// The small phantom's specimen circle, given: no inset, no trimming.
+SegmentOptions known_core() {
+  SegmentOptions so;
+  so.core = CoreMode::circle;
+  so.circle_cx = so.circle_cy = 60.0;
+  so.circle_r = 54.0;
+  so.inset_px = 0.0;
+  so.trim_ends = false;
+  return so;
+}
+
 std::string open_error(const std::filesystem::path& p, const StackOptions& o = {}) {
   try {
     SliceStack::open(p, o).read(SliceStack::open(p, o).depth() - 1);
@@ -75,12 +86,7 @@ TEST_CASE("imaging: the phantom's per-slice air void is recovered within 1 point
   CHECK(truth.total_void > 0.2);
   CHECK(truth.total_void < 0.5);
   const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
-  SegmentOptions so;
-  so.core = CoreMode::circle;
-  so.circle_cx = so.circle_cy = 60.0;
-  so.circle_r = 54.0;
-  so.inset_px = 0.0;
-  so.trim_ends = false;
+  SegmentOptions so = known_core();
   const VoidProfile p = segment_stack(stack, so);
   REQUIRE(p.slices.size() == 40);
   double worst = 0.0;
@@ -268,12 +274,7 @@ TEST_CASE("grains: touching grains are split; counts within 5 %, volumes within 
   REQUIRE(spheres.size() >= 30);
   write_phantom(spheres, o, dir);
   const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
-  SegmentOptions so;
-  so.core = CoreMode::circle;
-  so.circle_cx = so.circle_cy = 60.0;
-  so.circle_r = 54.0;
-  so.inset_px = 0.0;
-  so.trim_ends = false;
+  SegmentOptions so = known_core();
   so.method = ThresholdMethod::otsu2;
   const VoidProfile p = segment_stack(stack, so);
   const GrainLabels g = label_grains(stack, p, so);
@@ -311,12 +312,7 @@ TEST_CASE("imaging: vertical and radial intensity drift are found and corrected 
   const double c = 0.5 * o.width * o.voxel_m;
   const PhantomTruth truth = write_phantom(random_spheres(300, 11, c, c, o.core_radius_m, o.depth * o.voxel_m), o, dir);
   const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
-  SegmentOptions so;
-  so.core = CoreMode::circle;
-  so.circle_cx = so.circle_cy = 60.0;
-  so.circle_r = 54.0;
-  so.inset_px = 0.0;
-  so.trim_ends = false;
+  SegmentOptions so = known_core();
   auto worst = [&](const VoidProfile& p) {
     double w = 0.0;
     for (std::size_t k = 0; k < truth.void_fraction.size(); ++k) w = std::max(w, std::abs(p.slices[k].void_fraction - truth.void_fraction[k]));
