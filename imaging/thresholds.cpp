@@ -23,12 +23,13 @@ Histogram make_histogram(std::uint32_t lo, std::uint32_t hi, int bins) {
   h.lo = lo;
   h.hi = std::max(hi, lo);
   h.counts.assign(static_cast<std::size_t>(std::clamp<long>(bins, 1, static_cast<long>(h.hi - h.lo + 1))), 0);
+  h.inv_width = 1.0 / h.bin_width();
   return h;
 }
 
 void add_to_histogram(Histogram& h, std::uint16_t v) {
   if (v < h.lo || v > h.hi) return;
-  const auto b = static_cast<std::size_t>((v - h.lo) / h.bin_width());
+  const auto b = static_cast<std::size_t>((v - h.lo) * h.inv_width);
   ++h.counts[std::min(b, h.counts.size() - 1)];
 }
 

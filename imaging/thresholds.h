@@ -12,6 +12,7 @@ namespace pavetwin::imaging {
 struct Histogram {
   std::uint32_t lo = 0, hi = 0;        // grey range covered: bin b holds [lo + b w, lo + (b+1) w)
   std::vector<std::uint64_t> counts;
+  double inv_width = 1.0;              // 1 / w
   double bin_width() const;
   double value_of(double bin) const { return lo + bin * bin_width(); }
   std::uint64_t total() const;

@@ -24,7 +24,7 @@ cv::Mat to_mat(const Slice& s) {
 
 // Denoising on a slice (16-bit data goes through 8 bits for the filters that need it only when the
 // data is 8-bit; otherwise median works on 16 bits and the others on float).
-Slice denoise(const Slice& s, Denoise d, int bits) {
+Slice denoise(Slice s, Denoise d, int bits) {
   if (d == Denoise::none) return s;
   cv::Mat m = to_mat(s), out;
   if (d == Denoise::median) {
@@ -140,6 +140,23 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
     const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
     return dx * dx + dy * dy <= rin * rin;
   };
+  // The core's pixels, with their ring and sector, found once.
+  const int rings = masked ? std::max(1, o.rings) : 0;
+  const int sectors = masked ? std::max(1, o.sectors) : 0;
+  std::vector<std::uint32_t> core_pixels;
+  std::vector<std::uint16_t> ring_of_px, sector_of_px;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (!inside(x, y)) continue;
+      core_pixels.push_back(static_cast<std::uint32_t>(y * w + x));
+      if (!masked) continue;
+      const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
+      ring_of_px.push_back(static_cast<std::uint16_t>(std::min(rings - 1, static_cast<int>(std::sqrt(dx * dx + dy * dy) / rin * rings))));
+      double ang = std::atan2(-dy, dx);  // image y runs down
+      if (ang < 0) ang += 2 * std::numbers::pi;
+      sector_of_px.push_back(static_cast<std::uint16_t>(std::min(sectors - 1, static_cast<int>(ang / (2 * std::numbers::pi) * sectors))));
+    }
+  }
   // Drift maps live in `out`; grey() applies them (identity without them).
   out.drift_cx = masked ? out.core.cx : 0.5 * w;
   out.drift_cy = masked ? out.core.cy : 0.5 * h;
@@ -155,11 +172,10 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
   std::vector<Histogram> ring_hist(o.correct_radial_drift ? drift_rings : 0, make_histogram(0, top, grey_bins));
   for (int k = 0; k < stack.depth(); ++k) {
     const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        if (!inside(x, y)) continue;
-        add_to_histogram(hist, s.at(x, y));
-        if (o.correct_radial_drift) add_to_histogram(ring_hist[static_cast<std::size_t>(ring_of(x, y))], s.at(x, y));
+    for (const std::uint32_t px : core_pixels) {
+      add_to_histogram(hist, s.pixels[px]);
+      if (o.correct_radial_drift) {
+        add_to_histogram(ring_hist[static_cast<std::size_t>(ring_of(static_cast<int>(px % w), static_cast<int>(px / w)))], s.pixels[px]);
       }
     }
   }
@@ -270,23 +286,32 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
                                                                                  : "vertical");
   }
   out.two_phase = out.thresholds.size() == 1;
-  // Pass 2: classify and count.
-  const int rings = masked ? std::max(1, o.rings) : 0;
-  const int sectors = masked ? std::max(1, o.sectors) : 0;
-  std::vector<double> ring_void(static_cast<std::size_t>(rings), 0.0), ring_all(static_cast<std::size_t>(rings), 0.0);
-  std::vector<double> sec_void(static_cast<std::size_t>(sectors), 0.0), sec_all(static_cast<std::size_t>(sectors), 0.0);
+  // Pass 2: classify and count, per slice and, per slice, per ring and sector (summed over the
+  // kept slices after trimming).
+  const bool drift = !out.ring_gain.empty() || !out.slice_gain.empty();
+  const std::size_t ns = static_cast<std::size_t>(stack.depth());
+  std::vector<double> ring_void(ns * rings, 0.0), ring_all(ns * rings, 0.0), sec_void(ns * sectors, 0.0), sec_all(ns * sectors, 0.0);
   std::vector<SliceResult> all;
   for (int k = 0; k < stack.depth(); ++k) {
     const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
     SliceResult r;
     r.index = k;
     long n_void = 0, n_mortar = 0, n_agg = 0;
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        if (!inside(x, y)) continue;
-        const double v = corrected_grey(out, k, x, y, s.at(x, y));
-        const int phase = v < out.thresholds[0] ? 0 : (out.two_phase || v < out.thresholds[1] ? 1 : 2);
-        (phase == 0 ? n_void : phase == 1 ? n_mortar : n_agg) += 1;
+    const std::size_t ks = static_cast<std::size_t>(k);
+    for (std::size_t i = 0; i < core_pixels.size(); ++i) {
+      const std::uint32_t px = core_pixels[i];
+      double v = s.pixels[px];
+      if (drift) v = corrected_grey(out, k, static_cast<int>(px % w), static_cast<int>(px / w), v);
+      const int phase = v < out.thresholds[0] ? 0 : (out.two_phase || v < out.thresholds[1] ? 1 : 2);
+      (phase == 0 ? n_void : phase == 1 ? n_mortar : n_agg) += 1;
+      if (masked) {
+        const std::size_t ri = ks * rings + ring_of_px[i], si = ks * sectors + sector_of_px[i];
+        ring_all[ri] += 1;
+        sec_all[si] += 1;
+        if (phase == 0) {
+          ring_void[ri] += 1;
+          sec_void[si] += 1;
+        }
       }
     }
     r.core_pixels = n_void + n_mortar + n_agg;
@@ -309,30 +334,20 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
   out.first_kept = first;
   out.last_kept = last;
   out.slices.assign(all.begin() + first, all.begin() + last + 1);
-  // Rings and sectors over the kept slices (a third pass over those only).
-  if (masked) {
-    for (int k = first; k <= last; ++k) {
-      const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-          if (!inside(x, y)) continue;
-          const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
-          const auto ring = std::min<std::size_t>(static_cast<std::size_t>(std::sqrt(dx * dx + dy * dy) / rin * rings), rings - 1);
-          double ang = std::atan2(-dy, dx);  // image y runs down
-          if (ang < 0) ang += 2 * std::numbers::pi;
-          const auto sec = std::min<std::size_t>(static_cast<std::size_t>(ang / (2 * std::numbers::pi) * sectors), sectors - 1);
-          const bool is_void = corrected_grey(out, k, x, y, s.at(x, y)) < out.thresholds[0];
-          ring_all[ring] += 1;
-          sec_all[sec] += 1;
-          if (is_void) {
-            ring_void[ring] += 1;
-            sec_void[sec] += 1;
-          }
-        }
+  // Rings and sectors over the kept slices.
+  auto over_kept = [&](const std::vector<double>& num, const std::vector<double>& den, int parts, std::vector<double>& result) {
+    for (int i = 0; i < parts; ++i) {
+      double a = 0.0, b = 0.0;
+      for (int k = first; k <= last; ++k) {
+        a += num[static_cast<std::size_t>(k) * parts + i];
+        b += den[static_cast<std::size_t>(k) * parts + i];
       }
+      result.push_back(b > 0 ? a / b : 0.0);
     }
-    for (int i = 0; i < rings; ++i) out.ring_void.push_back(ring_all[i] > 0 ? ring_void[i] / ring_all[i] : 0.0);
-    for (int i = 0; i < sectors; ++i) out.sector_void.push_back(sec_all[i] > 0 ? sec_void[i] / sec_all[i] : 0.0);
+  };
+  if (masked) {
+    over_kept(ring_void, ring_all, rings, out.ring_void);
+    over_kept(sec_void, sec_all, sectors, out.sector_void);
   }
   // Binned profile and total, voxel-weighted.
   const int n = static_cast<int>(out.slices.size());

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Imaging benchmark (issue 3): segment + profile of a large phantom (512 x 512 x 200, 8-bit, 52 M
 # voxels) by pavetwin and by an independent NumPy/scikit-image implementation of the same job
-# (skimage_profile.py; needs python3-skimage), with wall time and peak memory (GNU time).
+# (skimage_profile.py; needs Debian's python3-skimage, run by /usr/bin/python3), with wall time and peak memory (GNU time).
 # Writes bench/results/imaging.{csv,md}. Usage: bash bench/imaging/run_imaging.sh [runs, default 3]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 runs=${1:-3}
 exe=build/apps/pavetwin
 work=$(mktemp -d)
-"$exe" -q phantom --out "$work/ph" --size 512 512 200 --voxel "0.25 mm" --count 6000 --min-diameter 2 --max-diameter 6 \
+"$exe" -q phantom --out "$work/ph" --size 512 512 200 --voxel "0.25 mm" --count 3000 --min-diameter 2 --max-diameter 6 \
   --subsamples 1 --seed 7
 cx=256; cy=256; r=230  # the phantom's specimen: 0.45 x 512 px
 csv=bench/results/imaging.csv
@@ -23,7 +23,7 @@ s = json.load(open(sys.argv[1])); sec = float(sys.argv[2]); kb = float(sys.argv[
 vox = s["slices"] * s["size_px"][0] * s["size_px"][1]
 print(f"pavetwin,{sys.argv[4]},{sec:.2f},{vox / sec:.3g},{kb / 1024:.0f},{s['total_void']:.5f},{'/'.join(str(int(t)) for t in s['thresholds'])}")
 PY
-  /usr/bin/time -f "%e %M" -o "$work/t" python3 bench/imaging/skimage_profile.py "$work/ph" $cx $cy $r > "$work/sk.json"
+  /usr/bin/time -f "%e %M" -o "$work/t" /usr/bin/python3 bench/imaging/skimage_profile.py "$work/ph" $cx $cy $r > "$work/sk.json"
   read -r sec kb < "$work/t"
   python3 - "$work/sk.json" "$sec" "$kb" "$i" >> "$csv" <<'PY'
 import json, sys

@@ -1,6 +1,7 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The same job as `pavetwin segment --core circle --method otsu3 --otsu-only --no-trim`, done
-independently with NumPy and scikit-image (Debian's python3-skimage): read the slices, the histogram
+independently with NumPy and scikit-image (Debian's python3-skimage): read the slices (Pillow: the
+slices are LZW TIFFs, which tifffile reads only with imagecodecs), the histogram
 of the whole volume inside the core circle, 3-class multi-Otsu (skimage.filters.threshold_multiotsu
 on 256 bins), the air void per slice and in total. Prints JSON: thresholds, total void, seconds,
 voxels per second.
@@ -12,24 +13,28 @@ import sys
 import time
 
 import numpy as np
-from skimage import io
+from PIL import Image
 from skimage.filters import threshold_multiotsu
 
 folder, cx, cy, r = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 start = time.perf_counter()
 files = sorted(glob.glob(f"{folder}/slice_*.tif"))
-first = io.imread(files[0])
+def imread(f):
+    return np.asarray(Image.open(f))
+
+
+first = imread(files[0])
 h, w = first.shape
 yy, xx = np.mgrid[0:h, 0:w]
 inside = (xx + 0.5 - cx) ** 2 + (yy + 0.5 - cy) ** 2 <= r * r
 hist = np.zeros(256, dtype=np.int64)
 for f in files:  # pass 1: the volume's histogram inside the core
-    hist += np.bincount(io.imread(f)[inside].ravel(), minlength=256)
+    hist += np.bincount(imread(f)[inside].ravel(), minlength=256)
 t0, t1 = threshold_multiotsu(hist=hist, classes=3)
 voids = []
 n_void = n_all = 0
 for f in files:  # pass 2: classify and count
-    v = io.imread(f)[inside]
+    v = imread(f)[inside]
     nv = int(np.count_nonzero(v <= t0))
     voids.append(nv / v.size)
     n_void += nv
