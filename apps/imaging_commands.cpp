@@ -53,6 +53,8 @@ imaging::SegmentOptions segment_options(const SegmentArgs& a) {
     o.circle_r = a.circle[2];
   }
   o.inset_px = a.inset;
+  o.mask_file = a.mask;
+  o.sentinel = a.sentinel;
   o.trim_ends = !a.no_trim;
   o.method = a.method == "otsu2" ? imaging::ThresholdMethod::otsu2
              : a.method == "manual" ? imaging::ThresholdMethod::manual
@@ -190,6 +192,15 @@ int run_grains(const SegmentArgs& a) {
                         100 * r.retained / coarse_table, count);
   }
   write_file_atomically(out / "gradation.csv", grad);
+  // The voids in 3D: percolating against isolated, and the size of each cluster.
+  const imaging::VoidConnectivity vc = imaging::void_connectivity(stack, p, o, go.max_bytes);
+  std::string voids = "cluster,voxels,volume [mm^3],equivalent_diameter [mm],percolates,touches_end\n";
+  for (std::size_t i = 0; i < vc.clusters.size(); ++i) {
+    const auto& c = vc.clusters[i];
+    voids += fmt::format("{},{},{:.4f},{:.4f},{},{}\n", i + 1, c.voxels, c.voxels * mm * mm * mm, c.equivalent_diameter_px * mm,
+                         c.percolates ? 1 : 0, c.touches_end ? 1 : 0);
+  }
+  write_file_atomically(out / "void_clusters.csv", voids);
   imaging::write_labels_vti(g, h, out / "labels.vti");
   nlohmann::json j;
   j["stack"] = stack.name();
@@ -198,6 +209,9 @@ int run_grains(const SegmentArgs& a) {
   j["memory_bytes"] = g.bytes_needed;
   j["method"] = p.method + "; grains: watershed on the 3D distance transform, h-maxima markers (h = 1 voxel), 6-connected";
   j["sieve_size"] = "intermediate principal axis of the equivalent ellipsoid";
+  j["void_clusters"] = vc.clusters.size();
+  j["void_percolating_fraction"] = vc.void_voxels > 0 ? double(vc.percolating_voxels) / vc.void_voxels : 0.0;
+  j["void_isolated_fraction"] = vc.void_voxels > 0 ? double(vc.isolated_voxels) / vc.void_voxels : 0.0;
   write_file_atomically(out / "grains.json", j.dump(2) + "\n");
   fmt::print("{}: {} grains ({} cut by an edge); grains.csv, gradation.csv, labels.vti in {}\n", stack.name(), g.grains.size(),
              j["grains_cut_by_edge"].get<long>(), out.string());
@@ -261,6 +275,8 @@ void add_stack_options(CLI::App* sub, SegmentArgs& a) {
       ->check(CLI::IsMember({"cylinder", "circle", "none"}));
   sub->add_option("--core-circle", a.circle, "CX CY R in pixels, with --core circle")->expected(3);
   sub->add_option("--inset", a.inset, "margin inside the core's edge [px]");
+  sub->add_option("--mask", a.mask, "mask image of the slices' size, nonzero = specimen (with any --core)");
+  sub->add_option("--sentinel", a.sentinel, "grey value that marks voxels outside the specimen (e.g. 4095)");
   sub->add_flag("--no-trim", a.no_trim, "keep empty or partial end slices");
   sub->add_option("--method", a.method, "otsu3 (void|mortar|aggregate), otsu2 (void|solid) or manual")
       ->check(CLI::IsMember({"otsu3", "otsu2", "manual"}));

@@ -2,6 +2,7 @@
 // `pavetwin run`, which calls them in order. Each returns the exit code (0) or throws InputError.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@ namespace pavetwin::app {
 
 struct SegmentArgs {
   std::string stack, out = "out/segment", voxel, glob, core = "cylinder", method = "otsu3", denoise = "none", drift = "none";
+  std::string mask;
+  std::optional<double> sentinel;
   std::vector<double> circle, thresholds;
   std::vector<int> raw_size, overlays;
   int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;

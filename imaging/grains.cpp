@@ -73,6 +73,75 @@ std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, in
   return result;
 }
 
+std::int32_t connected_components(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz, std::vector<std::int32_t>& labels) {
+  const std::size_t n = mask.size();
+  labels.assign(n, 0);
+  auto idx = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * ny + y) * nx + x; };
+  std::int32_t next = 0;
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!mask[i] || labels[i]) continue;
+    labels[i] = ++next;
+    todo.push_back(i);
+    while (!todo.empty()) {
+      const std::size_t p = todo.back();
+      todo.pop_back();
+      const int x = static_cast<int>(p % nx), y = static_cast<int>((p / nx) % ny), z = static_cast<int>(p / (static_cast<std::size_t>(nx) * ny));
+      for (const auto& d : kNeighbours) {
+        const int xx = x + d[0], yy = y + d[1], zz = z + d[2];
+        if (xx < 0 || yy < 0 || zz < 0 || xx >= nx || yy >= ny || zz >= nz) continue;
+        const std::size_t q = idx(xx, yy, zz);
+        if (mask[q] && !labels[q]) {
+          labels[q] = next;
+          todo.push_back(q);
+        }
+      }
+    }
+  }
+  return next;
+}
+
+VoidConnectivity void_connectivity(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment,
+                                   std::uint64_t max_bytes) {
+  const int nx = stack.width(), ny = stack.height(), nz = phases.last_kept - phases.first_kept + 1;
+  const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
+  if (n * 5 > max_bytes) {
+    throw InputError(fmt::format("{}: void connectivity in 3D needs {:.2f} GiB, above the limit of {:.2f} GiB; crop the stack",
+                                 stack.name(), n * 5 / 1073741824.0, max_bytes / 1073741824.0));
+  }
+  std::vector<std::uint8_t> mask(n, 0);
+  for (int z = 0; z < nz; ++z) {
+    const auto ph = phase_slice(stack, phases.first_kept + z, phases, segment);
+    for (std::size_t i = 0; i < ph.size(); ++i) mask[static_cast<std::size_t>(z) * ph.size() + i] = ph[i] == 0;
+  }
+  std::vector<std::int32_t> labels;
+  const std::int32_t count = connected_components(mask, nx, ny, nz, labels);
+  std::vector<long> voxels(static_cast<std::size_t>(count) + 1, 0);
+  std::vector<std::uint8_t> bottom(voxels.size(), 0), top(voxels.size(), 0);
+  const std::size_t plane = static_cast<std::size_t>(nx) * ny;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto l = static_cast<std::size_t>(labels[i]);
+    if (!l) continue;
+    ++voxels[l];
+    if (i < plane) bottom[l] = 1;
+    if (i >= n - plane) top[l] = 1;
+  }
+  VoidConnectivity v;
+  for (std::size_t l = 1; l < voxels.size(); ++l) {
+    VoidCluster c;
+    c.voxels = voxels[l];
+    c.equivalent_diameter_px = std::cbrt(6.0 * static_cast<double>(c.voxels) / M_PI);
+    c.percolates = bottom[l] && top[l];
+    c.touches_end = bottom[l] || top[l];
+    v.void_voxels += c.voxels;
+    if (c.percolates) v.percolating_voxels += c.voxels;
+    if (!c.touches_end) v.isolated_voxels += c.voxels;
+    v.clusters.push_back(c);
+  }
+  std::sort(v.clusters.begin(), v.clusters.end(), [](const auto& a, const auto& b) { return a.voxels > b.voxels; });
+  return v;
+}
+
 GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment, const GrainOptions& o) {
   GrainLabels g;
   g.nx = stack.width();
@@ -113,26 +182,7 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
   g.labels.assign(n, 0);
   std::int32_t next = 0;
   if (!o.split) {
-    std::vector<std::size_t> stack_v;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!mask[i] || g.labels[i]) continue;
-      g.labels[i] = ++next;
-      stack_v.push_back(i);
-      while (!stack_v.empty()) {
-        const std::size_t p = stack_v.back();
-        stack_v.pop_back();
-        const int x = static_cast<int>(p % g.nx), y = static_cast<int>((p / g.nx) % g.ny), z = static_cast<int>(p / (static_cast<std::size_t>(g.nx) * g.ny));
-        for (const auto& d : kNeighbours) {
-          const int xx = x + d[0], yy = y + d[1], zz = z + d[2];
-          if (xx < 0 || yy < 0 || zz < 0 || xx >= g.nx || yy >= g.ny || zz >= g.nz) continue;
-          const std::size_t q = idx(xx, yy, zz);
-          if (mask[q] && !g.labels[q]) {
-            g.labels[q] = next;
-            stack_v.push_back(q);
-          }
-        }
-      }
-    }
+    next = connected_components(mask, g.nx, g.ny, g.nz, g.labels);
   } else {
     std::vector<float> f = squared_distance_3d(mask, g.nx, g.ny, g.nz);
     for (auto& v : f) v = std::sqrt(v);

@@ -1,4 +1,4 @@
-// Aggregate grains of a segmented stack, labelled in 3D: the aggregate phase (or the solid of a
+// Aggregate grains (and air-void clusters) of a segmented stack, labelled in 3D: the aggregate phase (or the solid of a
 // two-phase segmentation) inside the core, split where grains touch by a marker-controlled
 // watershed on the exact 3D Euclidean distance transform (markers: the h-maxima of the distance, one
 // per grain; h = 1 voxel by default), 6-connected. Per grain: voxels, volume, equivalent diameter,
@@ -53,6 +53,26 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
 // The squared exact Euclidean distance to the nearest background voxel (Felzenszwalb-Huttenlocher),
 // for a mask of nx*ny*nz bytes (nonzero = foreground). Exposed for tests.
 std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz);
+
+// 6-connected components of a mask of nx*ny*nz bytes (nonzero = foreground) into `labels` (1..N,
+// 0 = background); returns N.
+std::int32_t connected_components(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz, std::vector<std::int32_t>& labels);
+
+// Air voids in 3D: the void phase in the core over the kept slices, 6-connected. A cluster that
+// reaches both the bottom and the top slice percolates (a drainage path through the sample); one
+// that reaches neither end is isolated (closed porosity within the scanned height).
+struct VoidCluster {
+  long voxels = 0;
+  double equivalent_diameter_px = 0;
+  bool percolates = false;
+  bool touches_end = false;
+};
+struct VoidConnectivity {
+  long void_voxels = 0, percolating_voxels = 0, isolated_voxels = 0;
+  std::vector<VoidCluster> clusters;  // largest first
+};
+VoidConnectivity void_connectivity(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment,
+                                   std::uint64_t max_bytes = 8ull << 30);
 
 // Labels as a ParaView image (.vti), with the voxel size as spacing (1 when unknown).
 void write_labels_vti(const GrainLabels& g, double voxel_m, const std::filesystem::path& file);

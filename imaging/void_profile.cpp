@@ -135,11 +135,26 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
   const bool masked = o.core != CoreMode::none;
   const double rin = masked ? out.core.r - o.inset_px : 0.0;
   if (masked && rin <= 1.0) throw InputError(fmt::format("{}: the core radius after the inset is below one pixel", stack.name()));
+  if (!o.mask_file.empty()) {
+    const cv::Mat m = cv::imread(o.mask_file.string(), cv::IMREAD_GRAYSCALE);
+    if (m.empty()) throw InputError(fmt::format("{}: the mask cannot be read as an image", o.mask_file.string()));
+    if (m.cols != w || m.rows != h) {
+      throw InputError(fmt::format("{}: the mask is {}x{}, the slices are {}x{}; give a mask of the slices' size", o.mask_file.string(),
+                                   m.cols, m.rows, w, h));
+    }
+    out.user_mask.resize(static_cast<std::size_t>(w) * h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) out.user_mask[static_cast<std::size_t>(y) * w + x] = m.at<std::uint8_t>(y, x) != 0;
+    }
+  }
   auto inside = [&](int x, int y) {
+    if (!out.user_mask.empty() && !out.user_mask[static_cast<std::size_t>(y) * w + x]) return false;
     if (!masked) return true;
     const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
     return dx * dx + dy * dy <= rin * rin;
   };
+  const bool has_sentinel = o.sentinel.has_value();
+  const double sentinel = o.sentinel.value_or(-1.0);
   // The core's pixels, with their ring and sector, found once.
   const int rings = masked ? std::max(1, o.rings) : 0;
   const int sectors = masked ? std::max(1, o.sectors) : 0;
@@ -173,6 +188,7 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
   for (int k = 0; k < stack.depth(); ++k) {
     const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
     for (const std::uint32_t px : core_pixels) {
+      if (has_sentinel && s.pixels[px] == sentinel) continue;
       add_to_histogram(hist, s.pixels[px]);
       if (o.correct_radial_drift) {
         add_to_histogram(ring_hist[static_cast<std::size_t>(ring_of(static_cast<int>(px % w), static_cast<int>(px / w)))], s.pixels[px]);
@@ -265,10 +281,10 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
     // Adds slice k's greys inside the core to `hg`, through the maps (k_map < 0: radial only).
     auto add_slice = [&](Histogram& hg, int k, int k_map) {
       const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-          if (inside(x, y)) add_to_histogram(hg, clamp_grey(corrected_grey(out, k_map, x, y, s.at(x, y)), top));
-        }
+      for (const std::uint32_t px : core_pixels) {
+        if (has_sentinel && s.pixels[px] == sentinel) continue;
+        const int x = static_cast<int>(px % w), y = static_cast<int>(px / w);
+        add_to_histogram(hg, clamp_grey(corrected_grey(out, k_map, x, y, s.pixels[px]), top));
       }
     };
     if (o.correct_vertical_drift) {
@@ -300,6 +316,7 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
     const std::size_t ks = static_cast<std::size_t>(k);
     for (std::size_t i = 0; i < core_pixels.size(); ++i) {
       const std::uint32_t px = core_pixels[i];
+      if (has_sentinel && s.pixels[px] == sentinel) continue;
       double v = s.pixels[px];
       if (drift) v = corrected_grey(out, k, static_cast<int>(px % w), static_cast<int>(px / w), v);
       const int phase = v < out.thresholds[0] ? 0 : (out.two_phase || v < out.thresholds[1] ? 1 : 2);
@@ -378,6 +395,8 @@ std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const Void
         const double dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
         if (dx * dx + dy * dy > rin * rin) continue;
       }
+      if (!p.user_mask.empty() && !p.user_mask[static_cast<std::size_t>(y) * s.width + x]) continue;
+      if (o.sentinel && s.at(x, y) == *o.sentinel) continue;
       const double v = corrected_grey(p, k, x, y, s.at(x, y));
       out[static_cast<std::size_t>(y) * s.width + x] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
     }

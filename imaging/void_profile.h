@@ -7,11 +7,14 @@
 // Core modes: `none` (the whole frame is specimen: a crop inside the material), `cylinder` (found
 // from the data: in sampled slices the largest bright region that is not a ring, after a morphological
 // closing that bridges voids; its enclosing circle, the median over slices, inset by a margin), or
-// `circle` (given centre and radius in pixels). End slices whose solid inside the core falls below
+// `circle` (given centre and radius in pixels); with, in every mode, an optional mask image (nonzero =
+// specimen) and a sentinel grey (voxels of that value are outside: exports often write 4095 there).
+// End slices whose solid inside the core falls below
 // half of the median are trimmed (empty or partial caps).
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +31,8 @@ struct SegmentOptions {
   CoreMode core = CoreMode::cylinder;
   double circle_cx = 0, circle_cy = 0, circle_r = 0;  // [px], for CoreMode::circle
   double inset_px = 2.0;                               // margin inside the core's edge
+  std::filesystem::path mask_file;                     // optional image, nonzero = specimen (ANDed with the core)
+  std::optional<double> sentinel;                      // a grey that marks voxels outside the specimen (e.g. 4095)
   bool trim_ends = true;
   ThresholdMethod method = ThresholdMethod::otsu3;
   std::vector<double> thresholds;                      // manual: 1 (void|solid) or 2 (void|mortar|aggregate)
@@ -77,6 +82,7 @@ struct VoidProfile {
   // The linear maps applied, grey' = gain * grey + offset, per slice and per ring (empty: none).
   std::vector<double> slice_gain, slice_offset, ring_gain, ring_offset;
   double drift_cx = 0, drift_cy = 0, drift_rmax = 1;  // rings: equal widths out to drift_rmax [px]
+  std::vector<std::uint8_t> user_mask;  // the mask file's pixels (nonzero = specimen); empty: none
 };
 
 // A voxel's grey after the drift maps of `p` (radial by its ring, then vertical by its slice k;

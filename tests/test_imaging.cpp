@@ -330,3 +330,66 @@ TEST_CASE("imaging: vertical and radial intensity drift are found and corrected 
   CHECK(fixed.slice_solid_peak.back() / fixed.slice_solid_peak.front() == Approx(1.15 / 0.85).epsilon(0.06));
   CHECK(fixed.ring_solid_peak.back() > fixed.ring_solid_peak.front());
 }
+
+TEST_CASE("imaging: voids in 3D split into a percolating channel and an isolated pore", "[imaging][grains]") {
+  const auto dir = fresh_dir("voids3d");
+  const int n = 20, depth = 10;
+  std::string raw(static_cast<std::size_t>(n * n * depth), static_cast<char>(200));
+  auto set = [&](int x, int y, int z) { raw[static_cast<std::size_t>((z * n + y) * n + x)] = static_cast<char>(40); };
+  for (int z = 0; z < depth; ++z)
+    for (int y = 5; y < 8; ++y)
+      for (int x = 5; x < 8; ++x) set(x, y, z);  // a 3 x 3 channel through the height
+  for (int z = 4; z < 7; ++z)
+    for (int y = 13; y < 16; ++y)
+      for (int x = 13; x < 16; ++x) set(x, y, z);  // a closed 3 x 3 x 3 pore
+  write_file_atomically(dir / "v.raw", raw);
+  write_file_atomically(dir / "v.mhd", "NDims = 3\nDimSize = 20 20 10\nElementType = MET_UCHAR\nElementSpacing = 0.1 0.1 0.1\nElementDataFile = v.raw\n");
+  const auto stack = SliceStack::open(dir / "v.mhd");
+  SegmentOptions so;
+  so.core = CoreMode::none;
+  so.trim_ends = false;
+  so.method = ThresholdMethod::otsu2;
+  const VoidProfile p = segment_stack(stack, so);
+  const VoidConnectivity v = void_connectivity(stack, p, so);
+  REQUIRE(v.clusters.size() == 2);
+  CHECK(v.void_voxels == 90 + 27);
+  CHECK(v.percolating_voxels == 90);
+  CHECK(v.isolated_voxels == 27);
+  CHECK(v.clusters[0].percolates);
+  CHECK_FALSE(v.clusters[1].touches_end);
+  CHECK(v.clusters[1].equivalent_diameter_px == Approx(std::cbrt(6.0 * 27 / M_PI)));
+}
+
+TEST_CASE("imaging: a sentinel value and a mask file keep voxels outside the specimen out of the voids", "[imaging]") {
+  const auto dir = fresh_dir("sentinel");
+  // 20 x 20 x 4: the left half is the export's sentinel 255; the right half alternates void and solid rows.
+  const int n = 20, depth = 4;
+  std::string raw;
+  for (int z = 0; z < depth; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) raw.push_back(static_cast<char>(x < 10 ? 255 : (y % 2 ? 40 : 160)));
+  write_file_atomically(dir / "v.raw", raw);
+  write_file_atomically(dir / "v.mhd", "NDims = 3\nDimSize = 20 20 4\nElementType = MET_UCHAR\nElementDataFile = v.raw\n");
+  const auto stack = SliceStack::open(dir / "v.mhd");
+  SegmentOptions so;
+  so.core = CoreMode::none;
+  so.trim_ends = false;
+  so.method = ThresholdMethod::manual;
+  so.thresholds = {100.0};
+  CHECK(segment_stack(stack, so).total_void == Approx(0.25));  // the sentinel counts as solid
+  so.sentinel = 255.0;
+  const VoidProfile s = segment_stack(stack, so);
+  CHECK(s.total_void == Approx(0.5));
+  CHECK(s.slices[0].core_pixels == 200);
+  // The same by a mask file (an ASCII PGM: the right half is the specimen).
+  std::string pgm = "P2\n20 20\n255\n";
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) pgm += x < 10 ? "0 " : "255 ";
+  write_file_atomically(dir / "mask.pgm", pgm);
+  so.sentinel.reset();
+  so.mask_file = dir / "mask.pgm";
+  CHECK(segment_stack(stack, so).total_void == Approx(0.5));
+  write_file_atomically(dir / "small.pgm", "P2\n4 4\n255\n" + std::string(16 * 2, ' '));
+  so.mask_file = dir / "small.pgm";
+  CHECK_THROWS_WITH(segment_stack(stack, so), Contains("small.pgm"));
+}
