@@ -123,10 +123,26 @@ int run_report(const ReportArgs& a) {
     return v;
   };
   compare::Chart pc{"Air void over the sample's height (normalised)", "height [-]", "air void [%]", {}, false, true};
-  pc.series.push_back({"lab (CT)", h, percent(column(prof, "lab_void")), "#d62728"});
+  compare::Series lab_series{"lab (CT)", h, percent(column(prof, "lab_void")), "#d62728"};
+  std::string band_note;
+  if (std::filesystem::exists(lab / "band.csv")) {
+    // The lab profile's uncertainty band, resampled onto the comparison's bins.
+    const CsvTable bt = CsvTable::load(lab / "band.csv");
+    const auto lo = compare::resample(column(bt, "void_min"), static_cast<int>(h.size()));
+    const auto hi = compare::resample(column(bt, "void_max"), static_cast<int>(h.size()));
+    lab_series.band_lo = percent(lo);
+    lab_series.band_hi = percent(hi);
+    const auto sim = column(prof, "sim_exact_void");
+    int inside = 0;
+    for (std::size_t i = 0; i < sim.size(); ++i) inside += sim[i] >= lo[i] && sim[i] <= hi[i];
+    band_note = fmt::format("The simulated profile (exact) lies inside the lab's uncertainty band (shaded: {}) in {} of {} bins.",
+                            labsum["uncertainty"]["choices"].get<std::string>(), inside, sim.size());
+  }
+  pc.series.push_back(lab_series);
   pc.series.push_back({"simulation, exact", h, percent(column(prof, "sim_exact_void")), "#1f77b4"});
   pc.series.push_back({"simulation, virtual scan", h, percent(column(prof, "sim_virtual_scan_void")), "#2ca02c", true});
   r.chart(pc);
+  if (!band_note.empty()) r.paragraph(band_note);
   const auto& me = metrics["lab_vs_exact"];
   const auto& mv = metrics["lab_vs_virtual_scan"];
   const auto& ma = metrics["exact_vs_virtual_scan"];
@@ -148,12 +164,47 @@ int run_report(const ReportArgs& a) {
     std::vector<double> height_mm, pressure_kPa;
     for (double v : column(g, "height", dims::length)) height_mm.push_back(v * 1e3);
     for (double v : column(g, "mean_ram_pressure", dims::pressure)) pressure_kPa.push_back(v * 1e-3);
-    r.chart(compare::Chart{"Sample height against gyrations", "gyrations", "height [mm]", {{"simulation", n, height_mm, "#1f77b4"}}, true});
+    compare::Chart hc{"Sample height against gyrations", "gyrations", "height [mm]", {{"simulation", n, height_mm, "#1f77b4"}}, true};
+    if (!a.lab_curve.empty()) {
+      const CsvTable lc = CsvTable::load(a.lab_curve);
+      std::vector<double> lh;
+      for (double v : column(lc, "height", dims::length)) lh.push_back(v * 1e3);
+      hc.series.push_back({"lab", column(lc, "gyration"), lh, "#d62728"});
+    }
+    r.chart(hc);
     r.chart(compare::Chart{"Air void against gyrations", "gyrations", "air void [%]",
                            {{"simulation", n, percent(column(g, "air_void")), "#1f77b4"}}, true});
     r.paragraph(fmt::format("{} gyrations; final height {:.2f} mm; the ram pressure averaged per gyration between {:.1f} and {:.1f} kPa.",
                             g.rows(), height_mm.back(), *std::min_element(pressure_kPa.begin(), pressure_kPa.end()),
                             *std::max_element(pressure_kPa.begin(), pressure_kPa.end())));
+  }
+  // Radial rings and sectors: the lab stack and the virtual scan, through the same segmentation.
+  const auto vseg = cmp / "virtual_segment";
+  if (std::filesystem::exists(lab / "radial_profile.csv") && std::filesystem::exists(vseg / "radial_profile.csv")) {
+    const CsvTable lr = CsvTable::load(lab / "radial_profile.csv"), vr = CsvTable::load(vseg / "radial_profile.csv");
+    auto mid = [&](const CsvTable& t) {
+      std::vector<double> m;
+      for (std::size_t i = 0; i < t.rows(); ++i) m.push_back(0.5 * (t.number(i, "r_from", dims::none) + t.number(i, "r_to", dims::none)));
+      return m;
+    };
+    r.heading("Radial profile");
+    r.chart(compare::Chart{"Air void in rings of equal width (0: axis, 1: the core's edge)", "radius [-]", "air void [%]",
+                           {{"lab (CT)", mid(lr), percent(column(lr, "void")), "#d62728"},
+                            {"simulation, virtual scan", mid(vr), percent(column(vr, "void")), "#2ca02c", true}}});
+    const nlohmann::json vs = read_json(vseg / "summary.json");
+    std::vector<std::vector<std::string>> rows;
+    for (std::size_t i = 0; i < labsum["sector_void"].size() && i < vs["sector_void"].size(); ++i) {
+      rows.push_back({fmt::format("{}", i + 1), pct(labsum["sector_void"][i].get<double>()), pct(vs["sector_void"][i].get<double>())});
+    }
+    if (!rows.empty()) r.table({"sector (counter-clockwise from +x)", "lab air void", "simulation air void (virtual scan)"}, rows);
+  }
+  if (!a.temperature_study.empty()) {
+    r.heading("Temperature study");
+    const CsvTable ts = CsvTable::load(a.temperature_study);
+    std::vector<std::vector<std::string>> rows;
+    for (std::size_t i = 0; i < ts.rows(); ++i) rows.push_back({ts.text(i, "temperature"), ts.text(i, "gyrations")});
+    r.table({"temperature [C]", "gyrations to the target height"}, rows);
+    r.paragraph("The paper: 5.3 times the gyrations from 150 to 100 C, 2.0 from 150 to 125 C, 2.7 from 125 to 100 C.");
   }
   r.heading("CT slice and virtual slice at mid-height");
   std::vector<std::pair<std::filesystem::path, std::string>> pics;
@@ -213,6 +264,8 @@ void add_compare_commands(CLI::App& app, Outcome& outcome) {
   rep->add_option("--sim", r->sim, "output folder of `pavetwin simulate`")->required();
   rep->add_option("--compare", r->compare, "output folder of `pavetwin compare`")->required();
   rep->add_option("--out", r->out, "the HTML file to write");
+  rep->add_option("--lab-curve", r->lab_curve, "CSV of the lab compaction: gyration, height [mm]");
+  rep->add_option("--temperature-study", r->temperature_study, "CSV of gyrations per temperature (bench/compaction)");
   rep->callback([r, &outcome] { outcome.exit_code = run_report(*r); });
 }
 

@@ -73,6 +73,57 @@ imaging::SegmentOptions segment_options(const SegmentArgs& a) {
   return o;
 }
 
+// The profile's uncertainty (issue 10): the binned profile recomputed over the reasonable choices
+// (2- and 3-class Otsu; the void threshold moved by -delta, 0, +delta with delta a tenth of the gap
+// between the void peak and the next phase's; the inset as given and 5 px deeper for a masked core;
+// denoising off and median), as a band per bin (min, max) with the spread of the mean.
+struct Band {
+  std::vector<double> lo, hi;
+  double mean_lo = 1.0, mean_hi = 0.0;
+  int variants = 0;
+};
+
+Band uncertainty_band(const imaging::SliceStack& stack, const imaging::SegmentOptions& base, const imaging::VoidProfile& ref) {
+  Band b;
+  b.lo.assign(ref.binned_void.size(), 1.0);
+  b.hi.assign(ref.binned_void.size(), 0.0);
+  auto add = [&](const imaging::VoidProfile& p) {
+    for (std::size_t i = 0; i < b.lo.size() && i < p.binned_void.size(); ++i) {
+      b.lo[i] = std::min(b.lo[i], p.binned_void[i]);
+      b.hi[i] = std::max(b.hi[i], p.binned_void[i]);
+    }
+    b.mean_lo = std::min(b.mean_lo, p.total_void);
+    b.mean_hi = std::max(b.mean_hi, p.total_void);
+    ++b.variants;
+  };
+  for (const auto method : {imaging::ThresholdMethod::otsu3, imaging::ThresholdMethod::otsu2}) {
+    for (const double inset : {base.inset_px, base.inset_px + 5.0}) {
+      if (base.core == imaging::CoreMode::none && inset != base.inset_px) continue;
+      for (const auto dn : {imaging::Denoise::none, imaging::Denoise::median}) {
+        imaging::SegmentOptions o = base;
+        o.method = method;
+        o.inset_px = inset;
+        o.denoise = dn;
+        o.trim_ends = false;
+        const imaging::VoidProfile p = imaging::segment_stack(stack, o);
+        add(p);
+        // The void threshold moved by a tenth of the gap to the next phase's peak, both ways.
+        if (p.phase_peaks.size() < 2) continue;
+        const double delta = 0.1 * (p.phase_peaks[1] - p.phase_peaks[0]);
+        for (const double sign : {-1.0, 1.0}) {
+          imaging::SegmentOptions m = o;
+          m.method = imaging::ThresholdMethod::manual;
+          m.thresholds = p.thresholds;
+          m.thresholds[0] += sign * delta;
+          if (m.thresholds.size() == 2 && m.thresholds[0] >= m.thresholds[1]) continue;
+          add(imaging::segment_stack(stack, m));
+        }
+      }
+    }
+  }
+  return b;
+}
+
 }  // namespace
 
 int run_segment(const SegmentArgs& a) {
@@ -88,13 +139,13 @@ int run_segment(const SegmentArgs& a) {
                        100 * (p.two_phase ? s.mortar_fraction : s.aggregate_fraction), s.core_pixels);
   }
   write_file_atomically(out / "profile.csv", csv);
-  std::string binned = "bin,height_from [-],height_to [-],void [%]\n";
+  std::string binned = "bin,height_from,height_to,void [%]\n";
   for (std::size_t b = 0; b < p.binned_void.size(); ++b) {
     binned += fmt::format("{},{:.5f},{:.5f},{:.4f}\n", b + 1, double(b) / p.binned_void.size(), double(b + 1) / p.binned_void.size(),
                           100 * p.binned_void[b]);
   }
   write_file_atomically(out / "binned_profile.csv", binned);
-  std::string radial = "ring,r_from [-],r_to [-],void [%]\n";
+  std::string radial = "ring,r_from,r_to,void [%]\n";
   for (std::size_t i = 0; i < p.ring_void.size(); ++i) {
     radial += fmt::format("{},{:.4f},{:.4f},{:.4f}\n", i + 1, double(i) / p.ring_void.size(), double(i + 1) / p.ring_void.size(),
                           100 * p.ring_void[i]);
@@ -137,6 +188,24 @@ int run_segment(const SegmentArgs& a) {
   j["binned_void"] = p.binned_void;
   j["ring_void"] = p.ring_void;
   j["sector_void"] = p.sector_void;
+  if (a.uncertainty) {
+    // Bins of the kept slices of the reference run: the variants keep every slice, so the band
+    // is computed on the reference's kept range.
+    SegmentArgs range = a;
+    range.first = a.first + p.first_kept;
+    range.last = a.first + p.last_kept;
+    const Band band = uncertainty_band(open_stack(range), o, p);
+    std::string bc = "bin,height_from,height_to,void [%],void_min [%],void_max [%]\n";
+    for (std::size_t b = 0; b < p.binned_void.size(); ++b) {
+      bc += fmt::format("{},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f}\n", b + 1, double(b) / p.binned_void.size(),
+                        double(b + 1) / p.binned_void.size(), 100 * p.binned_void[b], 100 * band.lo[b], 100 * band.hi[b]);
+    }
+    write_file_atomically(out / "band.csv", bc);
+    j["uncertainty"] = {{"variants", band.variants}, {"mean_void_min", band.mean_lo}, {"mean_void_max", band.mean_hi},
+                        {"choices", "2- and 3-class Otsu; void threshold -/+ a tenth of the void-to-next peak gap; inset as given and "
+                                    "5 px deeper (masked cores); denoising off and median"}};
+    fmt::print("uncertainty over {} variants: mean air void {:.2f} to {:.2f} %\n", band.variants, 100 * band.mean_lo, 100 * band.mean_hi);
+  }
   write_file_atomically(out / "summary.json", j.dump(2) + "\n");
   std::vector<int> overlays = a.overlays;
   if (overlays.empty()) overlays = {p.first_kept, (p.first_kept + p.last_kept) / 2, p.last_kept};
@@ -297,6 +366,7 @@ void add_imaging_commands(CLI::App& app, Outcome& outcome) {
   CLI::App* seg = app.add_subcommand("segment", "CT slice stack -> void/mortar/aggregate phases and air-void profiles");
   add_stack_options(seg, *s);
   seg->add_option("--overlay", s->overlays, "slices to draw as PNG overlays (default: first, middle, last kept)");
+  seg->add_flag("--uncertainty", s->uncertainty, "also the band of the binned profile over the reasonable choices (band.csv)");
   seg->callback([s, &outcome] { outcome.exit_code = run_segment(*s); });
 
   auto gs = std::make_shared<SegmentArgs>();

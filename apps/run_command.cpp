@@ -89,6 +89,7 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
     }
   }
   seg.method = scan.choice_or("method", kMethods, "otsu3");
+  seg.uncertainty = scan.boolean_or("uncertainty", true);
   const config::Section cmp = root.section("compare");
   seg.bins = static_cast<int>(cmp.integer_or("bins", 30, Range::closed(1, 10000)));
   const config::Section sim = root.section("simulate");
@@ -98,6 +99,7 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
   CompareArgs ca;
   ca.bins = seg.bins;
   ca.voxel = fmt::format("{} m", cmp.quantity_or("voxel", dims::length, "0.25 mm", Range::positive()));
+  const std::string lab_curve = cmp.has("lab_curve") ? resolve(cmp.string("lab_curve")).string() : std::string();
   doc.finish();
   doc.write_resolved(out / (name + ".resolved.yaml"));
 
@@ -120,6 +122,7 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
   ra.compare = ca.out;
   ra.out = (out / "report.html").string();
   ra.title = fmt::format("pavetwin: {}", name);
+  ra.lab_curve = lab_curve;
   if (phantom) ra.notes.push_back("The lab scan is a phantom (a synthetic CT of a random coated-sphere packing), not a real asphalt core.");
   ra.notes.push_back("Reconstruction of grains into clumps is not a stage yet: the simulated particles are spheres.");
   run_report(ra);

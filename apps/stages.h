@@ -18,7 +18,7 @@ struct SegmentArgs {
   std::vector<int> raw_size, overlays;
   int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;
   double inset = 2.0;
-  bool no_trim = false, otsu_only = false;
+  bool no_trim = false, otsu_only = false, uncertainty = false;
   double max_memory_gib = 8.0;
 };
 int run_segment(const SegmentArgs& a);
@@ -50,6 +50,8 @@ int run_compare(const CompareArgs& a);
 
 struct ReportArgs {
   std::string lab, sim, compare, out = "out/report.html", title = "pavetwin: lab against simulation";
+  std::string lab_curve;          // optional CSV: gyration, height [mm] of the lab compaction
+  std::string temperature_study;  // optional CSV: temperature [C], gyrations (bench/compaction)
   std::vector<std::string> notes;  // extra lines for the settings section
 };
 int run_report(const ReportArgs& a);

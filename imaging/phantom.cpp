@@ -39,7 +39,7 @@ PhantomTruth write_phantom(const std::vector<PhantomSphere>& spheres, const Phan
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> noise(0.0, o.noise_grey);
   PhantomTruth truth;
-  std::string csv = "slice,z_bottom [mm],z_top [mm],void_fraction [-]\n";
+  std::string csv = "slice,z_bottom [mm],z_top [mm],void_fraction\n";
   double tv = 0, tn = 0;
   const double R = o.core_radius_m;
   for (int k = 0; k < o.depth; ++k) {

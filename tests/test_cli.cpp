@@ -111,7 +111,10 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
     fs::copy_file(fs::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_gyratory.yaml", dir / "tiny.yaml", fs::copy_options::overwrite_existing);
     std::FILE* f = std::fopen((dir / "project.yaml").c_str(), "w");
     std::fprintf(f, "name: tiny_project\noutput: %s\nscan:\n  phantom: {size: [80, 80, 40], voxel: 0.5 mm, seed: 3, count: 40}\n"
-                    "simulate: {scene: tiny.yaml}\ncompare: {bins: 10, voxel: 0.5 mm}\n", (dir / "out").c_str());
+                    "simulate: {scene: tiny.yaml}\ncompare: {bins: 10, voxel: 0.5 mm, lab_curve: lab_curve.csv}\n", (dir / "out").c_str());
+    std::fclose(f);
+    f = std::fopen((dir / "lab_curve.csv").c_str(), "w");
+    std::fputs("gyration,height [mm]\n1,30.0\n2,29.5\n3,29.2\n", f);
     std::fclose(f);
   }
   const auto r = run("-q run " + (dir / "project.yaml").string());
@@ -128,7 +131,8 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   std::fclose(h);
   std::size_t svgs = 0;
   for (auto p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) ++svgs;
-  CHECK(svgs == 3);
+  CHECK(svgs == 4);  // profiles, radial rings, height and air void against gyrations
+  CHECK(html.find(">lab</text>") != std::string::npos);  // the lab compaction curve's legend
   CHECK(html.find("data:image/png;base64,") != std::string::npos);
   // A rerun after the report was lost: finished stages are skipped, the report comes back.
   fs::remove(out / "report.html");

@@ -74,7 +74,7 @@ TEST_CASE("gyration: the mould's axis keeps its tilt, turns once per period and 
   CHECK((w.omega.cross(w.axis) - dadt).norm() < 1e-12);
 }
 
-TEST_CASE("drum: floating under a load falls at load / mass; ends and rims push spheres beside it", "[compaction]") {
+TEST_CASE("drum: floating under a load falls at load / mass, ends and rims push spheres beside it", "[compaction]") {
   Wall drum;
   drum.shape = WallShape::drum;
   drum.radius_m = 0.61;

@@ -102,7 +102,7 @@ TEST_CASE("compare: the virtual scan agrees with the exact profile, better at fi
   CHECK(previous < 0.005);  // within 0.5 points per slice at 0.15 mm
 }
 
-TEST_CASE("compare: a profile against itself gives zeros; a shifted one gives the shift", "[compare]") {
+TEST_CASE("compare: a profile against itself gives zeros, a shifted one gives the shift", "[compare]") {
   std::vector<double> lab;
   for (int i = 0; i < 106; ++i) lab.push_back(0.2 + 0.05 * std::sin(i * 0.1));
   const ProfileMetrics self = compare_profiles(lab, lab, 30);

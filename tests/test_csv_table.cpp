@@ -8,7 +8,7 @@ using namespace pavetwin;
 namespace dims = pavetwin::units::dims;
 using Catch::Matchers::Contains;
 
-TEST_CASE("csv: units in headers convert to SI; comments, quotes and empty cells", "[csv]") {
+TEST_CASE("csv: units in headers convert to SI, comments, quotes and empty cells", "[csv]") {
   const auto t = CsvTable::parse("# source: test\nname,d [mm],E [GPa],note\na,2.5,52,\"x, y\"\nb,,0.35,\n", "t.csv");
   REQUIRE(t.rows() == 2);
   CHECK(t.comments() == "source: test");
@@ -16,7 +16,7 @@ TEST_CASE("csv: units in headers convert to SI; comments, quotes and empty cells
   CHECK(t.number(1, "E", dims::pressure) == Approx(0.35e9));
   CHECK(t.text(0, "note") == "x, y");
   CHECK_FALSE(t.optional_number(1, "d", dims::length).has_value());
-  CHECK(t.where(1) == "t.csv:3");
+  CHECK(t.where(1) == "t.csv:4");  // the comment, the header, row 0, row 1
 }
 
 TEST_CASE("csv: errors name the file, line and column", "[csv]") {

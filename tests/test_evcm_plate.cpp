@@ -135,7 +135,7 @@ TEST_CASE("evcm plate: faster loading gives a higher viscoelastic force at the s
   CHECK(mid < fast);
 }
 
-TEST_CASE("evcm plate: bare aggregate is purely elastic; coated aggregate stiffens when the cores meet", "[evcm]") {
+TEST_CASE("evcm plate: bare aggregate is purely elastic, coated aggregate stiffens when the cores meet", "[evcm]") {
   // Bare (lambda = 1): the force returns along the same path on unloading.
   System bare = plate_system(1.0, false, 1e-5);
   bare.run(100000);  // 1e-5 m/s for 0.4 s: 8 um of closure
@@ -226,7 +226,7 @@ TEST_CASE("evcm: a bond breaks at the tensile, shear and bending loads of eq. 31
   }
 }
 
-TEST_CASE("evcm plate: the mortar force relaxes during the hold; coated force is continuous at the switch", "[evcm]") {
+TEST_CASE("evcm plate: the mortar force relaxes during the hold, coated force is continuous at the switch", "[evcm]") {
   System s = plate_system(1.0, true, 1e-3);
   s.run(static_cast<long long>(std::llround(4.0 / 4e-6)));
   const double loaded = s.pair_force_and_overlap(0, 1).first;

@@ -250,7 +250,7 @@ TEST_CASE("grains: the exact distance transform matches brute force", "[imaging]
   }
 }
 
-TEST_CASE("grains: touching grains are split; counts within 5 %, volumes within 10 %", "[imaging][grains]") {
+TEST_CASE("grains: touching grains are split, counts within 5 %, volumes within 10 %", "[imaging][grains]") {
   const auto dir = fresh_dir("grains");
   PhantomOptions o = small_phantom();
   o.depth = 48;

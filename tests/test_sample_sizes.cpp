@@ -44,7 +44,7 @@ TEST_CASE("sample: the lab sample has Table 5's counts and volumes per band", "[
   }
 }
 
-TEST_CASE("sample: the loose lab sample is 33 % air at 61.23 mm; the text's lambda gives a little more", "[sample]") {
+TEST_CASE("sample: the loose lab sample is 33 % air at 61.23 mm, the text's lambda gives a little more", "[sample]") {
   const double mould = std::numbers::pi * 0.075 * 0.075 * 0.06123;
   const SampleSizes derived = sample_sizes(table5(), SampleSpec{});
   CHECK(1.0 - derived.coated_volume_m3() / mould == Approx(0.33).margin(0.01));
