@@ -10,7 +10,8 @@ add_executable(pavetwin
   run_command.cpp
   simulate_command.cpp
   tables_command.cpp
+  tradeoff_command.cpp
 )
 pavetwin_target(pavetwin)
 target_include_directories(pavetwin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(pavetwin PRIVATE twin_common twin_dem twin_imaging twin_compare CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(pavetwin PRIVATE twin_common twin_dem twin_imaging twin_compare CLI11::CLI11 spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json)

@@ -25,6 +25,7 @@ void add_fit_burgers_command(CLI::App& app, Outcome& outcome);
 void add_generate_command(CLI::App& app, Outcome& outcome);
 void add_imaging_commands(CLI::App& app, Outcome& outcome);
 void add_compare_commands(CLI::App& app, Outcome& outcome);
+void add_tradeoff_command(CLI::App& app, Outcome& outcome);
 void add_run_command(CLI::App& app, const GlobalOptions& global, Outcome& outcome);
 // Subcommands whose stage is not built yet: they say so and exit 2.
 void add_planned_commands(CLI::App& app, Outcome& outcome);

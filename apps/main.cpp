@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   app::add_imaging_commands(app, outcome);
   app::add_compare_commands(app, outcome);
   app::add_run_command(app, global, outcome);
+  app::add_tradeoff_command(app, outcome);
   app::add_planned_commands(app, outcome);
 
   install_interrupt_handler();

@@ -148,3 +148,22 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   CHECK(bad.code == 1);
   CHECK_THAT(bad.output, Contains("scan.stack") && Contains("exactly one"));
 }
+
+TEST_CASE("cli: tradeoff runs a scene per value and reports the error against the first", "[cli][tradeoff]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pavetwin_tradeoff";
+  fs::remove_all(dir);
+  const std::string scene = (fs::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_gyratory.yaml").string();
+  const auto r = run("-q tradeoff " + scene + " --vary speedup.time_compression=50,200 --out " + dir.string());
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK(fs::exists(dir / "tradeoff.svg"));
+  CHECK(fs::exists(dir / "tradeoff.json"));
+  CHECK_THAT(r.output, Contains("50,") && Contains("200,"));
+  // The reference's own errors are zero: its row ends ",<height>,0,<void>,0,3,0".
+  CHECK_THAT(r.output, Contains(",0,3,0\n"));
+  CHECK(run("tradeoff " + scene + " --vary speedup.time_compression").code == 1);
+  const auto bad = run("tradeoff " + scene + " --vary stages.9.gyrate.gyrations=1,2 --out " + dir.string());
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Contains("not an item"));
+}

@@ -1,0 +1,151 @@
+// `pavetwin tradeoff SCENE.yaml --vary KEY=V1,V2,...`: runs a scene once per value of one setting (a
+// speed-up knob: speedup.time_compression, speedup.stiffness_scale, time.step_fraction, a stage's
+// gyrations, ...), the first value the most accurate, and reports each run's wall time and the
+// error of its outcomes against the first: the final height and air void and the gyrations of a
+// gyratory run; the last pass's air void, drum height and tracked particle of a roller run. Writes
+// tradeoff.csv, tradeoff.json and tradeoff.svg (error against time). Issue 9's measuring tool.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include "apps/stages.h"
+#include "common/atomic_file.h"
+#include "common/config.h"
+#include "common/errors.h"
+#include "compare/html_report.h"
+#include "dem/scene.h"
+#include "dem/simulation.h"
+
+namespace pavetwin::app {
+namespace {
+
+struct TradeoffArgs {
+  std::string scene, vary, out = "out/tradeoff";
+};
+
+// Sets the scalar at a dotted path ("stages.2.gyrate.gyrations": list indices are numbers).
+void set_path(YAML::Node root, const std::string& path, const std::string& value) {
+  std::vector<std::string> keys;
+  std::size_t start = 0;
+  for (std::size_t dot; (dot = path.find('.', start)) != std::string::npos; start = dot + 1) keys.push_back(path.substr(start, dot - start));
+  keys.push_back(path.substr(start));
+  YAML::Node node = root;
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    const bool index = !keys[i].empty() && std::all_of(keys[i].begin(), keys[i].end(), ::isdigit);
+    YAML::Node next = index ? node[std::stoul(keys[i])] : node[keys[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      if (index) throw InputError(fmt::format("--vary {}: '{}' is not an item of the list", path, keys[i]));
+      node[keys[i]] = YAML::Node(YAML::NodeType::Map);
+      next = node[keys[i]];
+    }
+    node.reset(next);
+  }
+  node[keys.back()] = value;
+}
+
+struct RunOutcome {
+  double wall_s = 0;
+  std::vector<std::pair<std::string, double>> values;  // outcome name (with unit) -> value
+};
+
+RunOutcome run_one(const std::filesystem::path& file, const std::string& text, const std::filesystem::path& folder) {
+  const auto doc = config::Document::parse(text, file.string());
+  const dem::Scene scene = dem::read_scene(doc);
+  dem::RunOptions ro;
+  ro.progress = false;
+  ro.output_folder = folder;
+  const auto t0 = std::chrono::steady_clock::now();
+  const dem::RunSummary s = dem::run_scene(scene, doc, ro);
+  RunOutcome o;
+  o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!s.gyrations.empty()) {
+    o.values.push_back({"final height [mm]", s.gyrations.back().height_m * 1e3});
+    o.values.push_back({"final air void [%]", 100 * s.gyrations.back().air_void});
+    o.values.push_back({"gyrations", static_cast<double>(s.gyrations.size())});
+  }
+  if (!s.passes.empty()) {
+    o.values.push_back({"last pass air void [%]", 100 * s.passes.back().air_void});
+    o.values.push_back({"drum height [mm]", s.passes.back().drum_height_m * 1e3});
+    o.values.push_back({"tracked particle z [mm]", s.passes.back().tracked.z() * 1e3});
+  }
+  if (o.values.empty()) o.values.push_back({"simulated time [s]", s.simulated_s});
+  return o;
+}
+
+int run_tradeoff(const TradeoffArgs& a) {
+  const auto eq = a.vary.find('=');
+  if (eq == std::string::npos) throw InputError("--vary needs KEY=V1,V2,... (e.g. speedup.time_compression=25,50,100)");
+  const std::string key = a.vary.substr(0, eq);
+  std::vector<std::string> values;
+  std::string rest = a.vary.substr(eq + 1);
+  for (std::size_t c; (c = rest.find(',')) != std::string::npos; rest = rest.substr(c + 1)) values.push_back(rest.substr(0, c));
+  values.push_back(rest);
+  if (values.size() < 2) throw InputError("--vary needs at least two values, the most accurate first");
+  const std::filesystem::path file = a.scene, out = a.out;
+  YAML::Node base;
+  try {
+    base = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("{}: {}", file.string(), e.what()));
+  }
+  std::vector<RunOutcome> runs;
+  for (const auto& v : values) {
+    YAML::Node node = YAML::Clone(base);
+    set_path(node, key, v);
+    YAML::Emitter em;
+    em << node;
+    spdlog::info("tradeoff: {} = {}", key, v);
+    runs.push_back(run_one(file, em.c_str(), out / fmt::format("{}_{}", key, v)));
+  }
+  std::string csv = fmt::format("{},wall_time [s]", key);
+  for (const auto& [name, x] : runs[0].values) csv += fmt::format(",{},error: {}", name, name);
+  csv += "\n";
+  nlohmann::json j;
+  j["scene"] = file.string();
+  j["knob"] = key;
+  j["reference"] = values[0];
+  compare::Chart chart{fmt::format("Error against wall time ({} varied; reference {})", key, values[0]), "wall time [s]",
+                       fmt::format("|error| of {}", runs[0].values[0].first), {}};
+  compare::Series pts{key, {}, {}, "#1f77b4"};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    csv += fmt::format("{},{:.2f}", values[i], runs[i].wall_s);
+    nlohmann::json r{{"value", values[i]}, {"wall_time_s", runs[i].wall_s}};
+    for (std::size_t k = 0; k < runs[i].values.size(); ++k) {
+      const double x = runs[i].values[k].second, err = std::abs(x - runs[0].values[k].second);
+      csv += fmt::format(",{:.6g},{:.6g}", x, err);
+      r["outcomes"][runs[i].values[k].first] = {{"value", x}, {"error", err}};
+    }
+    csv += "\n";
+    j["runs"].push_back(r);
+    pts.x.push_back(runs[i].wall_s);
+    pts.y.push_back(std::abs(runs[i].values[0].second - runs[0].values[0].second));
+  }
+  chart.series.push_back(pts);
+  write_file_atomically(out / "tradeoff.csv", csv);
+  write_file_atomically(out / "tradeoff.json", j.dump(2) + "\n");
+  write_file_atomically(out / "tradeoff.svg", compare::svg_chart(chart) + "\n");
+  fmt::print("{}", csv);
+  return 0;
+}
+
+}  // namespace
+
+void add_tradeoff_command(CLI::App& app, Outcome& outcome) {
+  auto a = std::make_shared<TradeoffArgs>();
+  CLI::App* sub = app.add_subcommand("tradeoff", "run a scene once per value of a setting and report time against the error of its outcomes");
+  sub->add_option("scene", a->scene, "scene file")->required();
+  sub->add_option("--vary", a->vary, "KEY=V1,V2,... (the first the most accurate), e.g. speedup.time_compression=25,50,100")->required();
+  sub->add_option("--out", a->out, "output folder");
+  sub->callback([a, &outcome] { outcome.exit_code = run_tradeoff(*a); });
+}
+
+}  // namespace pavetwin::app
