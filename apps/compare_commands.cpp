@@ -78,6 +78,17 @@ int run_compare(const CompareArgs& a) {
                        100 * m_virtual.sim[b]);
   }
   write_file_atomically(out / "profiles.csv", csv);
+  // Radial: the lab's rings against the exact rings of the packing (as many, of equal width).
+  if (std::filesystem::exists(lab / "radial_profile.csv")) {
+    const CsvTable lr = CsvTable::load(lab / "radial_profile.csv");
+    const auto exact_rings = compare::exact_radial_profile(spheres, cyl, static_cast<int>(lr.rows()));
+    std::string rc = "ring,r_mid,lab_void [%],sim_exact_void [%]\n";
+    for (std::size_t i = 0; i < lr.rows(); ++i) {
+      rc += fmt::format("{},{:.4f},{:.4f},{:.4f}\n", i + 1, (i + 0.5) / lr.rows(), 100 * lr.number(i, "void", dims::none),
+                        100 * exact_rings[i]);
+    }
+    write_file_atomically(out / "radial.csv", rc);
+  }
   nlohmann::json j;
   j["lab"] = lab.string();
   j["sim"] = sim.string();
@@ -188,9 +199,14 @@ int run_report(const ReportArgs& a) {
       return m;
     };
     r.heading("Radial profile");
-    r.chart(compare::Chart{"Air void in rings of equal width (0: axis, 1: the core's edge)", "radius [-]", "air void [%]",
-                           {{"lab (CT)", mid(lr), percent(column(lr, "void")), "#d62728"},
-                            {"simulation, virtual scan", mid(vr), percent(column(vr, "void")), "#2ca02c", true}}});
+    compare::Chart rc{"Air void in rings of equal width (0: axis, 1: the core's edge)", "radius [-]", "air void [%]",
+                      {{"lab (CT)", mid(lr), percent(column(lr, "void")), "#d62728"},
+                       {"simulation, virtual scan", mid(vr), percent(column(vr, "void")), "#2ca02c", true}}};
+    if (std::filesystem::exists(cmp / "radial.csv")) {
+      const CsvTable ex = CsvTable::load(cmp / "radial.csv");
+      rc.series.push_back({"simulation, exact", column(ex, "r_mid"), percent(column(ex, "sim_exact_void")), "#1f77b4"});
+    }
+    r.chart(rc);
     const nlohmann::json vs = read_json(vseg / "summary.json");
     std::vector<std::vector<std::string>> rows;
     for (std::size_t i = 0; i < labsum["sector_void"].size() && i < vs["sector_void"].size(); ++i) {

@@ -171,7 +171,7 @@ std::string HtmlReport::html() const {
          "</title><style>body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}"
          "th{background:#f3f3f3}figure{display:inline-block;margin:0.5em}svg{max-width:100%;height:auto}"
-         ".pics img{max-width:420px;image-rendering:pixelated;border:1px solid #ccc}</style></head><body>\n<h1>" +
+         ".pics img{width:380px;max-width:100%;image-rendering:pixelated;border:1px solid #ccc}</style></head><body>\n<h1>" +
          escape(title_) + "</h1>\n" + body_ + "</body></html>\n";
 }
 

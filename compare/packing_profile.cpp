@@ -15,52 +15,152 @@
 
 namespace pavetwin::compare {
 
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Angular intervals of circle a covered by disk b, appended to `out` (split where they wrap);
+// false when a is inside b entirely (`hidden` set then, ties broken by `later`).
+void covered_by(const Disk& a, const Disk& b, bool later, std::vector<std::pair<double, double>>& out, bool& hidden) {
+  const double dx = b.x - a.x, dy = b.y - a.y, d = std::hypot(dx, dy);
+  if (d >= a.r + b.r) return;                 // apart
+  if (d + a.r <= b.r) {                       // a inside b (equal disks: the later one hides)
+    if (d + a.r < b.r || later) hidden = true;
+    return;
+  }
+  if (d + b.r <= a.r) return;                 // b inside a: a's boundary is free
+  const double phi = std::atan2(dy, dx);
+  const double alpha = std::acos(std::clamp((a.r * a.r + d * d - b.r * b.r) / (2.0 * a.r * d), -1.0, 1.0));
+  const double lo = std::fmod(phi - alpha + 2 * kTwoPi, kTwoPi), hi = lo + 2.0 * alpha;
+  if (hi > kTwoPi) {
+    out.push_back({lo, kTwoPi});
+    out.push_back({0.0, hi - kTwoPi});
+  } else {
+    out.push_back({lo, hi});
+  }
+}
+
+// Twice the Green's integral of circle a's arcs over the parts of [0, 2 pi) that `covered` (sorted)
+// leaves free: r (cx sin t - cy cos t + r t) between the arcs' ends.
+double free_arcs(const Disk& a, std::vector<std::pair<double, double>>& covered) {
+  std::sort(covered.begin(), covered.end());
+  auto arc = [&](double t0, double t1) {
+    return a.r * (a.x * (std::sin(t1) - std::sin(t0)) - a.y * (std::cos(t1) - std::cos(t0)) + a.r * (t1 - t0));
+  };
+  double twice = 0.0, at = 0.0;
+  for (const auto& [lo, hi] : covered) {
+    if (lo > at) twice += arc(at, lo);
+    at = std::max(at, hi);
+  }
+  if (at < kTwoPi) twice += arc(at, kTwoPi);
+  return twice;
+}
+
+// The complement of `covered` within [0, 2 pi) as intervals (for "inside" sets given as covers of the outside).
+std::vector<std::pair<double, double>> complement(std::vector<std::pair<double, double>> iv) {
+  std::sort(iv.begin(), iv.end());
+  std::vector<std::pair<double, double>> out;
+  double at = 0.0;
+  for (const auto& [lo, hi] : iv) {
+    if (lo > at) out.push_back({at, lo});
+    at = std::max(at, hi);
+  }
+  if (at < kTwoPi) out.push_back({at, kTwoPi});
+  return out;
+}
+
+}  // namespace
+
 double union_area(const std::vector<Disk>& disks) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
   double twice_area = 0.0;
   std::vector<std::pair<double, double>> covered;
   for (std::size_t i = 0; i < disks.size(); ++i) {
-    const Disk& a = disks[i];
-    if (!(a.r > 0)) continue;
+    if (!(disks[i].r > 0)) continue;
     covered.clear();
     bool hidden = false;
     for (std::size_t j = 0; j < disks.size() && !hidden; ++j) {
-      if (j == i || !(disks[j].r > 0)) continue;
-      const Disk& b = disks[j];
-      const double dx = b.x - a.x, dy = b.y - a.y, d = std::hypot(dx, dy);
-      if (d >= a.r + b.r) continue;                 // apart
-      if (d + a.r <= b.r) {                          // a inside b (equal disks: the later one hides)
-        if (d + a.r < b.r || j < i) hidden = true;
-        continue;
-      }
-      if (d + b.r <= a.r) continue;                  // b inside a: a's boundary is free
-      const double phi = std::atan2(dy, dx);
-      const double alpha = std::acos(std::clamp((a.r * a.r + d * d - b.r * b.r) / (2.0 * a.r * d), -1.0, 1.0));
-      double lo = phi - alpha, hi = phi + alpha;
-      // Intervals in [0, 2 pi), split where they wrap.
-      lo = std::fmod(lo + 2 * kTwoPi, kTwoPi);
-      hi = lo + 2.0 * alpha;
-      if (hi > kTwoPi) {
-        covered.push_back({lo, kTwoPi});
-        covered.push_back({0.0, hi - kTwoPi});
-      } else {
-        covered.push_back({lo, hi});
-      }
+      if (j != i && disks[j].r > 0) covered_by(disks[i], disks[j], j < i, covered, hidden);
     }
-    if (hidden) continue;
-    std::sort(covered.begin(), covered.end());
-    // The free arcs of a's circle contribute r (cx sin t - cy cos t + r t) between their ends.
-    auto arc = [&](double t0, double t1) {
-      return a.r * (a.x * (std::sin(t1) - std::sin(t0)) - a.y * (std::cos(t1) - std::cos(t0)) + a.r * (t1 - t0));
-    };
-    double at = 0.0;
-    for (const auto& [lo, hi] : covered) {
-      if (lo > at) twice_area += arc(at, lo);
-      at = std::max(at, hi);
-    }
-    if (at < kTwoPi) twice_area += arc(at, kTwoPi);
+    if (!hidden) twice_area += free_arcs(disks[i], covered);
   }
   return 0.5 * twice_area;
+}
+
+double union_area_within(const std::vector<Disk>& disks, const Disk& clip) {
+  double twice_area = 0.0;
+  std::vector<std::pair<double, double>> covered;
+  // The union's free arcs inside the clip: each circle's arcs covered by the others or outside the
+  // clip are taken out (outside the clip = covered by the clip's complement: the complement of the
+  // arc of circle i inside the clip).
+  for (std::size_t i = 0; i < disks.size(); ++i) {
+    if (!(disks[i].r > 0)) continue;
+    covered.clear();
+    bool hidden = false;
+    for (std::size_t j = 0; j < disks.size() && !hidden; ++j) {
+      if (j != i && disks[j].r > 0) covered_by(disks[i], disks[j], j < i, covered, hidden);
+    }
+    if (hidden) continue;
+    std::vector<std::pair<double, double>> inside;
+    bool inside_all = false;
+    covered_by(disks[i], clip, false, inside, inside_all);
+    const double d = std::hypot(disks[i].x - clip.x, disks[i].y - clip.y);
+    if (inside_all || d + disks[i].r <= clip.r) {
+      // wholly inside the clip: nothing more to take out
+    } else if (inside.empty()) {
+      continue;  // wholly outside (or containing the clip): no arc of it bounds the intersection
+    } else {
+      for (const auto& out : complement(inside)) covered.push_back(out);
+    }
+    twice_area += free_arcs(disks[i], covered);
+  }
+  // The clip's arcs inside the union: the clip circle's arcs covered by some disk.
+  std::vector<std::pair<double, double>> by_disks;
+  bool clip_hidden = false;
+  for (const auto& dsk : disks) {
+    if (dsk.r > 0) covered_by(clip, dsk, false, by_disks, clip_hidden);
+  }
+  if (clip_hidden) return std::numbers::pi * clip.r * clip.r;  // the clip lies inside one disk
+  // Its arcs inside the union are the complement of its free arcs: full circle minus free.
+  std::vector<std::pair<double, double>> free_of_disks = complement(by_disks);
+  twice_area += free_arcs(clip, free_of_disks);
+  return 0.5 * twice_area;
+}
+
+std::vector<double> exact_radial_profile(const std::vector<Sphere>& spheres, const Cylinder& c, int rings) {
+  if (rings < 1 || !(c.top_m > c.bottom_m) || !(c.radius_m > 0)) {
+    throw InputError("exact radial profile: needs at least one ring, top above bottom and a positive radius");
+  }
+  double rmin = c.top_m - c.bottom_m;
+  for (const auto& s : spheres) rmin = std::min(rmin, s.radius_m);
+  constexpr double kX[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+  constexpr double kW[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  const double H = c.top_m - c.bottom_m;
+  // The clipped area has a kink where a section's radius crosses a ring's: finer parts than the slabs'.
+  const int parts = std::max(1, static_cast<int>(std::ceil(H / (rmin / 32.0))));
+  const double h = H / parts;
+  std::vector<double> solid(static_cast<std::size_t>(rings) + 1, 0.0);  // within radius r_k, integrated over z
+  std::vector<Disk> disks;
+  for (int p = 0; p < parts; ++p) {
+    const double mid = c.bottom_m + (p + 0.5) * h;
+    for (int q = 0; q < 4; ++q) {
+      const double z = mid + 0.5 * h * kX[q];
+      disks.clear();
+      for (const auto& s : spheres) {
+        const double d = z - s.z_m;
+        if (std::abs(d) < s.radius_m) disks.push_back({s.x_m, s.y_m, std::sqrt(s.radius_m * s.radius_m - d * d)});
+      }
+      for (int k = 1; k <= rings; ++k) {
+        solid[static_cast<std::size_t>(k)] += 0.5 * h * kW[q] * union_area_within(disks, {c.x_m, c.y_m, c.radius_m * k / rings});
+      }
+    }
+  }
+  std::vector<double> out;
+  for (int k = 0; k < rings; ++k) {
+    const double r0 = c.radius_m * k / rings, r1 = c.radius_m * (k + 1) / rings;
+    const double ring_volume = std::numbers::pi * (r1 * r1 - r0 * r0) * H;
+    out.push_back(1.0 - (solid[static_cast<std::size_t>(k) + 1] - solid[static_cast<std::size_t>(k)]) / ring_volume);
+  }
+  return out;
 }
 
 std::vector<double> exact_void_profile(const std::vector<Sphere>& spheres, const Cylinder& c, int slabs) {

@@ -24,6 +24,9 @@ struct Disk {
 
 // Exact area of a union of disks.
 double union_area(const std::vector<Disk>& disks);
+// Exact area of the part of a union of disks inside the disk `clip` (Green's theorem over the
+// union's free arcs inside the clip and the clip's arcs inside the union).
+double union_area_within(const std::vector<Disk>& disks, const Disk& clip);
 
 struct Cylinder {
   double x_m = 0, y_m = 0, radius_m = 0;  // vertical axis
@@ -34,6 +37,11 @@ struct Cylinder {
 // taken whole; those poking out of the cylinder are counted inside it: a DEM packing lies within its
 // mould up to overlaps).
 std::vector<double> exact_void_profile(const std::vector<Sphere>& spheres, const Cylinder& region, int slabs);
+
+// Void fraction in `rings` rings of equal width about the cylinder's axis over its whole height,
+// exact up to quadrature (the radial profile of the simulated sample; sub-intervals of 1/32 of the
+// smallest radius, as the clipped area has kinks where a section's radius crosses a ring's).
+std::vector<double> exact_radial_profile(const std::vector<Sphere>& spheres, const Cylinder& region, int rings);
 
 struct VirtualScanOptions {
   double voxel_m = 0.5e-3;

@@ -138,3 +138,43 @@ TEST_CASE("compare: the report is one self-contained HTML file with its charts",
   CHECK(html.find("src=\"http") == std::string::npos);
   CHECK(html.find("polygon") != std::string::npos);  // the band
 }
+
+TEST_CASE("compare: the union of disks inside a clip disk, and a sphere's exact radial profile", "[compare]") {
+  const double pi = std::numbers::pi;
+  CHECK(union_area_within({{0, 0, 1}}, {0, 0, 2}) == Approx(pi));
+  CHECK(union_area_within({{0, 0, 2}}, {0.5, 0, 1}) == Approx(pi));          // the clip inside the disk
+  CHECK(union_area_within({{3, 0, 1}}, {0, 0, 1}) == Approx(0.0).margin(1e-12));
+  CHECK(union_area_within({{1.2, 0, 0.8}}, {0, 0, 1}) == Approx(lens(1, 0.8, 1.2)).epsilon(1e-12));
+  // Random disks clipped, against a grid count.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Disk> d;
+  for (int i = 0; i < 20; ++i) d.push_back({u(rng) * 4 - 2, u(rng) * 4 - 2, 0.3 + 0.6 * u(rng)});
+  const Disk clip{0.2, -0.1, 1.6};
+  long in = 0;
+  const int n = 1600;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double x = -3 + 6.0 * (i + 0.5) / n, y = -3 + 6.0 * (j + 0.5) / n;
+      if ((x - clip.x) * (x - clip.x) + (y - clip.y) * (y - clip.y) > clip.r * clip.r) continue;
+      for (const auto& k : d) {
+        if ((x - k.x) * (x - k.x) + (y - k.y) * (y - k.y) <= k.r * k.r) {
+          ++in;
+          break;
+        }
+      }
+    }
+  }
+  CHECK(union_area_within(d, clip) == Approx(in * 36.0 / n / n).epsilon(3e-3));
+  // A sphere of radius a on the axis of a cylinder of radius 2a: inside radius rho it holds
+  // 4/3 pi (a^3 - (a^2 - rho^2)^(3/2)).
+  const double a = 0.01;
+  const Cylinder c{0, 0, 2 * a, 0, 2 * a};
+  const auto ring = exact_radial_profile({{0, 0, a, a, a}}, c, 4);
+  auto within = [&](double rho) { return 4.0 / 3.0 * pi * (a * a * a - std::pow(std::max(0.0, a * a - rho * rho), 1.5)); };
+  for (int k = 0; k < 4; ++k) {
+    const double r0 = 2 * a * k / 4, r1 = 2 * a * (k + 1) / 4;
+    const double expect = 1.0 - (within(r1) - within(r0)) / (pi * (r1 * r1 - r0 * r0) * 2 * a);
+    CHECK(ring[k] == Approx(expect).epsilon(2e-3));
+  }
+}
