@@ -69,19 +69,23 @@ std::vector<std::pair<double, double>> complement(std::vector<std::pair<double, 
   return out;
 }
 
+// The arcs of circle i that the other disks cover, into `covered`; false when another disk hides it.
+bool arcs_covered_by_others(const std::vector<Disk>& disks, std::size_t i, std::vector<std::pair<double, double>>& covered) {
+  covered.clear();
+  bool hidden = false;
+  for (std::size_t j = 0; j < disks.size() && !hidden; ++j) {
+    if (j != i && disks[j].r > 0) covered_by(disks[i], disks[j], j < i, covered, hidden);
+  }
+  return !hidden;
+}
+
 }  // namespace
 
 double union_area(const std::vector<Disk>& disks) {
   double twice_area = 0.0;
   std::vector<std::pair<double, double>> covered;
   for (std::size_t i = 0; i < disks.size(); ++i) {
-    if (!(disks[i].r > 0)) continue;
-    covered.clear();
-    bool hidden = false;
-    for (std::size_t j = 0; j < disks.size() && !hidden; ++j) {
-      if (j != i && disks[j].r > 0) covered_by(disks[i], disks[j], j < i, covered, hidden);
-    }
-    if (!hidden) twice_area += free_arcs(disks[i], covered);
+    if (disks[i].r > 0 && arcs_covered_by_others(disks, i, covered)) twice_area += free_arcs(disks[i], covered);
   }
   return 0.5 * twice_area;
 }
@@ -93,13 +97,7 @@ double union_area_within(const std::vector<Disk>& disks, const Disk& clip) {
   // clip are taken out (outside the clip = covered by the clip's complement: the complement of the
   // arc of circle i inside the clip).
   for (std::size_t i = 0; i < disks.size(); ++i) {
-    if (!(disks[i].r > 0)) continue;
-    covered.clear();
-    bool hidden = false;
-    for (std::size_t j = 0; j < disks.size() && !hidden; ++j) {
-      if (j != i && disks[j].r > 0) covered_by(disks[i], disks[j], j < i, covered, hidden);
-    }
-    if (hidden) continue;
+    if (!(disks[i].r > 0) || !arcs_covered_by_others(disks, i, covered)) continue;
     std::vector<std::pair<double, double>> inside;
     bool inside_all = false;
     covered_by(disks[i], clip, false, inside, inside_all);
