@@ -185,6 +185,7 @@ int run_segment(const SegmentArgs& a) {
   if (!p.slice_solid_peak.empty()) j["drift_found"]["slice_solid_peak_range"] = span(p.slice_solid_peak);
   if (!p.ring_solid_peak.empty()) j["drift_found"]["ring_solid_peak_range"] = span(p.ring_solid_peak);
   j["total_void"] = p.total_void;
+  j["threshold_search_s"] = p.threshold_s;
   j["binned_void"] = p.binned_void;
   j["ring_void"] = p.ring_void;
   j["sector_void"] = p.sector_void;

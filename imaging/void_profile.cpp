@@ -2,6 +2,7 @@
 #include "imaging/void_profile.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -227,7 +228,9 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
       }
     }
   };
+  const auto t_search = std::chrono::steady_clock::now();
   find_thresholds(hist);
+  out.threshold_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
   if (o.correct_radial_drift || o.correct_vertical_drift) {
     // The void and densest phase's peaks of a sub-histogram, in the classes found so far.
     // A peak at its class's edge is the flank of a neighbour, not a phase: NaN (no estimate there).

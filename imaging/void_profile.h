@@ -83,6 +83,7 @@ struct VoidProfile {
   std::vector<double> slice_gain, slice_offset, ring_gain, ring_offset;
   double drift_cx = 0, drift_cy = 0, drift_rmax = 1;  // rings: equal widths out to drift_rmax [px]
   std::vector<std::uint8_t> user_mask;  // the mask file's pixels (nonzero = specimen); empty: none
+  double threshold_s = 0;               // wall time of the threshold search on the histogram
 };
 
 // A voxel's grey after the drift maps of `p` (radial by its ring, then vertical by its slice k;
