@@ -14,6 +14,7 @@
 #include "common/atomic_file.h"
 #include "common/csv_table.h"
 #include "common/errors.h"
+#include "common/paper_tables.h"
 #include "common/units.h"
 #include "compare/html_report.h"
 #include "compare/packing_profile.h"
@@ -249,6 +250,36 @@ int run_report(const ReportArgs& a) {
       {"virtual scan voxel", fmt::format("{:.3g} mm", metrics["virtual_scan_voxel_m"].get<double>() * 1e3)}};
   for (const auto& n : a.notes) settings.push_back({"note", n});
   r.table({"setting", "value"}, settings);
+  // What this run's speed-up settings cost, from the recorded curves (bench/results/tradeoff_*.csv).
+  const auto curves = paper::data_dir() / ".." / "bench" / "results";
+  if (std::filesystem::exists(curves)) {
+    std::vector<std::vector<std::string>> cost;
+    const auto& sp = simsum["speedup"];
+    const std::vector<std::pair<std::string, double>> knobs{
+        {"speedup.time_compression", sp["time_compression"].get<double>()},
+        {"speedup.stiffness_scale", sp["stiffness_scale"].get<double>()},
+        {"speedup.density_scale", sp["density_scale"].get<double>()},
+        {"time.step_fraction", simsum["time_step_fraction_of_critical"].get<double>()}};
+    for (const auto& [knob, value] : knobs) {
+      const auto file = curves / fmt::format("tradeoff_{}.csv", knob.substr(knob.find('.') + 1));
+      if (!std::filesystem::exists(file)) continue;
+      const CsvTable t = CsvTable::load(file);
+      std::string found = "not measured at this value";
+      for (std::size_t i = 0; i < t.rows(); ++i) {
+        if (std::abs(t.number(i, knob, dims::none) - value) <= 1e-6 * std::abs(value)) {
+          found = fmt::format("{:.2f} mm of final height, {:.2f} points of air void", t.number(i, "error: final height", dims::length) * 1e3,
+                              100 * t.number(i, "error: final air void", dims::none));
+        }
+      }
+      cost.push_back({knob, fmt::format("{:g}", value), t.text(0, knob), found});
+    }
+    if (!cost.empty()) {
+      r.heading("What the speed-ups cost (measured)");
+      r.paragraph("From bench/results/tradeoff_*.csv: the small gyratory scene after 12 gyrations, each knob varied alone "
+                  "against its most accurate measured value.");
+      r.table({"setting", "this run", "reference", "error against the reference"}, cost);
+    }
+  }
   r.heading("Assumptions");
   r.list({"Aggregate density 2650 kg/m^3 (not printed in the paper).",
           "Mortar bond strengths 30 kPa (tension, shear) and 300 kPa (compression) at 150 C, rising 1.5 % per kelvin of cooling (the paper prints none; Fig. 7's shape).",
