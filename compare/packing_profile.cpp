@@ -79,6 +79,42 @@ bool arcs_covered_by_others(const std::vector<Disk>& disks, std::size_t i, std::
   return !hidden;
 }
 
+// Checks a profile's region and spheres (`what` names the profile, `part` its pieces); returns the
+// smallest sphere radius, or the region's height when that is smaller.
+double smallest_radius(const std::vector<Sphere>& spheres, const Cylinder& c, int parts, const char* what, const char* part) {
+  if (parts < 1 || !(c.top_m > c.bottom_m) || !(c.radius_m > 0)) {
+    throw InputError(fmt::format("exact {} profile: needs at least one {}, top above bottom and a positive radius", what, part));
+  }
+  double rmin = c.top_m - c.bottom_m;
+  for (const auto& s : spheres) {
+    if (!(s.radius_m > 0)) throw InputError(fmt::format("exact {} profile: a sphere at z = {} m has radius {}", what, s.z_m, s.radius_m));
+    rmin = std::min(rmin, s.radius_m);
+  }
+  return rmin;
+}
+
+// Calls f(weight, disks) at the nodes of a 4-point Gauss-Legendre rule on each of `parts` equal
+// sub-intervals of [z0, z1], with `disks` the spheres' cross-sections at the node: the integral
+// over z of any function of the sections is the sum of weight x value.
+template <class F>
+void over_sections(const std::vector<Sphere>& spheres, double z0, double z1, int parts, std::vector<Disk>& disks, F&& f) {
+  constexpr double kX[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+  constexpr double kW[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  const double h = (z1 - z0) / parts;
+  for (int p = 0; p < parts; ++p) {
+    const double mid = z0 + (p + 0.5) * h;
+    for (int q = 0; q < 4; ++q) {
+      const double z = mid + 0.5 * h * kX[q];
+      disks.clear();
+      for (const auto& s : spheres) {
+        const double d = z - s.z_m;
+        if (std::abs(d) < s.radius_m) disks.push_back({s.x_m, s.y_m, std::sqrt(s.radius_m * s.radius_m - d * d)});
+      }
+      f(0.5 * h * kW[q], disks);
+    }
+  }
+}
+
 }  // namespace
 
 double union_area(const std::vector<Disk>& disks) {
@@ -125,33 +161,17 @@ double union_area_within(const std::vector<Disk>& disks, const Disk& clip) {
 }
 
 std::vector<double> exact_radial_profile(const std::vector<Sphere>& spheres, const Cylinder& c, int rings) {
-  if (rings < 1 || !(c.top_m > c.bottom_m) || !(c.radius_m > 0)) {
-    throw InputError("exact radial profile: needs at least one ring, top above bottom and a positive radius");
-  }
-  double rmin = c.top_m - c.bottom_m;
-  for (const auto& s : spheres) rmin = std::min(rmin, s.radius_m);
-  constexpr double kX[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-  constexpr double kW[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  const double rmin = smallest_radius(spheres, c, rings, "radial", "ring");
   const double H = c.top_m - c.bottom_m;
   // The clipped area has a kink where a section's radius crosses a ring's: finer parts than the slabs'.
   const int parts = std::max(1, static_cast<int>(std::ceil(H / (rmin / 32.0))));
-  const double h = H / parts;
   std::vector<double> solid(static_cast<std::size_t>(rings) + 1, 0.0);  // within radius r_k, integrated over z
   std::vector<Disk> disks;
-  for (int p = 0; p < parts; ++p) {
-    const double mid = c.bottom_m + (p + 0.5) * h;
-    for (int q = 0; q < 4; ++q) {
-      const double z = mid + 0.5 * h * kX[q];
-      disks.clear();
-      for (const auto& s : spheres) {
-        const double d = z - s.z_m;
-        if (std::abs(d) < s.radius_m) disks.push_back({s.x_m, s.y_m, std::sqrt(s.radius_m * s.radius_m - d * d)});
-      }
-      for (int k = 1; k <= rings; ++k) {
-        solid[static_cast<std::size_t>(k)] += 0.5 * h * kW[q] * union_area_within(disks, {c.x_m, c.y_m, c.radius_m * k / rings});
-      }
+  over_sections(spheres, c.bottom_m, c.top_m, parts, disks, [&](double weight, const std::vector<Disk>& sections) {
+    for (int k = 1; k <= rings; ++k) {
+      solid[static_cast<std::size_t>(k)] += weight * union_area_within(sections, {c.x_m, c.y_m, c.radius_m * k / rings});
     }
-  }
+  });
   std::vector<double> out;
   for (int k = 0; k < rings; ++k) {
     const double r0 = c.radius_m * k / rings, r1 = c.radius_m * (k + 1) / rings;
@@ -162,38 +182,18 @@ std::vector<double> exact_radial_profile(const std::vector<Sphere>& spheres, con
 }
 
 std::vector<double> exact_void_profile(const std::vector<Sphere>& spheres, const Cylinder& c, int slabs) {
-  if (slabs < 1 || !(c.top_m > c.bottom_m) || !(c.radius_m > 0)) {
-    throw InputError("exact void profile: needs at least one slab, top above bottom and a positive radius");
-  }
-  double rmin = c.top_m - c.bottom_m;
-  for (const auto& s : spheres) {
-    if (!(s.radius_m > 0)) throw InputError(fmt::format("exact void profile: a sphere at z = {} m has radius {}", s.z_m, s.radius_m));
-    rmin = std::min(rmin, s.radius_m);
-  }
-  // 4-point Gauss-Legendre on [-1, 1].
-  constexpr double kX[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-  constexpr double kW[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  const double rmin = smallest_radius(spheres, c, slabs, "void", "slab");
   std::vector<double> out;
   const double dz = (c.top_m - c.bottom_m) / slabs;
   const double area = std::numbers::pi * c.radius_m * c.radius_m;
+  const int parts = std::max(1, static_cast<int>(std::ceil(dz / (0.25 * rmin))));
   std::vector<Disk> disks;
   for (int k = 0; k < slabs; ++k) {
     const double z0 = c.bottom_m + k * dz;
-    const int parts = std::max(1, static_cast<int>(std::ceil(dz / (0.25 * rmin))));
-    const double h = dz / parts;
     double solid = 0.0;
-    for (int p = 0; p < parts; ++p) {
-      const double mid = z0 + (p + 0.5) * h;
-      for (int q = 0; q < 4; ++q) {
-        const double z = mid + 0.5 * h * kX[q];
-        disks.clear();
-        for (const auto& s : spheres) {
-          const double d = z - s.z_m;
-          if (std::abs(d) < s.radius_m) disks.push_back({s.x_m, s.y_m, std::sqrt(s.radius_m * s.radius_m - d * d)});
-        }
-        solid += 0.5 * h * kW[q] * union_area(disks);
-      }
-    }
+    over_sections(spheres, z0, z0 + dz, parts, disks, [&](double weight, const std::vector<Disk>& sections) {
+      solid += weight * union_area(sections);
+    });
     out.push_back(1.0 - solid / (area * dz));
   }
   return out;
