@@ -223,9 +223,8 @@ int run_grains(const SegmentArgs& a) {
   const imaging::VoidProfile p = imaging::segment_stack(stack, o);
   imaging::GrainOptions go;
   go.max_bytes = static_cast<std::uint64_t>(a.max_memory_gib * 1073741824.0);
-  spdlog::info("labelling grains of {} x {} x {} voxels ({:.2f} GiB)", stack.width(), stack.height(), p.last_kept - p.first_kept + 1,
-               9.0 * stack.width() * stack.height() * (p.last_kept - p.first_kept + 1) / 1073741824.0);
   const imaging::GrainLabels g = imaging::label_grains(stack, p, o, go);
+  spdlog::info("labelled grains of {} x {} x {} voxels in {:.2f} GiB", g.nx, g.ny, g.nz, g.bytes_needed / 1073741824.0);
   const double h = stack.require_voxel_m("grain sizes in mm (and the gradation against Table 3)");
   const std::filesystem::path out = a.out;
   std::string csv = "grain,voxels,volume [mm^3],equivalent_diameter [mm],x [mm],y [mm],z [mm],long_axis [mm],"

@@ -149,27 +149,31 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
   g.nz = phases.last_kept - phases.first_kept + 1;
   g.first_slice = phases.first_kept;
   const std::size_t n = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
-  g.bytes_needed = n * (1 + 4 + 4);
-  if (g.bytes_needed > o.max_bytes) {
-    throw InputError(fmt::format("{}: labelling grains in 3D needs {:.2f} GiB for {} x {} x {} voxels, above the limit of {:.2f} GiB; "
-                                 "crop the stack (--first/--last) or raise --max-memory",
-                                 stack.name(), g.bytes_needed / 1073741824.0, g.nx, g.ny, g.nz, o.max_bytes / 1073741824.0));
-  }
+  // What label_grains holds: mask and edge flags (1 + 1 bytes), labels, distances and their
+  // reconstruction (4 + 4 + 4), and in one queue at a time about 24 bytes per grain voxel (the
+  // reconstruction's queue is freed before the flood's is filled).
+  auto refuse_above = [&](std::uint64_t bytes) {
+    g.bytes_needed = bytes;
+    if (bytes > o.max_bytes) {
+      throw InputError(fmt::format("{}: labelling grains in 3D needs {:.2f} GiB for {} x {} x {} voxels, above the limit of {:.2f} GiB; "
+                                   "crop the stack (--first/--last) or raise --max-memory",
+                                   stack.name(), bytes / 1073741824.0, g.nx, g.ny, g.nz, o.max_bytes / 1073741824.0));
+    }
+  };
+  refuse_above(n * 14);
   const std::uint8_t solid_phase = phases.two_phase ? 1 : 2;
   std::vector<std::uint8_t> mask(n, 0), edge(n, 0);
-  for (int z = 0; z < g.nz; ++z) {
-    const auto ph = phase_slice(stack, phases.first_kept + z, phases, segment);
-    for (std::size_t i = 0; i < ph.size(); ++i) {
-      const std::size_t at = static_cast<std::size_t>(z) * ph.size() + i;
-      mask[at] = ph[i] == solid_phase;
-    }
-  }
   auto idx = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * g.ny + y) * g.nx + x; };
-  // Voxels whose neighbour is outside the core or the stack: grains there are cut.
+  // One read per slice: the grain mask, and the voxels whose neighbour is outside the core or the
+  // stack (grains there are cut).
+  std::size_t grain_voxels = 0;
   for (int z = 0; z < g.nz; ++z) {
     const auto ph = phase_slice(stack, phases.first_kept + z, phases, segment);
     for (int y = 0; y < g.ny; ++y) {
       for (int x = 0; x < g.nx; ++x) {
+        const std::size_t px = static_cast<std::size_t>(y) * g.nx + x;
+        mask[idx(x, y, z)] = ph[px] == solid_phase;
+        grain_voxels += ph[px] == solid_phase;
         bool e = z == 0 || z == g.nz - 1 || x == 0 || y == 0 || x == g.nx - 1 || y == g.ny - 1;
         for (int k = 0; k < 4 && !e; ++k) {
           const int xx = x + kNeighbours[k][0], yy = y + kNeighbours[k][1];
@@ -179,6 +183,7 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
       }
     }
   }
+  if (o.split) refuse_above(n * 14 + grain_voxels * 24);
   g.labels.assign(n, 0);
   std::int32_t next = 0;
   if (!o.split) {
@@ -216,6 +221,7 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
         }
       });
     }
+    std::priority_queue<Item>().swap(pq);  // its storage is not needed by the flood below
     // Markers: connected domes of height h.
     const float tol = 1e-3f;
     std::vector<std::size_t> work;
@@ -234,6 +240,7 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
         });
       }
     }
+    std::vector<float>().swap(r);
     // Seeded watershed on -f: flood the highest distances first; ties in arrival order.
     using Flood = std::tuple<float, std::int64_t, std::size_t>;
     std::priority_queue<Flood> flood;

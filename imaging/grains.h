@@ -6,8 +6,10 @@
 // moments), and a sieve size (the intermediate axis: the square opening a grain passes is set by its
 // two smaller dimensions). Grains below `min_voxels` are dropped (noise).
 //
-// Memory: the whole kept stack is held, 9 bytes per voxel (mask, distance, label); label_grains()
-// states the need and refuses above `max_bytes` rather than swap.
+// Memory: the whole kept stack is held, 14 bytes per voxel (mask, edge flag, label, distance and its
+// reconstruction) and about 24 more per grain voxel in the watershed's queues; label_grains() states
+// the need (checked again once the grain voxels are counted) and refuses above `max_bytes` rather
+// than swap.
 #pragma once
 
 #include <array>
