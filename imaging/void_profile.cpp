@@ -53,6 +53,29 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+// Whether pixel (x, y) of a slice `width` wide lies in the specimen: inside the core circle (inset;
+// a core of radius 0 is the whole frame) and inside the user's mask.
+bool in_specimen(const VoidProfile& p, double inset_px, int x, int y, int width) {
+  if (!p.user_mask.empty() && !p.user_mask[static_cast<std::size_t>(y) * width + x]) return false;
+  if (!(p.core.r > 0)) return true;
+  const double rin = p.core.r - inset_px, dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
+  return dx * dx + dy * dy <= rin * rin;
+}
+
+// Phases of a slice already read (and denoised): see phase_slice().
+std::vector<std::uint8_t> phases_of(const Slice& s, int k, const VoidProfile& p, const SegmentOptions& o) {
+  std::vector<std::uint8_t> out(s.pixels.size(), kOutsideCore);
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      if (!in_specimen(p, o.inset_px, x, y, s.width)) continue;
+      if (o.sentinel && s.at(x, y) == *o.sentinel) continue;
+      const double v = corrected_grey(p, k, x, y, s.at(x, y));
+      out[static_cast<std::size_t>(y) * s.width + x] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
+    }
+  }
+  return out;
+}
+
 std::uint16_t clamp_grey(double v, std::uint32_t top) {
   return static_cast<std::uint16_t>(std::clamp(std::lround(v), 0L, static_cast<long>(top)));
 }
@@ -148,12 +171,7 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
       for (int x = 0; x < w; ++x) out.user_mask[static_cast<std::size_t>(y) * w + x] = m.at<std::uint8_t>(y, x) != 0;
     }
   }
-  auto inside = [&](int x, int y) {
-    if (!out.user_mask.empty() && !out.user_mask[static_cast<std::size_t>(y) * w + x]) return false;
-    if (!masked) return true;
-    const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
-    return dx * dx + dy * dy <= rin * rin;
-  };
+  auto inside = [&](int x, int y) { return in_specimen(out, o.inset_px, x, y, w); };
   const bool has_sentinel = o.sentinel.has_value();
   const double sentinel = o.sentinel.value_or(-1.0);
   // The core's pixels, with their ring and sector, found once.
@@ -389,28 +407,13 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
 }
 
 std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o) {
-  const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-  std::vector<std::uint8_t> out(s.pixels.size(), kOutsideCore);
-  const double rin = p.core.r > 0 ? p.core.r - o.inset_px : 0.0;
-  for (int y = 0; y < s.height; ++y) {
-    for (int x = 0; x < s.width; ++x) {
-      if (rin > 0) {
-        const double dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
-        if (dx * dx + dy * dy > rin * rin) continue;
-      }
-      if (!p.user_mask.empty() && !p.user_mask[static_cast<std::size_t>(y) * s.width + x]) continue;
-      if (o.sentinel && s.at(x, y) == *o.sentinel) continue;
-      const double v = corrected_grey(p, k, x, y, s.at(x, y));
-      out[static_cast<std::size_t>(y) * s.width + x] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
-    }
-  }
-  return out;
+  return phases_of(denoise(stack.read(k), o.denoise, stack.bits()), k, p, o);
 }
 
 void write_overlay_png(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o,
                        const std::filesystem::path& file) {
   const Slice s = stack.read(k);
-  const auto phase = phase_slice(stack, k, p, o);
+  const auto phase = phases_of(denoise(s, o.denoise, stack.bits()), k, p, o);
   cv::Mat img(s.height, s.width, CV_8UC3);
   const double scale = stack.bits() == 8 ? 1.0 : 1.0 / 257.0;
   for (int y = 0; y < s.height; ++y) {
