@@ -5,16 +5,19 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pavetwin::compare {
 
 struct Series {
+  Series(std::string name_, std::vector<double> x_, std::vector<double> y_, std::string colour_ = "#1f77b4", bool dashed_ = false)
+      : name(std::move(name_)), x(std::move(x_)), y(std::move(y_)), colour(std::move(colour_)), dashed(dashed_) {}
   std::string name;
   std::vector<double> x, y;
-  std::string colour = "#1f77b4";
-  bool dashed = false;
-  std::vector<double> band_lo, band_hi;  // optional shaded band (same x)
+  std::string colour;
+  bool dashed;
+  std::vector<double> band_lo, band_hi;  // optional shaded band (same x), set after construction
 };
 
 struct Chart {

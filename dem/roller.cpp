@@ -142,7 +142,6 @@ void RollerRecorder::after_step(const System& s) {
 }
 
 void RollerRecorder::end_pass(const System& s, double temperature_K) {
-  if (direction_ == 0) return;  // a rest, not a pass
   PassRow row = measure(s, static_cast<int>(rows_.size()), direction_, temperature_K);
   row.mean_contact_force_N = time_ > 0.0 ? force_time_ / time_ : 0.0;
   row.steady_contact_force_N = steady_time_ > 0.0 ? steady_force_time_ / steady_time_ : 0.0;

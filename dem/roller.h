@@ -1,8 +1,7 @@
 // The roller (paper sec. 5.4; PHYSICS.md §7) as a device over a scene's walls: a drum wall rolling
 // without slip along x over the mat (omega = up x v / R, so the lowest line of the drum is at rest),
 // free to move vertically as a body of the drum's mass under its static load, passing forth and
-// back. Stages that say `pass: forward` or `pass: backward` run one pass (travel / speed); `pass:
-// rest` with `rest_duration` lets the drum settle on the mat under its load first.
+// back. Stages that say `pass: forward` or `pass: backward` run one pass (travel / speed).
 //
 // Before the first pass and after each one the recorder measures the air void of every cell of the
 // mat: slices (9 of 10 mm) by sectors across the width (LL, CL, CR, RR), by voxel union
@@ -59,7 +58,7 @@ struct PassRow {
 class RollerRecorder {
  public:
   RollerRecorder(RollerSpec spec, std::filesystem::path folder, std::string comment);
-  // At a pass stage's start (not again on resume); direction 0: the drum rests, floating in place. The first call also records pass 0 and places
+  // At a pass stage's start (not again on resume). The first call also records pass 0 and places
   // the drum on the mat (its surface touching the highest sphere under it).
   void start_pass(System& s, int direction, double temperature_K);
   void after_step(const System& s);

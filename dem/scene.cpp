@@ -468,16 +468,9 @@ Scene read_scene(const config::Document& doc) {
       stage.duration_s = static_cast<double>(stage.gyrations) * sc.gyratory->period_s() + 2.0 * sc.options.dt_s;
     } else if (st.has("pass")) {
       if (!sc.roller) st.fail("pass", "needs a top-level roller: section (drum, load, travel, mat)");
-      static constexpr std::array<std::string_view, 3> kDirections{"forward", "backward", "rest"};
-      const std::string kind = st.choice("pass", kDirections);
-      if (kind == "rest") {
-        // The drum rests on the mat without rolling (seating before the first pass).
-        stage.drum_rest = true;
-        stage.duration_s = st.quantity("rest_duration", dims::time, Range::positive()) / compress;
-      } else {
-        stage.pass = kind == "forward" ? 1 : -1;
-        stage.duration_s = sc.roller->pass_duration_s();
-      }
+      static constexpr std::array<std::string_view, 2> kDirections{"forward", "backward"};
+      stage.pass = st.choice("pass", kDirections) == "forward" ? 1 : -1;
+      stage.duration_s = sc.roller->pass_duration_s();
     } else {
       const Section s = st.section("settle");
       SettleOptions so;

@@ -40,8 +40,7 @@ struct Stage {
   std::optional<SettleOptions> settle;     // run until settled, or
   long gyrations = 0;                      // gyrate (the scene's gyratory device) this many times,
   std::optional<double> stop_height_m;     //   stopping early at this sample height, or
-  int pass = 0;                            // +1 / -1: one roller pass forward / backward, or
-  bool drum_rest = false;                  // the drum rests on the mat (floating, not rolling)
+  int pass = 0;                            // +1 / -1: one roller pass forward / backward
   std::vector<WallMotion> walls;
 };
 

@@ -218,7 +218,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
         gyratory->start(sys);
         gyratory->begin_stage();
       }
-      if (stage.pass != 0 || stage.drum_rest) roller->start_pass(sys, stage.pass, temperature_K);
+      if (stage.pass != 0) roller->start_pass(sys, stage.pass, temperature_K);
       progress.stage_started = true;
       progress.stage_start_s = sys.time_s();
     }

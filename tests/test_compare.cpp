@@ -124,7 +124,10 @@ TEST_CASE("compare: the report is one self-contained HTML file with its charts",
   HtmlReport r("test report");
   r.heading("Profiles");
   Chart c{"air void", "height [-]", "air void [%]", {{"lab", {0, 0.5, 1}, {20, 22, 25}, "#d62728"}}, false, true};
-  c.series.push_back({"sim", {0, 0.5, 1}, {21, 23, 24}, "#1f77b4", true, {20, 22, 23}, {22, 24, 25}});
+  compare::Series sim{"sim", {0, 0.5, 1}, {21, 23, 24}, "#1f77b4", true};
+  sim.band_lo = {20, 22, 23};
+  sim.band_hi = {22, 24, 25};
+  c.series.push_back(sim);
   r.chart(c);
   r.chart(Chart{"height", "gyration", "height [mm]", {{"sim", {1, 10, 100}, {60, 57, 55}}}, true});
   r.table({"metric", "value"}, {{"bias", "1.0 %"}, {"<script>", "escaped"}});
