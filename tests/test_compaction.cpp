@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "temp_dir.h"
+
 #include <fmt/format.h>
 
 #include "common/atomic_file.h"
@@ -23,15 +25,9 @@
 using namespace pavetwin;
 using namespace pavetwin::dem;
 using Catch::Matchers::Contains;
+using pavetwin::test::fresh_dir;
 
 namespace {
-
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("pavetwin_compaction_" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {
   const auto pos = s.find(from);
@@ -182,7 +178,7 @@ TEST_CASE("speed-up: stiffness, density and time compression are applied where t
 }
 
 TEST_CASE("gyratory: the small scene holds 600 kPa per gyration, keeps every particle and compacts", "[compaction]") {
-  const auto dir = fresh_dir("gyratory");
+  const auto dir = fresh_dir("compaction_gyratory");
   std::string text = replace(bundled("gyratory_small.yaml"), "gyrate: {gyrations: 60, stop_height: 55 mm}",
                              "gyrate: {gyrations: 8, stop_height: 40 mm}");
   const auto doc = config::Document::parse(text, (paper::data_dir() / "scenes" / "gyratory_small.yaml").string());
@@ -224,13 +220,13 @@ RunSummary run_text(const std::string& text, const std::filesystem::path& dir, l
 }  // namespace
 
 TEST_CASE("gyratory: it stops at the stop height, and a killed run resumes to the same gyrations", "[compaction]") {
-  const auto dir = fresh_dir("tiny");
+  const auto dir = fresh_dir("compaction_tiny");
   const RunSummary full = run_text(tiny_gyratory("{gyrations: 3}"), dir);
   REQUIRE(full.gyrations.size() == 3);
   const std::string table = read_file(dir / "out" / "gyrations.csv");
 
   // Killed part-way through the second gyration, then resumed: the same table, bit for bit.
-  const auto dir2 = fresh_dir("tiny_resume");
+  const auto dir2 = fresh_dir("compaction_tiny_resume");
   const long long kill_at = static_cast<long long>(std::llround((full.gyrations[0].time_s + 0.5 * 0.02) / full.dt_s));
   const RunSummary part = run_text(tiny_gyratory("{gyrations: 3}"), dir2, kill_at);
   CHECK_FALSE(part.finished);
@@ -239,7 +235,7 @@ TEST_CASE("gyratory: it stops at the stop height, and a killed run resumes to th
   CHECK(read_file(dir2 / "out" / "gyrations.csv") == table);
 
   // Told to stop above the height after the first gyration: one gyration, then done.
-  const auto dir3 = fresh_dir("tiny_stop");
+  const auto dir3 = fresh_dir("compaction_tiny_stop");
   const double h1 = full.gyrations[0].height_m;
   const RunSummary stop = run_text(tiny_gyratory(fmt::format("{{gyrations: 3, stop_height: {} mm}}", h1 * 1e3 + 0.01)), dir3);
   REQUIRE(stop.gyrations.size() == 1);
@@ -248,7 +244,7 @@ TEST_CASE("gyratory: it stops at the stop height, and a killed run resumes to th
 
 TEST_CASE("roller: the drum carries its load, the rolled sectors densify most and the tracked particle sinks",
           "[compaction]") {
-  const auto dir = fresh_dir("roller");
+  const auto dir = fresh_dir("compaction_roller");
   const auto doc = config::Document::parse(bundled("roller_small.yaml"), (paper::data_dir() / "scenes" / "roller_small.yaml").string());
   const Scene sc = read_scene(doc);
   RunOptions ro;

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "temp_dir.h"
+
 #include "common/atomic_file.h"
 #include "common/config.h"
 #include "common/errors.h"
@@ -14,6 +16,7 @@
 using namespace pavetwin;
 using namespace pavetwin::dem;
 using Catch::Matchers::Contains;
+using pavetwin::test::fresh_dir;
 
 namespace {
 
@@ -46,13 +49,6 @@ stages:
     walls: [{wall: lid, servo: {pressure: 10 kPa, area: 1600 mm^2, max_speed: 0.5 m/s}}]
 )" + extra_stage + R"(output: {history_every: 1 ms, snapshot_every: 0.1 s, checkpoint_every: 0.05 s}
 )";
-}
-
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("pavetwin_" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
 }
 
 std::string scene_error(const std::string& text) {

@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "temp_dir.h"
+
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "imaging/grains.h"
@@ -18,15 +20,9 @@
 using namespace pavetwin;
 using namespace pavetwin::imaging;
 using Catch::Matchers::Contains;
+using pavetwin::test::fresh_dir;
 
 namespace {
-
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("pavetwin_imaging_" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 // Random coated spheres (cores 2-4 mm) filling a 27 mm cylinder 15 mm high; overlapping coats and
 // cores count once (a union), about a third of the volume is void.
@@ -77,7 +73,7 @@ std::string open_error(const std::filesystem::path& p, const StackOptions& o = {
 }  // namespace
 
 TEST_CASE("imaging: the phantom's per-slice air void is recovered within 1 point, the mean within 0.5", "[imaging]") {
-  const auto dir = fresh_dir("phantom");
+  const auto dir = fresh_dir("imaging_phantom");
   const PhantomOptions o = small_phantom();
   const double c = 0.5 * o.width * o.voxel_m;
   const auto spheres = random_spheres(300, 11, c, c, o.core_radius_m, o.depth * o.voxel_m);
@@ -104,7 +100,7 @@ TEST_CASE("imaging: the phantom's per-slice air void is recovered within 1 point
   // Two classes on a two-phase phantom (bare aggregate, no mortar) recover its voids too.
   auto bare = spheres;
   for (auto& b : bare) b.radius_m = b.core_m;
-  const auto dir2 = fresh_dir("phantom_bare");
+  const auto dir2 = fresh_dir("imaging_phantom_bare");
   const PhantomTruth truth2 = write_phantom(bare, o, dir2);
   so.method = ThresholdMethod::otsu2;
   const VoidProfile p2 = segment_stack(SliceStack::open(dir2, {.glob = "*.tif", .voxel_m = {}}), so);
@@ -113,7 +109,7 @@ TEST_CASE("imaging: the phantom's per-slice air void is recovered within 1 point
 }
 
 TEST_CASE("imaging: the core is found inside a container ring, and outside air is not void", "[imaging]") {
-  const auto dir = fresh_dir("ring");
+  const auto dir = fresh_dir("imaging_ring");
   PhantomOptions o = small_phantom();
   o.ring_gap_m = 3e-3;
   o.depth = 12;
@@ -166,7 +162,7 @@ TEST_CASE("imaging: multi-level Otsu splits three grey populations at their vall
 }
 
 TEST_CASE("imaging: stacks sort naturally, read MetaImage and raw, and refuse bad input by name", "[imaging]") {
-  const auto dir = fresh_dir("stacks");
+  const auto dir = fresh_dir("imaging_stacks");
   PhantomOptions o = small_phantom();
   o.depth = 3;
   o.width = o.height = 20;
@@ -251,7 +247,7 @@ TEST_CASE("grains: the exact distance transform matches brute force", "[imaging]
 }
 
 TEST_CASE("grains: touching grains are split, counts within 5 %, volumes within 10 %", "[imaging][grains]") {
-  const auto dir = fresh_dir("grains");
+  const auto dir = fresh_dir("imaging_grains");
   PhantomOptions o = small_phantom();
   o.depth = 48;
   const double h = o.voxel_m;
@@ -305,7 +301,7 @@ TEST_CASE("grains: touching grains are split, counts within 5 %, volumes within 
 }
 
 TEST_CASE("imaging: vertical and radial intensity drift are found and corrected before the thresholds", "[imaging][drift]") {
-  const auto dir = fresh_dir("drift");
+  const auto dir = fresh_dir("imaging_drift");
   PhantomOptions o = small_phantom();
   o.vertical_drift = 0.3;   // grey x 0.85 at the bottom to x 1.15 at the top
   o.beam_hardening = 0.15;  // x 1.15 at the rim
@@ -332,7 +328,7 @@ TEST_CASE("imaging: vertical and radial intensity drift are found and corrected 
 }
 
 TEST_CASE("imaging: voids in 3D split into a percolating channel and an isolated pore", "[imaging][grains]") {
-  const auto dir = fresh_dir("voids3d");
+  const auto dir = fresh_dir("imaging_voids3d");
   const int n = 20, depth = 10;
   std::string raw(static_cast<std::size_t>(n * n * depth), static_cast<char>(200));
   auto set = [&](int x, int y, int z) { raw[static_cast<std::size_t>((z * n + y) * n + x)] = static_cast<char>(40); };
@@ -361,7 +357,7 @@ TEST_CASE("imaging: voids in 3D split into a percolating channel and an isolated
 }
 
 TEST_CASE("imaging: a sentinel value and a mask file keep voxels outside the specimen out of the voids", "[imaging]") {
-  const auto dir = fresh_dir("sentinel");
+  const auto dir = fresh_dir("imaging_sentinel");
   // 20 x 20 x 4: the left half is the export's sentinel 255; the right half alternates void and solid rows.
   const int n = 20, depth = 4;
   std::string raw;
