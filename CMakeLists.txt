@@ -27,6 +27,7 @@ set(PAVETWIN_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "pavetwin da
 add_subdirectory(common)
 add_subdirectory(dem)
 add_subdirectory(imaging)
+add_subdirectory(reconstruct)
 add_subdirectory(compare)
 add_subdirectory(apps)
 

@@ -1,0 +1,257 @@
+// Sphere clusters: candidates (distance-transform ridge, Voronoi poles), lazy greedy set cover,
+// Dice hill-climbing refinement, and the plain Euclidean baseline.
+#include "reconstruct/sphere_cluster.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <queue>
+#include <span>
+
+#include <fmt/format.h>
+
+#include "common/errors.h"
+#include "imaging/grains.h"
+#include "reconstruct/ball_cover.h"
+#include "reconstruct/medial_axis.h"
+
+namespace pavetwin::reconstruct {
+namespace {
+
+double ball_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+// A ball at a grain voxel of distance d to the nearest background voxel centre holds no background
+// centre when its radius is below d: the largest inscribed ball in the voxel-centre sense.
+constexpr double kInscribedMargin = 1e-3;  // [voxels]
+
+// The grain's distance to the background [voxels], per voxel.
+std::vector<float> distance_of(const VoxelGrain& g) {
+  std::vector<float> d = imaging::squared_distance_3d(g.mask, g.nx, g.ny, g.nz);
+  for (auto& v : d) v = std::sqrt(v);
+  return d;
+}
+
+Vec3d position(const VoxelGrain& g, std::size_t i) {
+  return {static_cast<double>(i % g.nx), static_cast<double>((i / g.nx) % g.ny), static_cast<double>(i / (static_cast<std::size_t>(g.nx) * g.ny))};
+}
+
+// Ridge voxels of the distance: no neighbour lies uphill by `slope` per unit step or more.
+std::vector<Ball> ridge_balls(const VoxelGrain& g, const std::vector<float>& dist, double slope, double min_radius) {
+  std::vector<Ball> out;
+  for (int z = 1; z + 1 < g.nz; ++z)
+    for (int y = 1; y + 1 < g.ny; ++y)
+      for (int x = 1; x + 1 < g.nx; ++x) {
+        const std::size_t i = g.index(x, y, z);
+        if (!g.mask[i]) continue;
+        const double r = dist[i] - kInscribedMargin;
+        if (r < min_radius) continue;
+        bool ridge = true;
+        for (int dz = -1; dz <= 1 && ridge; ++dz)
+          for (int dy = -1; dy <= 1 && ridge; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              if (!dx && !dy && !dz) continue;
+              const double step = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+              if (dist[g.index(x + dx, y + dy, z + dz)] - dist[i] >= slope * step) {
+                ridge = false;
+                break;
+              }
+            }
+        if (ridge) out.push_back({{double(x), double(y), double(z)}, r});
+      }
+  return out;
+}
+
+// Hill climbing on the Dice overlap, one centre coordinate or radius of one ball at a time, with a
+// step of h voxels; true when the ball moved.
+bool climb(BallCover& cover, Ball& b, double h) {
+  bool moved = false;
+  for (int k = 0; k < 8; ++k) {
+    Ball t = b;
+    const double s = (k % 2 ? -h : h);
+    if (k < 6) t.c[static_cast<std::size_t>(k / 2)] += s;
+    else t.r += s;
+    if (!cover.fits(t) || t.r < 0.5) continue;
+    if (cover.dice_after(cover.move_change(b, t)) > cover.dice() + 1e-12) {
+      cover.move(b, t);
+      b = t;
+      moved = true;
+    }
+  }
+  return moved;
+}
+
+// Refines the balls in steps of 1, 1/2 and 1/4 voxel until no move raises the overlap (or `rounds` sweeps).
+void refine(BallCover& cover, std::span<Ball> balls, int rounds) {
+  for (double h : {1.0, 0.5, 0.25}) {
+    for (int round = 0; round < rounds; ++round) {
+      bool moved = false;
+      for (Ball& b : balls) moved = climb(cover, b, h) || moved;
+      if (!moved) break;
+    }
+  }
+}
+
+// What a ball must cover anew to be worth adding: a share of its volume, and at least a layer
+// `min_new_layer_voxels` thick over its cross-section (less only fills the surface's voxel steps).
+double least_gain(double r, const ClusterOptions& o) {
+  return std::max(o.min_new_fraction * ball_volume(r), o.min_new_layer_voxels * std::numbers::pi * r * r);
+}
+
+// About a thousand lattice points a ball, whatever its size.
+int gain_stride(double r) { return std::max(1, static_cast<int>(r / 5.0)); }
+
+// Lazy greedy set cover: stale gains are upper bounds (coverage only grows), so only the top is recomputed.
+std::vector<Ball> select_cover(BallCover& cover, const std::vector<Ball>& cand, const ClusterOptions& o, std::vector<std::string>& notes) {
+  struct Entry {
+    double gain;
+    std::size_t idx;
+    int stamp;
+    bool operator<(const Entry& e) const { return gain < e.gain || (gain == e.gain && idx > e.idx); }
+  };
+  std::priority_queue<Entry> pq;
+  for (std::size_t i = 0; i < cand.size(); ++i) pq.push({ball_volume(cand[i].r + 1.0), i, -1});
+  std::vector<Ball> chosen;
+  int step = 0;
+  while (!pq.empty() && static_cast<int>(chosen.size()) < o.max_spheres) {
+    if (o.target_dice > 0 && cover.dice() >= o.target_dice) {
+      notes.push_back(fmt::format("the Dice target {} was reached with {} spheres", o.target_dice, chosen.size()));
+      break;
+    }
+    Entry e = pq.top();
+    pq.pop();
+    const Ball& b = cand[e.idx];
+    if (e.stamp == step) {
+      // The estimate won; its exact gain decides.
+      if (cover.uncovered_gain(b, 1) < least_gain(b.r, o)) continue;
+      cover.add(b);
+      chosen.push_back(b);
+      ++step;
+      continue;
+    }
+    const double g = cover.uncovered_gain(b, gain_stride(b.r));
+    if (g < least_gain(b.r, o)) continue;  // and it can only fall further
+    pq.push({g, e.idx, step});
+  }
+  if (static_cast<int>(chosen.size()) < o.max_spheres && pq.empty()) {
+    notes.push_back(fmt::format("{} of the {} spheres allowed: each further sphere would cover less than {:.0f} % of its volume anew",
+                                chosen.size(), o.max_spheres, 100.0 * o.min_new_fraction));
+  }
+  return chosen;
+}
+
+// Drops, least useful first, each sphere that alone covers less of the grain than a new one would have to.
+// Shares are ranked once; a removal can only raise the others' shares, so each is checked again just
+// before its own removal.
+void prune(BallCover& cover, std::vector<Ball>& balls, const ClusterOptions& o) {
+  const Ball none{{0, 0, 0}, 0};
+  auto share = [&](const Ball& b) { return -static_cast<double>(cover.move_change(b, none).overlap_voxels) / least_gain(b.r, o); };
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t i = 0; i < balls.size(); ++i) order.push_back({share(balls[i]), i});
+  std::sort(order.begin(), order.end());
+  std::vector<bool> gone(balls.size(), false);
+  std::size_t left = balls.size();
+  for (const auto& [first_share, i] : order) {
+    if (first_share >= 1.0 || left == 1) break;
+    if (share(balls[i]) >= 1.0) continue;
+    cover.remove(balls[i]);
+    gone[i] = true;
+    --left;
+  }
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < balls.size(); ++i)
+    if (!gone[i]) balls[k++] = balls[i];
+  balls.resize(k);
+}
+
+std::vector<Ball> euclidean_baseline(const VoxelGrain& g, const std::vector<float>& dist, BallCover& cover, const ClusterOptions& o) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < g.mask.size(); ++i)
+    if (g.mask[i]) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dist[a] > dist[b]; });
+  std::vector<Ball> out;
+  std::size_t p = 0;
+  while (static_cast<int>(out.size()) < o.max_spheres) {
+    while (p < order.size() && cover.covered(order[p])) ++p;
+    if (p == order.size()) break;
+    const Ball b{position(g, order[p]), dist[order[p]] - kInscribedMargin};
+    if (b.r < o.min_radius_voxels) break;
+    if (o.target_dice > 0 && cover.dice() >= o.target_dice) break;
+    cover.add(b);
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* method_name(ClusterMethod m) {
+  switch (m) {
+    case ClusterMethod::greedy: return "greedy";
+    case ClusterMethod::medial: return "medial";
+    case ClusterMethod::euclidean: return "euclidean";
+  }
+  return "?";
+}
+
+ClusterMethod parse_method(const std::string& name) {
+  if (name == "greedy") return ClusterMethod::greedy;
+  if (name == "medial") return ClusterMethod::medial;
+  if (name == "euclidean") return ClusterMethod::euclidean;
+  throw InputError(fmt::format("unknown sphere-cluster method '{}': use greedy, medial or euclidean", name));
+}
+
+SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
+  if (o.max_spheres < 1) throw InputError(fmt::format("the sphere budget must be at least 1 (got {})", o.max_spheres));
+  if (!(o.min_radius_voxels > 0)) throw InputError(fmt::format("the minimum sphere radius must be positive (got {} voxels)", o.min_radius_voxels));
+  if (o.target_dice < 0 || o.target_dice >= 1) throw InputError(fmt::format("the Dice target must lie in [0, 1) (got {})", o.target_dice));
+  const auto t0 = std::chrono::steady_clock::now();
+  const VoxelGrain g = cropped(grain_in, 3);
+  SphereCluster out;
+  out.method = o.method;
+  const std::vector<float> dist = distance_of(g);
+  const double deepest = *std::max_element(dist.begin(), dist.end()) - kInscribedMargin;
+  std::vector<Ball> balls;
+  if (deepest < o.min_radius_voxels) {
+    const long n = g.voxels();
+    if (n > 27) {
+      throw InputError(fmt::format("{}: the grain is at most {:.1f} voxels thick, below the smallest sphere allowed ({:.1f} voxels across): "
+                                   "scan at a finer voxel or lower the minimum radius",
+                                   g.source, 2 * deepest - 1, 2 * o.min_radius_voxels));
+    }
+    const MassProperties m = mass_properties(g);
+    Ball b;
+    for (int k = 0; k < 3; ++k) b.c[static_cast<std::size_t>(k)] = (m.centroid_m[static_cast<std::size_t>(k)] - g.origin_m[static_cast<std::size_t>(k)]) / g.voxel_m;
+    b.r = std::cbrt(3.0 * static_cast<double>(n) / (4.0 * std::numbers::pi));
+    balls.push_back(b);
+    out.notes.push_back(fmt::format("a grain of {} voxels, thinner than the minimum radius: one sphere of its volume", n));
+  } else {
+    BallCover cover(g);
+    if (o.method == ClusterMethod::euclidean) {
+      balls = euclidean_baseline(g, dist, cover, o);
+    } else {
+      const std::vector<Ball> cand = o.method == ClusterMethod::greedy ? ridge_balls(g, dist, o.ridge_slope, o.min_radius_voxels)
+                                                                       : inner_pole_balls(g, o.min_radius_voxels);
+      out.candidates = static_cast<long>(cand.size());
+      balls = select_cover(cover, cand, o, out.notes);
+      if (o.refine) {
+        refine(cover, balls, o.refine_rounds);
+        const std::size_t before = balls.size();
+        prune(cover, balls, o);
+        if (balls.size() < before) refine(cover, balls, o.refine_rounds);
+      }
+      const auto small = std::remove_if(balls.begin(), balls.end(), [&](const Ball& b) { return b.r < o.min_radius_voxels; });
+      balls.erase(small, balls.end());
+    }
+    if (balls.empty()) throw InputError(fmt::format("{}: no sphere of at least {} voxels fits the grain", g.source, o.min_radius_voxels));
+  }
+  for (const Ball& b : balls) {
+    out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
+    out.radii_m.push_back(b.r * g.voxel_m);
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace pavetwin::reconstruct

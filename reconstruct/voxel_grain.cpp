@@ -1,0 +1,101 @@
+// Voxel grains: counts, crops and mass properties.
+#include "reconstruct/voxel_grain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "common/errors.h"
+
+namespace pavetwin::reconstruct {
+
+long VoxelGrain::voxels() const { return static_cast<long>(std::count_if(mask.begin(), mask.end(), [](std::uint8_t m) { return m != 0; })); }
+
+double MassProperties::equivalent_diameter_m() const { return std::cbrt(6.0 * volume_m3 / std::numbers::pi); }
+
+void principal_axes(const std::array<double, 9>& tensor, Vec3d& moments, std::array<Vec3d, 3>& axes) {
+  Eigen::Matrix3d t;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) t(r, c) = tensor[static_cast<std::size_t>(3 * r + c)];
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(t);
+  Eigen::Matrix3d v = es.eigenvectors();  // eigenvalues ascending
+  if (v.determinant() < 0) v.col(2) = -v.col(2);
+  for (int k = 0; k < 3; ++k) {
+    moments[static_cast<std::size_t>(k)] = es.eigenvalues()(k);
+    axes[static_cast<std::size_t>(k)] = {v(0, k), v(1, k), v(2, k)};
+  }
+}
+
+MassProperties mass_properties(const VoxelGrain& g) {
+  const double h = g.voxel_m;
+  double n = 0, sx = 0, sy = 0, sz = 0;
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        if (!g.mask[g.index(x, y, z)]) continue;
+        n += 1;
+        sx += x;
+        sy += y;
+        sz += z;
+      }
+  if (n == 0) throw InputError(fmt::format("{}: the grain has no voxels", g.source));
+  const double cx = sx / n, cy = sy / n, cz = sz / n;
+  double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;  // second moments about the centroid [voxel^2]
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        if (!g.mask[g.index(x, y, z)]) continue;
+        const double dx = x - cx, dy = y - cy, dz = z - cz;
+        xx += dx * dx;
+        yy += dy * dy;
+        zz += dz * dz;
+        xy += dx * dy;
+        xz += dx * dz;
+        yz += dy * dz;
+      }
+  // Each voxel cube adds its own second moment, 1/12 per axis (so 1/6 to each moment of inertia).
+  const double self = n / 12.0;
+  xx += self;
+  yy += self;
+  zz += self;
+  const double h5 = std::pow(h, 5);
+  const std::array<double, 9> tensor{(yy + zz) * h5, -xy * h5, -xz * h5, -xy * h5, (xx + zz) * h5, -yz * h5, -xz * h5, -yz * h5, (xx + yy) * h5};
+  MassProperties m;
+  m.volume_m3 = n * h * h * h;
+  m.centroid_m = {g.origin_m[0] + cx * h, g.origin_m[1] + cy * h, g.origin_m[2] + cz * h};
+  principal_axes(tensor, m.principal_m5, m.axes);
+  return m;
+}
+
+VoxelGrain cropped(const VoxelGrain& g, int margin) {
+  int lo[3] = {g.nx, g.ny, g.nz}, hi[3] = {-1, -1, -1};
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        if (!g.mask[g.index(x, y, z)]) continue;
+        const int p[3] = {x, y, z};
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], p[k]);
+          hi[k] = std::max(hi[k], p[k]);
+        }
+      }
+  if (hi[0] < 0) throw InputError(fmt::format("{}: the grain has no voxels", g.source));
+  VoxelGrain c;
+  c.nx = hi[0] - lo[0] + 1 + 2 * margin;
+  c.ny = hi[1] - lo[1] + 1 + 2 * margin;
+  c.nz = hi[2] - lo[2] + 1 + 2 * margin;
+  c.voxel_m = g.voxel_m;
+  c.source = g.source;
+  for (int k = 0; k < 3; ++k) c.origin_m[static_cast<std::size_t>(k)] = g.origin_m[static_cast<std::size_t>(k)] + (lo[k] - margin) * g.voxel_m;
+  c.mask.assign(static_cast<std::size_t>(c.nx) * c.ny * c.nz, 0);
+  for (int z = lo[2]; z <= hi[2]; ++z)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int x = lo[0]; x <= hi[0]; ++x)
+        if (g.mask[g.index(x, y, z)]) c.mask[c.index(x - lo[0] + margin, y - lo[1] + margin, z - lo[2] + margin)] = 1;
+  return c;
+}
+
+}  // namespace pavetwin::reconstruct
