@@ -6,7 +6,7 @@ add_executable(pavetwin
   generate_command.cpp
   imaging_commands.cpp
   main.cpp
-  planned_commands.cpp
+  reconstruct_command.cpp
   run_command.cpp
   simulate_command.cpp
   tables_command.cpp
@@ -14,4 +14,4 @@ add_executable(pavetwin
 )
 pavetwin_target(pavetwin)
 target_include_directories(pavetwin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(pavetwin PRIVATE twin_common twin_dem twin_imaging twin_compare CLI11::CLI11 spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(pavetwin PRIVATE twin_common twin_dem twin_imaging twin_reconstruct twin_compare CLI11::CLI11 spdlog::spdlog yaml-cpp nlohmann_json::nlohmann_json)

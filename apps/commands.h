@@ -27,7 +27,6 @@ void add_imaging_commands(CLI::App& app, Outcome& outcome);
 void add_compare_commands(CLI::App& app, Outcome& outcome);
 void add_tradeoff_command(CLI::App& app, Outcome& outcome);
 void add_run_command(CLI::App& app, const GlobalOptions& global, Outcome& outcome);
-// Subcommands whose stage is not built yet: they say so and exit 2.
-void add_planned_commands(CLI::App& app, Outcome& outcome);
+void add_reconstruct_command(CLI::App& app, Outcome& outcome);
 
 }  // namespace pavetwin::app

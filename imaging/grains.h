@@ -79,4 +79,13 @@ VoidConnectivity void_connectivity(const SliceStack& stack, const VoidProfile& p
 // Labels as a ParaView image (.vti), with the voxel size as spacing (1 when unknown).
 void write_labels_vti(const GrainLabels& g, double voxel_m, const std::filesystem::path& file);
 
+// A label image read back (any .vti with a one-component point array "grain", or its scalars).
+struct LabelImage {
+  int nx = 0, ny = 0, nz = 0;
+  double voxel_m = 1.0;                   // the spacing (cubic voxels only)
+  std::array<double, 3> origin_m{};       // centre of voxel (0, 0, 0)
+  std::vector<std::int32_t> labels;       // 0: none; x fastest
+};
+LabelImage read_labels_vti(const std::filesystem::path& file);
+
 }  // namespace pavetwin::imaging

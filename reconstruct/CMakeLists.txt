@@ -7,6 +7,7 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore IOXM
 add_library(twin_reconstruct
   ball_cover.cpp
   cluster_quality.cpp
+  grain_library.cpp
   medial_axis.cpp
   mesh_mass_properties.cpp
   shapes.cpp
@@ -17,4 +18,4 @@ add_library(twin_reconstruct
   voxel_grain.cpp
 )
 pavetwin_target(twin_reconstruct)
-target_link_libraries(twin_reconstruct PUBLIC twin_common PRIVATE twin_imaging CGAL::CGAL Eigen3::Eigen ${VTK_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(twin_reconstruct PUBLIC twin_common twin_imaging PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL Eigen3::Eigen ${VTK_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json)

@@ -27,11 +27,11 @@ Vec3d random_unit(std::mt19937& rng) {
 }  // namespace
 
 Shape sphere_shape(double r) {
-  return {fmt::format("sphere r={}", r), [r](const Vec3d& p) { return dot(p, p) <= r * r; }, {r, r, r}, 4.0 / 3.0 * kPi * r * r * r};
+  return {fmt::format("sphere r={:.4g}", r), [r](const Vec3d& p) { return dot(p, p) <= r * r; }, {r, r, r}, 4.0 / 3.0 * kPi * r * r * r};
 }
 
 Shape ellipsoid_shape(double a, double b, double c) {
-  return {fmt::format("ellipsoid {}:{}:{}", a, b, c),
+  return {fmt::format("ellipsoid {:.4g}:{:.4g}:{:.4g}", a, b, c),
           [a, b, c](const Vec3d& p) { return p[0] * p[0] / (a * a) + p[1] * p[1] / (b * b) + p[2] * p[2] / (c * c) <= 1.0; },
           {a, b, c},
           4.0 / 3.0 * kPi * a * b * c};
@@ -39,11 +39,11 @@ Shape ellipsoid_shape(double a, double b, double c) {
 
 Shape cube_shape(double e) {
   const double h = 0.5 * e;
-  return {fmt::format("cube {}", e), [h](const Vec3d& p) { return std::abs(p[0]) <= h && std::abs(p[1]) <= h && std::abs(p[2]) <= h; }, {h, h, h}, e * e * e};
+  return {fmt::format("cube {:.4g}", e), [h](const Vec3d& p) { return std::abs(p[0]) <= h && std::abs(p[1]) <= h && std::abs(p[2]) <= h; }, {h, h, h}, e * e * e};
 }
 
 Shape capsule_shape(double r, double l) {
-  return {fmt::format("capsule r={} half-length={}", r, l),
+  return {fmt::format("capsule r={:.4g} half-length={:.4g}", r, l),
           [r, l](const Vec3d& p) {
             const double dz = std::max(0.0, std::abs(p[2]) - l);
             return p[0] * p[0] + p[1] * p[1] + dz * dz <= r * r;
@@ -56,7 +56,7 @@ Shape dumbbell_shape(double r, double a) {
   if (!(a < r)) throw InputError(fmt::format("dumbbell: the half distance {} must be below the radius {}", a, r));
   const double d = 2.0 * a;
   const double lens = kPi * (4.0 * r + d) * (2.0 * r - d) * (2.0 * r - d) / 12.0;  // overlap of the two balls
-  return {fmt::format("dumbbell r={} half-distance={}", r, a),
+  return {fmt::format("dumbbell r={:.4g} half-distance={:.4g}", r, a),
           [r, a](const Vec3d& p) {
             const double xy = p[0] * p[0] + p[1] * p[1];
             return xy + (p[2] - a) * (p[2] - a) <= r * r || xy + (p[2] + a) * (p[2] + a) <= r * r;
@@ -74,7 +74,7 @@ Shape rounded_shape(double radius, unsigned seed) {
   for (int k = 0; k < 6; ++k) waves.push_back({random_unit(rng), f(rng), phase(rng), w(rng)});
   double rmax = radius;
   for (const auto& wv : waves) rmax += radius * wv.w;
-  return {fmt::format("rounded R={} seed={}", radius, seed),
+  return {fmt::format("rounded R={:.4g} seed={}", radius, seed),
           [radius, waves](const Vec3d& p) {
             const double l = std::sqrt(dot(p, p));
             if (l == 0) return true;
@@ -104,7 +104,7 @@ Shape crushed_shape(double radius, unsigned seed, int faces) {
       n[static_cast<std::size_t>(k)] = s;
       planes.push_back({n, 1.05 * ax[static_cast<std::size_t>(k)]});
     }
-  return {fmt::format("crushed R={} seed={} faces={}", radius, seed, faces),
+  return {fmt::format("crushed R={:.4g} seed={} faces={}", radius, seed, faces),
           [planes](const Vec3d& p) {
             for (const auto& [n, h] : planes)
               if (dot(n, p) > h) return false;

@@ -134,10 +134,6 @@ std::vector<Ball> select_cover(BallCover& cover, const std::vector<Ball>& cand, 
     if (g < least_gain(b.r, o)) continue;  // and it can only fall further
     pq.push({g, e.idx, step});
   }
-  if (static_cast<int>(chosen.size()) < o.max_spheres && pq.empty()) {
-    notes.push_back(fmt::format("{} of the {} spheres allowed: each further sphere would cover less than {:.0f} % of its volume anew",
-                                chosen.size(), o.max_spheres, 100.0 * o.min_new_fraction));
-  }
   return chosen;
 }
 
@@ -244,7 +240,17 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
       const auto small = std::remove_if(balls.begin(), balls.end(), [&](const Ball& b) { return b.r < o.min_radius_voxels; });
       balls.erase(small, balls.end());
     }
-    if (balls.empty()) throw InputError(fmt::format("{}: no sphere of at least {} voxels fits the grain", g.source, o.min_radius_voxels));
+    const bool target_met = o.target_dice > 0 && cover.dice() >= o.target_dice;
+    if (static_cast<int>(balls.size()) < o.max_spheres && !target_met && o.method != ClusterMethod::euclidean) {
+      out.notes.push_back(fmt::format("{} of the {} spheres allowed: no further sphere covers anew {:.0f} % of its volume and a layer "
+                                      "{:.2g} voxels thick over its cross-section",
+                                      balls.size(), o.max_spheres, 100.0 * o.min_new_fraction, o.min_new_layer_voxels));
+    }
+    if (balls.empty()) {
+      throw InputError(fmt::format("{}: no sphere of at least {} voxels covers enough of the grain to be kept (it is at most {:.1f} voxels "
+                                   "thick): scan at a finer voxel",
+                                   g.source, o.min_radius_voxels, 2 * deepest - 1));
+    }
   }
   for (const Ball& b : balls) {
     out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});

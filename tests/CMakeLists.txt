@@ -30,9 +30,10 @@ add_executable(pavetwin_tests
   test_compaction.cpp
   test_imaging.cpp
   test_compare.cpp
+  test_reconstruct.cpp
 )
 pavetwin_target(pavetwin_tests)
-target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem twin_imaging twin_compare Catch2::Catch2)
+target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem twin_imaging twin_reconstruct twin_compare Catch2::Catch2)
 target_compile_definitions(pavetwin_tests PRIVATE
   PAVETWIN_TEST_DATA_DIR="${PAVETWIN_DATA_DIR}"
   PAVETWIN_TEST_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"

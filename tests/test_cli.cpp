@@ -1,6 +1,7 @@
 // The `pavetwin` command: help, version, exit codes, and that stages not built yet refuse to run.
 #include <array>
 #include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <string>
 #include <sys/wait.h>
@@ -47,10 +48,31 @@ TEST_CASE("cli: every subcommand has --help", "[cli]") {
   }
 }
 
-TEST_CASE("cli: stages not built yet say so and exit 2", "[cli]") {
-  const auto r = run("reconstruct some/folder");
-  CHECK(r.code == 2);
-  CHECK_THAT(r.output, Contains("not implemented"));
+TEST_CASE("cli: reconstruct writes templates and quality per method and budget, and refuses bad input", "[cli][reconstruct]") {
+  const std::string out = "/tmp/pavetwin_test_cli_reconstruct";
+  std::filesystem::remove_all(out);
+  const auto r = run("-q reconstruct --shape dumbbell --size \"8 mm\" --spheres 5,20 --method all --voxels-across 40 --out " + out);
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  std::ifstream f(out + "/quality.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(f, line)) ++rows;
+  CHECK(rows == 6);
+  CHECK(std::filesystem::exists(out + "/templates/medial_20.json"));
+  CHECK(std::filesystem::exists(out + "/surface.vtp"));
+  const auto none = run("reconstruct");
+  CHECK(none.code == 1);
+  CHECK_THAT(none.output, Contains("needs one input"));
+  const auto shape = run("reconstruct --shape blob");
+  CHECK(shape.code == 1);
+  CHECK_THAT(shape.output, Contains("unknown shape"));
+  const auto budget = run("reconstruct --shape cube --spheres 20,x");
+  CHECK(budget.code == 1);
+  CHECK_THAT(budget.output, Contains("--spheres"));
+  const auto lib = run("reconstruct labels.vti --spheres 10,20");
+  CHECK(lib.code == 1);
+  CHECK_THAT(lib.output, Contains("one --spheres count"));
 }
 
 TEST_CASE("cli: bad options and missing subcommand exit 1", "[cli]") {
