@@ -33,7 +33,10 @@ std::vector<Vec3d> boundary_face_centres(const VoxelGrain& g) {
 }
 
 std::vector<Ball> inner_pole_balls(const VoxelGrain& g, double min_radius) {
-  const std::vector<Vec3d> samples = boundary_face_centres(g);
+  std::vector<Vec3d> samples = boundary_face_centres(g);
+  // Half of the faces (a checkerboard of their doubled coordinates) keep the poles of every ball
+  // wider than a voxel or two, at half the triangulation's cost.
+  std::erase_if(samples, [](const Vec3d& p) { return (std::lround(2 * p[0]) + std::lround(2 * p[1]) + std::lround(2 * p[2])) % 4 >= 2; });
   std::vector<std::pair<Kernel::Point_3, std::size_t>> pts;
   pts.reserve(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) pts.push_back({Kernel::Point_3(samples[i][0], samples[i][1], samples[i][2]), i});
