@@ -2,6 +2,7 @@
 // `pavetwin report` (one self-contained HTML file of a lab-versus-simulation run). Thin over compare/.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -119,6 +120,55 @@ int run_compare(const CompareArgs& a) {
   return 0;
 }
 
+// The scan's grains as sphere clusters: the library's quality, and what the sphere budget costs on
+// the bench's irregular grains (bench/results/reconstruct.csv).
+void add_reconstruction_section(compare::HtmlReport& r, const std::filesystem::path& folder) {
+  const CsvTable lib = CsvTable::load(folder / "library.csv");
+  const nlohmann::json info = read_json(folder / "library.json");
+  r.heading("Grains as sphere clusters");
+  double dice = 0, worst = 1, vol = 0, dev = 0, spheres = 0, seconds = 0;
+  for (std::size_t i = 0; i < lib.rows(); ++i) {
+    const double d = lib.number(i, "dice", dims::none);
+    dice += d;
+    worst = std::min(worst, d);
+    vol += std::abs(lib.number(i, "volume_ratio", dims::none) - 1.0);
+    dev += lib.number(i, "mean_surface_deviation_per_diameter", dims::none);
+    spheres += lib.number(i, "spheres", dims::none);
+    seconds += lib.number(i, "fit_time", dims::time);
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, lib.rows()));
+  r.paragraph(fmt::format("{} grains of the scan reconstructed ({} method, at most {} spheres each; left out: {} below the size floor, {} cut "
+                          "by the image's edge, {} over the grain cap). Templates in {} (library.json, one JSON file per grain).",
+                          lib.rows(), info["method"].get<std::string>(), info["max_spheres"].get<int>(), info["left_out"]["below_min_voxels"].get<long>(),
+                          info["left_out"]["cut_by_edge"].get<long>(), info["left_out"]["over_max_grains"].get<long>(), folder.string()));
+  r.table({"spheres per grain (mean)", "Dice (mean)", "Dice (worst)", "volume error (mean)", "surface deviation (mean, of the diameter)", "fit time (total)"},
+          {{fmt::format("{:.1f}", spheres / n), fmt::format("{:.3f}", dice / n), fmt::format("{:.3f}", worst), fmt::format("{:.2f} %", 100 * vol / n),
+            fmt::format("{:.2f} %", 100 * dev / n), fmt::format("{:.1f} s", seconds)}});
+  const auto bench = paper::data_dir() / ".." / "bench" / "results" / "reconstruct.csv";
+  if (!std::filesystem::exists(bench)) return;
+  const CsvTable b = CsvTable::load(bench);
+  compare::Chart c{"What the sphere budget costs: 1 - Dice on six irregular grains at 100 voxels across (bench/results/reconstruct.csv)", "sphere budget N",
+                   "1 - Dice [%]", {}};
+  c.log_x = true;
+  const std::vector<std::pair<std::string, std::string>> methods{{"greedy", "#1f77b4"}, {"medial", "#2ca02c"}, {"euclidean", "#d62728"}};
+  for (const auto& [m, colour] : methods) {
+    std::map<double, std::pair<double, int>> by_n;
+    for (std::size_t i = 0; i < b.rows(); ++i) {
+      if (b.text(i, "method") != m || b.text(i, "shape").find(':') == std::string::npos) continue;
+      auto& acc = by_n[b.number(i, "budget", dims::none)];
+      acc.first += 1.0 - b.number(i, "dice", dims::none);
+      acc.second += 1;
+    }
+    std::vector<double> x, y;
+    for (const auto& [budget, acc] : by_n) {
+      x.push_back(budget);
+      y.push_back(100.0 * acc.first / acc.second);
+    }
+    if (!x.empty()) c.series.push_back({m == "euclidean" ? "euclidean (plain baseline)" : m, x, y, colour, m == "euclidean"});
+  }
+  if (!c.series.empty()) r.chart(c);
+}
+
 int run_report(const ReportArgs& a) {
   const std::filesystem::path lab = a.lab, sim = a.sim, cmp = a.compare;
   const nlohmann::json metrics = read_json(cmp / "metrics.json");
@@ -223,6 +273,7 @@ int run_report(const ReportArgs& a) {
     r.table({"temperature [C]", "gyrations to the target height"}, rows);
     r.paragraph("The paper: 5.3 times the gyrations from 150 to 100 C, 2.0 from 150 to 125 C, 2.7 from 125 to 100 C.");
   }
+  if (!a.reconstruct.empty()) add_reconstruction_section(r, a.reconstruct);
   r.heading("CT slice and virtual slice at mid-height");
   std::vector<std::pair<std::filesystem::path, std::string>> pics;
   auto middle_png = [](const std::filesystem::path& dir) {
@@ -313,6 +364,7 @@ void add_compare_commands(CLI::App& app, Outcome& outcome) {
   rep->add_option("--out", r->out, "the HTML file to write");
   rep->add_option("--lab-curve", r->lab_curve, "CSV of the lab compaction: gyration, height [mm]");
   rep->add_option("--temperature-study", r->temperature_study, "CSV of gyrations per temperature (bench/compaction)");
+  rep->add_option("--reconstruct", r->reconstruct, "output folder of `pavetwin reconstruct` on the scan's labels (library.csv)");
   rep->callback([r, &outcome] { outcome.exit_code = run_report(*r); });
 }
 

@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "apps/commands.h"
+#include "apps/stages.h"
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/units.h"
@@ -24,14 +25,6 @@
 
 namespace pavetwin::app {
 namespace {
-
-struct ReconstructArgs {
-  std::string input, shape, spheres = "20", method = "greedy", size = "10 mm", out = "out/reconstruct";
-  double target_dice = 0, min_radius_voxels = 1.0;
-  int voxels_across = 100, max_grains = 0;
-  long min_voxels = 27;
-  bool keep_cut = false, no_surfaces = false;
-};
 
 std::vector<int> parse_budgets(const std::string& text) {
   std::vector<int> out;
@@ -130,8 +123,8 @@ int run_single(const ReconstructArgs& a, const std::vector<int>& budgets, const 
     grain = rc::voxelize_mesh(surface, a.voxels_across);
   }
   std::filesystem::create_directories(std::filesystem::path(a.out) / "templates");
-  std::string csv = "source,method,budget,spheres,dice,volume_ratio,exact_volume_ratio,outside_fraction,mean_surface_deviation [per diameter],"
-                    "max_surface_deviation [per diameter],principal_moment_error,fit_time [s],candidates,template\n";
+  std::string csv = "source,method,budget,spheres,dice,volume_ratio,exact_volume_ratio,outside_fraction,mean_surface_deviation_per_diameter,"
+                    "max_surface_deviation_per_diameter,principal_moment_error,fit_time [s],candidates,template\n";
   const bool with_surface = !a.no_surfaces;
   for (const auto m : methods)
     for (const int n : budgets) {
@@ -164,6 +157,8 @@ int run_single(const ReconstructArgs& a, const std::vector<int>& budgets, const 
   return 0;
 }
 
+}  // namespace
+
 int run_reconstruct(const ReconstructArgs& a) {
   if (a.input.empty() == a.shape.empty()) throw InputError("reconstruct needs one input: a label image (.vti), a mesh (STL, OBJ, OFF, PLY) or --shape NAME");
   const std::vector<int> budgets = parse_budgets(a.spheres);
@@ -171,8 +166,6 @@ int run_reconstruct(const ReconstructArgs& a) {
   if (!a.input.empty() && is_label_image(a.input)) return run_library(a, budgets, methods);
   return run_single(a, budgets, methods);
 }
-
-}  // namespace
 
 void add_reconstruct_command(CLI::App& app, Outcome& outcome) {
   auto a = std::make_shared<ReconstructArgs>();

@@ -1,11 +1,14 @@
 // `pavetwin run [PROJECT.yaml]`: the whole pipeline on a project file (default: the bundled sample,
 // data/project/sample.yaml): scan (a stack, or a phantom made for the purpose) -> segment -> grains
-// -> simulate (the compaction scene) -> compare -> report. Each finished stage leaves a marker in its
-// folder; a rerun after a kill skips finished stages and resumes the simulation from its checkpoint.
-// Reconstruction (grains -> clumps, issue 6) is not a stage yet: the scene's particles are spheres.
+// -> reconstruct (the grains as sphere clusters: a template library, when the project has a
+// `reconstruct` section) -> simulate (the compaction scene) -> compare -> report. Each finished stage
+// leaves a marker in its folder; a rerun after a kill skips finished stages and resumes the
+// simulation from its checkpoint. The scene decides whether its particles are clumps of the library.
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -100,6 +103,18 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
   ca.bins = seg.bins;
   ca.voxel = fmt::format("{} m", cmp.quantity_or("voxel", dims::length, "0.25 mm", Range::positive()));
   const std::string lab_curve = cmp.has("lab_curve") ? resolve(cmp.string("lab_curve")).string() : std::string();
+  std::optional<ReconstructArgs> rec;
+  if (const auto r = root.optional_section("reconstruct")) {
+    static constexpr std::array<std::string_view, 3> kClusterMethods{"greedy", "medial", "euclidean"};
+    rec.emplace();
+    rec->spheres = std::to_string(r->integer_or("spheres", 20, Range::closed(1, 10000)));
+    rec->method = r->choice_or("method", kClusterMethods, "greedy");
+    rec->max_grains = static_cast<int>(r->integer_or("max_grains", 0, Range::at_least(0)));
+    rec->min_voxels = static_cast<long>(r->integer_or("min_voxels", 27, Range::at_least(1)));
+    rec->target_dice = r->number_or("target_dice", 0.0, Range{0.0, 1.0, true, false});
+    rec->input = (out / "grains" / "labels.vti").string();
+    rec->out = (out / "reconstruct").string();
+  }
   doc.finish();
   doc.write_resolved(out / (name + ".resolved.yaml"));
 
@@ -109,6 +124,7 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
   SegmentArgs gr = seg;
   gr.out = (out / "grains").string();
   stage(gr.out, "grains", [&] { run_grains(gr); });
+  if (rec) stage(rec->out, "reconstruct", [&] { run_reconstruct(*rec); });
   so.out = (out / "simulate").string();
   so.resume = std::filesystem::exists(std::filesystem::path(so.out) / "checkpoint.bin");
   stage(so.out, "simulate", [&] { run_simulate(so, global); });
@@ -124,7 +140,7 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
   ra.title = fmt::format("pavetwin: {}", name);
   ra.lab_curve = lab_curve;
   if (phantom) ra.notes.push_back("The lab scan is a phantom (a synthetic CT of a random coated-sphere packing), not a real asphalt core.");
-  ra.notes.push_back("Reconstruction of grains into clumps is not a stage yet: the simulated particles are spheres.");
+  if (rec) ra.reconstruct = rec->out;
   run_report(ra);
   fmt::print("run '{}': report {}\n", name, ra.out);
   return 0;

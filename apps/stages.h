@@ -48,10 +48,21 @@ struct CompareArgs {
 };
 int run_compare(const CompareArgs& a);
 
+// `pavetwin reconstruct`: a label image to a template library, or a mesh / control shape to templates.
+struct ReconstructArgs {
+  std::string input, shape, spheres = "20", method = "greedy", size = "10 mm", out = "out/reconstruct";
+  double target_dice = 0, min_radius_voxels = 1.0;
+  int voxels_across = 100, max_grains = 0;
+  long min_voxels = 27;
+  bool keep_cut = false, no_surfaces = false;
+};
+int run_reconstruct(const ReconstructArgs& a);
+
 struct ReportArgs {
   std::string lab, sim, compare, out = "out/report.html", title = "pavetwin: lab against simulation";
   std::string lab_curve;          // optional CSV: gyration, height [mm] of the lab compaction
   std::string temperature_study;  // optional CSV: temperature [C], gyrations (bench/compaction)
+  std::string reconstruct;         // optional: output folder of `pavetwin reconstruct` on the scan's grains
   std::vector<std::string> notes;  // extra lines for the settings section
 };
 int run_report(const ReportArgs& a);

@@ -72,6 +72,28 @@ ClumpTemplate load_clump_template(const std::filesystem::path& file) {
   }
 }
 
+std::vector<ClumpTemplate> load_clump_templates(const std::filesystem::path& file) {
+  const std::string text = read_file(file);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not valid JSON: {}", file.string(), e.what()));
+  }
+  if (j.value("format", "") != "pavetwin-clump-library/1") return {load_clump_template(file)};
+  if (!j.contains("templates") || !j["templates"].is_array() || j["templates"].empty()) {
+    throw InputError(fmt::format("{}: a clump library needs a non-empty 'templates' list of files", file.string()));
+  }
+  std::vector<ClumpTemplate> out;
+  for (const auto& t : j["templates"]) {
+    if (!t.is_string()) throw InputError(fmt::format("{}: 'templates' must list file names", file.string()));
+    std::filesystem::path f = t.get<std::string>();
+    if (f.is_relative()) f = file.parent_path() / f;
+    out.push_back(load_clump_template(f));
+  }
+  return out;
+}
+
 void save_clump_template(const ClumpTemplate& t, const std::filesystem::path& file) {
   nlohmann::json j;
   j["format"] = "pavetwin-clump-template/1";

@@ -37,6 +37,10 @@ struct ClumpTemplate {
 // Reads a template file (JSON, format "pavetwin-clump-template/1", docs/formats.md); errors name the
 // file and the field.
 ClumpTemplate load_clump_template(const std::filesystem::path& file);
+// Reads a template file, or every template of a library index (JSON, format
+// "pavetwin-clump-library/1", written by `pavetwin reconstruct` from a scan: its "templates" list
+// holds template files relative to the index).
+std::vector<ClumpTemplate> load_clump_templates(const std::filesystem::path& file);
 // Writes one (JSON), atomically.
 void save_clump_template(const ClumpTemplate& t, const std::filesystem::path& file);
 

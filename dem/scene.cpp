@@ -204,20 +204,25 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     const auto mat = material_at(model, g, "material");
     // Mortar coat: the sphere's radius is lambda x the drawn (core) radius.
     const double coat = g.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
-    const ClumpTemplate* shape = nullptr;
+    // A template file, or a library of them (each body draws one, uniformly).
+    std::vector<const ClumpTemplate*> library;
     if (g.has("template")) {
       std::filesystem::path file = g.string("template");
       if (file.is_relative()) file = base / file;
       try {
-        templates.push_back(std::make_unique<ClumpTemplate>(load_clump_template(file)));
+        for (auto& t : load_clump_templates(file)) {
+          templates.push_back(std::make_unique<ClumpTemplate>(std::move(t)));
+          library.push_back(templates.back().get());
+        }
       } catch (const InputError& e) {
         g.fail("template", e.what());
       }
-      shape = templates.back().get();
     }
     std::uniform_real_distribution<double> u(dmin, dmax);
+    std::uniform_int_distribution<std::size_t> pick(0, library.empty() ? 0 : library.size() - 1);
     for (long long i = 0; i < count; ++i) {
       const double d = u(rng);
+      const ClumpTemplate* shape = library.empty() ? nullptr : library.size() == 1 ? library[0] : library[pick(rng)];
       const double scale = shape ? d / shape->equivalent_diameter() : 1.0;
       radii.push_back(shape ? scale * shape->bounding_radius() : 0.5 * d * coat);
       coats.push_back(shape ? 1.0 : coat);

@@ -45,7 +45,7 @@ void write_clump_template(const TemplateRecord& t, const std::filesystem::path& 
 
 std::string library_csv_header() {
   return "template,source,method,spheres,volume [m^3],equivalent_diameter [m],volume_ratio,dice,outside_fraction,"
-         "mean_surface_deviation [per diameter],max_surface_deviation [per diameter],principal_moment_error,fit_time [s]\n";
+         "mean_surface_deviation_per_diameter,max_surface_deviation_per_diameter,principal_moment_error,fit_time [s]\n";
 }
 
 std::string library_csv_row(const TemplateRecord& t, const std::string& file_name) {

@@ -6,11 +6,15 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
+#include <algorithm>
 #include <string>
 
 #include <catch2/catch.hpp>
 
+#include "common/config.h"
 #include "common/errors.h"
+#include "dem/scene.h"
 #include "dem/clumps.h"
 #include "imaging/grains.h"
 #include "reconstruct/cluster_quality.h"
@@ -267,4 +271,21 @@ TEST_CASE("reconstruct: a label image becomes a template library", "[reconstruct
   CHECK(std::filesystem::exists(dir / "lib" / "library.json"));
   o.min_voxels = 1 << 20;
   CHECK_THROWS_WITH(build_library(im, "test labels", o, dir / "lib2"), Contains("no grain to reconstruct"));
+  // A scene draws its clumps from the library: each body one of its templates, scaled to its size.
+  {
+    std::ofstream f(dir / "scene.yaml");
+    f << "name: from_scan\n"
+         "materials:\n  - {name: aggregate, density: 2650 kg/m^3, youngs_modulus: 52 MPa, poisson_ratio: 0.3}\n"
+         "interactions:\n  - {between: [aggregate, aggregate], restitution: 0.3, friction: 0.7}\n"
+         "particles:\n  region: {shape: box, min: [0 mm, 0 mm, 0 mm], max: [60 mm, 60 mm, 60 mm]}\n  seed: 3\n"
+         "  groups:\n    - {count: 20, template: lib/library.json, min_diameter: 6 mm, max_diameter: 8 mm, material: aggregate}\n"
+         "time: {step_fraction: 0.2}\nstages:\n  - {name: hold, duration: 1 ms}\noutput: {folder: out/from_scan}\n";
+  }
+  const auto doc = config::Document::load(dir / "scene.yaml");
+  const dem::Scene sc = dem::read_scene(doc);
+  REQUIRE(sc.clumps.size() == 20);
+  // Both templates are drawn: the clumps' moment ratios (free of scale) take two values.
+  std::set<long> ratios;
+  for (std::size_t c = 0; c < sc.clumps.size(); ++c) ratios.insert(std::lround(1e4 * sc.clumps.inertia[c].minCoeff() / sc.clumps.inertia[c].maxCoeff()));
+  CHECK(ratios.size() == 2);
 }

@@ -35,8 +35,8 @@ for n in budgets:
     for m in methods:
         rs = [r for r in irregular if r["method"] == m and int(r["budget"]) == n]
         print(f"| {n} | {m} | {mean(rs,'spheres'):.1f} | {mean(rs,'dice'):.4f} | {st.mean(abs(float(r['volume_ratio'])-1) for r in rs)*100:.2f} | "
-              f"{mean(rs,'outside_fraction')*100:.2f} | {mean(rs,'mean_surface_deviation [per diameter]')*100:.2f} | "
-              f"{mean(rs,'max_surface_deviation [per diameter]')*100:.2f} | {mean(rs,'principal_moment_error')*100:.2f} | {mean(rs,'fit_time [s]'):.3f} |")
+              f"{mean(rs,'outside_fraction')*100:.2f} | {mean(rs,'mean_surface_deviation_per_diameter')*100:.2f} | "
+              f"{mean(rs,'max_surface_deviation_per_diameter')*100:.2f} | {mean(rs,'principal_moment_error')*100:.2f} | {mean(rs,'fit_time [s]'):.3f} |")
 print("\n## Against the Euclidean baseline (ratios of the means above; below 1 is better)\n")
 print("| N | method | (1 - Dice) ratio | volume error ratio | mean surface dev. ratio | time ratio |")
 print("|---|---|---|---|---|---|")
@@ -46,7 +46,7 @@ for n in budgets:
         rs = [r for r in irregular if r["method"] == m and int(r["budget"]) == n]
         d = st.mean(1 - float(r["dice"]) for r in rs) / st.mean(1 - float(r["dice"]) for r in base)
         v = st.mean(abs(float(r["volume_ratio"]) - 1) for r in rs) / max(1e-12, st.mean(abs(float(r["volume_ratio"]) - 1) for r in base))
-        s = mean(rs, "mean_surface_deviation [per diameter]") / mean(base, "mean_surface_deviation [per diameter]")
+        s = mean(rs, "mean_surface_deviation_per_diameter") / mean(base, "mean_surface_deviation_per_diameter")
         t = mean(rs, "fit_time [s]") / mean(base, "fit_time [s]")
         print(f"| {n} | {m} | {d:.2f} | {v:.2f} | {s:.2f} | {t:.1f} |")
 print("\n## Analytic controls at N = 200: cluster volume against the exact volume\n")

@@ -8,6 +8,10 @@ scan:
   # stack: ../ct/soil_xct_10        # a real stack instead (then: voxel: 0.1 mm, core: none)
   core: circle                      # the phantom's known specimen circle (a real stack: cylinder)
   method: otsu3
+reconstruct:                        # the scan's grains as sphere clusters (a template library)
+  spheres: 20
+  method: greedy
+  max_grains: 60                    # the largest 60 grains not cut by the scan's edge
 simulate:
   scene: ../scenes/gyratory_small.yaml
 compare:
