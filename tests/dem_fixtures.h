@@ -12,8 +12,8 @@ inline dem::Material sphere_material() { return {"glass", 2500.0, 70e9, 0.25}; }
 inline dem::Material wall_material() { return {"steel", 7800.0, 200e9, 0.3}; }
 
 // Contact model with material 0 = spheres, 1 = walls, the same spec for both pairs.
-inline dem::ContactModel model_with(const dem::InteractionSpec& spec) {
-  dem::ContactModel m({sphere_material(), wall_material()});
+inline dem::ContactModel model_with(const dem::InteractionSpec& spec, const dem::Material& spheres = sphere_material()) {
+  dem::ContactModel m({spheres, wall_material()});
   m.set(0, 0, dem::make_pair_law(spec, m.materials()[0], m.materials()[0], "test"));
   m.set(0, 1, dem::make_pair_law(spec, m.materials()[0], m.materials()[1], "test"));
   return m;
