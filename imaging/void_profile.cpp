@@ -215,6 +215,18 @@ VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
     }
   }
   if (hist.total() == 0) throw InputError(fmt::format("{}: no voxels inside the core; check the core circle or inset", stack.name()));
+  if (o.method != ThresholdMethod::manual) {
+    // An automatic threshold splits what is there: a specimen of fewer grey levels than classes has
+    // no phases to separate, and any split would be invented.
+    const auto levels = std::count_if(hist.counts.begin(), hist.counts.end(), [](std::uint64_t c) { return c > 0; });
+    const long classes = o.method == ThresholdMethod::otsu2 ? 2 : 3;
+    if (levels < classes) {
+      throw InputError(fmt::format("{}: the specimen holds {} grey level{} in every slice, too few for {} classes: there are no phases to "
+                                   "separate (an empty or saturated scan, or a core or mask outside the specimen); give manual thresholds "
+                                   "if the phase is known",
+                                   stack.name(), levels, levels == 1 ? "" : "s", classes));
+    }
+  }
   auto find_thresholds = [&](const Histogram& hg) {
     switch (o.method) {
       case ThresholdMethod::otsu2:

@@ -389,3 +389,22 @@ TEST_CASE("imaging: a sentinel value and a mask file keep voxels outside the spe
   so.mask_file = dir / "small.pgm";
   CHECK_THROWS_WITH(segment_stack(stack, so), Contains("small.pgm"));
 }
+
+TEST_CASE("imaging: a single-slice stack segments, and a stack of one grey is refused by name", "[imaging][stability]") {
+  const auto dir = fresh_dir("imaging_one_slice");
+  PhantomOptions o = small_phantom();
+  o.depth = 1;
+  const double c = 0.5 * o.width * o.voxel_m;
+  const PhantomTruth truth = write_phantom(random_spheres(200, 5, c, c, o.core_radius_m, o.voxel_m), o, dir);
+  const VoidProfile p = segment_stack(SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}}), known_core());
+  REQUIRE(p.slices.size() == 1);
+  CHECK(std::abs(p.total_void - truth.total_void) < 0.02);
+  // No grains at all and no noise: one grey inside the specimen.
+  const auto flat = fresh_dir("imaging_one_grey");
+  o.depth = 3;
+  o.noise_grey = 0;
+  o.blur_px = 0;
+  write_phantom({}, o, flat);
+  CHECK_THROWS_WITH(segment_stack(SliceStack::open(flat, {.glob = "*.tif", .voxel_m = {}}), known_core()),
+                    Contains("imaging_one_grey") && Contains("1 grey level") && Contains("no phases"));
+}
