@@ -3,7 +3,10 @@
 // gyrations, ...), the first value the most accurate, and reports each run's wall time and the
 // error of its outcomes against the first: the final height and air void and the gyrations of a
 // gyratory run; the last pass's air void, drum height and tracked particle of a roller run. Writes
-// tradeoff.csv, tradeoff.json and tradeoff.svg (error against time). Issue 9's measuring tool.
+// tradeoff.csv, tradeoff.json and tradeoff.svg (error against time). With --seeds N each value runs
+// N packings (particles.seed 1..N): errors are between the means, and each outcome's spread over the
+// seeds says how much of an error is a packing's chaos rather than the setting. Scenes without a
+// device report where their particles came to rest (the packing's centroid height). Issue 9's tool.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -20,6 +23,8 @@
 #include "apps/stages.h"
 #include "common/atomic_file.h"
 #include "common/config.h"
+#include "common/csv_table.h"
+#include "common/units.h"
 #include "common/errors.h"
 #include "compare/html_report.h"
 #include "dem/scene.h"
@@ -30,6 +35,7 @@ namespace {
 
 struct TradeoffArgs {
   std::string scene, vary, out = "out/tradeoff";
+  int seeds = 1;  // runs per value, with particles.seed = 1, 2, ...: the chaotic spread of a packing
 };
 
 // Sets the scalar at a dotted path ("stages.2.gyrate.gyrations": list indices are numbers).
@@ -77,8 +83,37 @@ RunOutcome run_one(const std::filesystem::path& file, const std::string& text, c
     o.values.push_back({"drum height [mm]", s.passes.back().drum_height_m * 1e3});
     o.values.push_back({"tracked particle z [mm]", s.passes.back().tracked.z() * 1e3});
   }
-  if (o.values.empty()) o.values.push_back({"simulated time [s]", s.simulated_s});
+  if (o.values.empty()) {
+    // Any other scene: where its particles came to rest (the centroid height of the packing).
+    const CsvTable p = CsvTable::load(folder / "particles_final.csv");
+    double z = 0;
+    for (std::size_t i = 0; i < p.rows(); ++i) z += p.number(i, "z", units::dims::length);
+    o.values.push_back({"mean particle height [mm]", p.rows() ? 1e3 * z / static_cast<double>(p.rows()) : 0.0});
+  }
   return o;
+}
+
+// The mean and the sample standard deviation of runs of one value over seeds.
+struct ValueOutcome {
+  double wall_s = 0;
+  std::vector<std::pair<std::string, double>> mean;
+  std::vector<double> spread;
+};
+ValueOutcome over_seeds(const std::vector<RunOutcome>& runs) {
+  ValueOutcome v;
+  v.mean = runs[0].values;
+  v.spread.assign(v.mean.size(), 0.0);
+  const double n = static_cast<double>(runs.size());
+  for (std::size_t k = 0; k < v.mean.size(); ++k) {
+    double m = 0;
+    for (const auto& r : runs) m += r.values[k].second / n;
+    double var = 0;
+    for (const auto& r : runs) var += (r.values[k].second - m) * (r.values[k].second - m);
+    v.mean[k].second = m;
+    v.spread[k] = runs.size() > 1 ? std::sqrt(var / (n - 1)) : 0.0;
+  }
+  for (const auto& r : runs) v.wall_s += r.wall_s / n;
+  return v;
 }
 
 int run_tradeoff(const TradeoffArgs& a) {
@@ -97,37 +132,50 @@ int run_tradeoff(const TradeoffArgs& a) {
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}: {}", file.string(), e.what()));
   }
-  std::vector<RunOutcome> runs;
+  if (a.seeds < 1) throw InputError(fmt::format("--seeds must be at least 1 (got {})", a.seeds));
+  std::vector<ValueOutcome> runs;
   for (const auto& v : values) {
-    YAML::Node node = YAML::Clone(base);
-    set_path(node, key, v);
-    YAML::Emitter em;
-    em << node;
-    spdlog::info("tradeoff: {} = {}", key, v);
-    runs.push_back(run_one(file, em.c_str(), out / fmt::format("{}_{}", key, v)));
+    std::vector<RunOutcome> seeded;
+    for (int seed = 1; seed <= a.seeds; ++seed) {
+      YAML::Node node = YAML::Clone(base);
+      set_path(node, key, v);
+      if (a.seeds > 1) set_path(node, "particles.seed", std::to_string(seed));
+      YAML::Emitter em;
+      em << node;
+      spdlog::info("tradeoff: {} = {}{}", key, v, a.seeds > 1 ? fmt::format(", seed {}", seed) : "");
+      const std::string folder = a.seeds > 1 ? fmt::format("{}_{}_seed{}", key, v, seed) : fmt::format("{}_{}", key, v);
+      seeded.push_back(run_one(file, em.c_str(), out / folder));
+    }
+    runs.push_back(over_seeds(seeded));
   }
+  const bool spread = a.seeds > 1;
   std::string csv = fmt::format("{},wall_time [s]", key);
-  for (const auto& [name, x] : runs[0].values) csv += fmt::format(",{},error: {}", name, name);
+  for (const auto& [name, x] : runs[0].mean) {
+    csv += fmt::format(",{},error: {}", name, name);
+    if (spread) csv += fmt::format(",spread: {}", name);
+  }
   csv += "\n";
   nlohmann::json j;
   j["scene"] = file.string();
   j["knob"] = key;
   j["reference"] = values[0];
+  j["seeds"] = a.seeds;
   compare::Chart chart{fmt::format("Error against wall time ({} varied; reference {})", key, values[0]), "wall time [s]",
-                       fmt::format("|error| of {}", runs[0].values[0].first), {}};
+                       fmt::format("|error| of {}", runs[0].mean[0].first), {}};
   compare::Series pts{key, {}, {}, "#1f77b4"};
   for (std::size_t i = 0; i < runs.size(); ++i) {
     csv += fmt::format("{},{:.2f}", values[i], runs[i].wall_s);
     nlohmann::json r{{"value", values[i]}, {"wall_time_s", runs[i].wall_s}};
-    for (std::size_t k = 0; k < runs[i].values.size(); ++k) {
-      const double x = runs[i].values[k].second, err = std::abs(x - runs[0].values[k].second);
+    for (std::size_t k = 0; k < runs[i].mean.size(); ++k) {
+      const double x = runs[i].mean[k].second, err = std::abs(x - runs[0].mean[k].second);
       csv += fmt::format(",{:.6g},{:.6g}", x, err);
-      r["outcomes"][runs[i].values[k].first] = {{"value", x}, {"error", err}};
+      if (spread) csv += fmt::format(",{:.6g}", runs[i].spread[k]);
+      r["outcomes"][runs[i].mean[k].first] = {{"value", x}, {"error", err}, {"spread_over_seeds", runs[i].spread[k]}};
     }
     csv += "\n";
     j["runs"].push_back(r);
     pts.x.push_back(runs[i].wall_s);
-    pts.y.push_back(std::abs(runs[i].values[0].second - runs[0].values[0].second));
+    pts.y.push_back(std::abs(runs[i].mean[0].second - runs[0].mean[0].second));
   }
   chart.series.push_back(pts);
   write_file_atomically(out / "tradeoff.csv", csv);
@@ -144,6 +192,7 @@ void add_tradeoff_command(CLI::App& app, Outcome& outcome) {
   CLI::App* sub = app.add_subcommand("tradeoff", "run a scene once per value of a setting and report time against the error of its outcomes");
   sub->add_option("scene", a->scene, "scene file")->required();
   sub->add_option("--vary", a->vary, "KEY=V1,V2,... (the first the most accurate), e.g. speedup.time_compression=25,50,100")->required();
+  sub->add_option("--seeds", a->seeds, "runs per value with particles.seed 1..N: errors are of the means, spreads their standard deviation");
   sub->add_option("--out", a->out, "output folder");
   sub->callback([a, &outcome] { outcome.exit_code = run_tradeoff(*a); });
 }

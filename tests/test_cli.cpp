@@ -189,3 +189,22 @@ TEST_CASE("cli: tradeoff runs a scene per value and reports the error against th
   CHECK(bad.code == 1);
   CHECK_THAT(bad.output, Contains("not an item"));
 }
+
+TEST_CASE("cli: tradeoff over seeds reports each outcome's spread, and a scene without a device its packing", "[cli][tradeoff]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pavetwin_tradeoff_seeds";
+  fs::remove_all(dir);
+  const std::string scene = (fs::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_pour.yaml").string();
+  const auto r = run("-q tradeoff " + scene + " --vary time.step_fraction=0.1,0.3 --seeds 2 --out " + dir.string());
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.output, Contains("mean particle height [mm]") && Contains("spread: mean particle height [mm]"));
+  CHECK(fs::exists(dir / "time.step_fraction_0.3_seed2" / "particles_final.csv"));
+  // Two packings of other seeds come to rest at other heights: the spread is not zero.
+  std::ifstream f(dir / "tradeoff.csv");
+  std::string header, reference;
+  std::getline(f, header);
+  std::getline(f, reference);
+  CHECK(reference.substr(reference.rfind(',') + 1) != "0");
+  CHECK(run("tradeoff " + scene + " --vary time.step_fraction=0.1,0.3 --seeds 0").code == 1);
+}
