@@ -43,6 +43,9 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   j["simulated_time_s"] = s.simulated_s;
   j["loop_wall_time_s"] = s.loop_wall_s;
   j["particle_steps_per_s"] = s.particle_steps_per_s;
+  const auto& m = s.memory;
+  j["memory_bytes"] = {{"particles", m.particles},   {"coats", m.coats}, {"clumps", m.clumps}, {"neighbour_list", m.neighbour_list},
+                       {"pair_forces", m.pair_forces}, {"tangential_history", m.tangential_history}, {"bonds", m.bonds}, {"total", m.total()}};
   j["threads"] = omp_get_max_threads();
   j["resumed"] = s.resumed;
   if (scene.temperature_K) j["temperature_C"] = *scene.temperature_K - 273.15;

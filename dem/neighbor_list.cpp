@@ -12,6 +12,15 @@
 #include "dem/binary_io.h"
 
 namespace pavetwin::dem {
+
+std::size_t NeighborList::bytes() const {
+  std::size_t b = held_bytes(first_) + held_bytes(second_) + held_bytes(row_begin_) + held_bytes(col_begin_) + held_bytes(col_pairs_) +
+                  held_bytes(x_at_build_) + held_bytes(cell_of_) + held_bytes(cell_start_) + held_bytes(cell_items_) + held_bytes(fill_) +
+                  held_bytes(sorted_reach_);
+  for (const auto& t : thread_pairs_) b += held_bytes(t);
+  return b;
+}
+
 namespace {
 
 struct Grid {

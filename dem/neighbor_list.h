@@ -35,6 +35,8 @@ class NeighborList {
                            std::vector<std::uint64_t>& code);
 
   std::size_t pair_count() const { return first_.size(); }
+  // Bytes its arrays hold (capacity).
+  std::size_t bytes() const;
   const std::vector<std::uint32_t>& first() const { return first_; }
   const std::vector<std::uint32_t>& second() const { return second_; }
   // Pairs k in [row_begin(a), row_begin(a+1)) have first == a.

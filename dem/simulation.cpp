@@ -289,6 +289,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     summary.sample_top_m = sys.walls()[g.ram].point.dot(g.up);
   }
   if (roller) summary.passes = roller->rows();
+  summary.memory = sys.memory();
   summary.particle_steps_per_s =
       summary.loop_wall_s > 0 ? static_cast<double>(summary.steps) * static_cast<double>(summary.particles) / summary.loop_wall_s : 0.0;
   if (stopped) {

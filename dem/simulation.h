@@ -45,6 +45,7 @@ struct RunSummary {
   std::vector<GyrationRow> gyrations;   // with a gyratory device (also gyrations.csv)
   std::vector<PassRow> passes;          // with a roller (also passes.csv, sector_voids.csv)
   bool stop_height_reached = false;
+  System::Memory memory;                // what the system held at the end, per role
   // The gyratory sample's cylinder at the end (mould axis through the base point, base to ram).
   double sample_x_m = 0, sample_y_m = 0, sample_radius_m = 0, sample_bottom_m = 0, sample_top_m = 0;
 };

@@ -565,9 +565,12 @@ void System::report_deep_overlap() const {
 
 void System::index_members() {
   const Particles& p = particles_;
-  member_begin_.assign(clumps_.size() + 1, 0);
   member_slots_.clear();
-  if (!p.has_clumps()) return;
+  if (!p.has_clumps()) {
+    member_begin_.clear();
+    return;
+  }
+  member_begin_.assign(clumps_.size() + 1, 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.clump[i] >= 0) ++member_begin_[static_cast<std::size_t>(p.clump[i]) + 1];
   }
@@ -593,6 +596,24 @@ void System::update_members() {
       p.omega[i] = w;
     }
   }
+}
+
+System::Memory System::memory() const {
+  const Particles& p = particles_;
+  Memory m;
+  m.particles = held_bytes(p.x) + held_bytes(p.v) + held_bytes(p.omega) + held_bytes(p.force) + held_bytes(p.torque) + held_bytes(p.radius) +
+                held_bytes(p.mass) + held_bytes(p.inv_mass) + held_bytes(p.inv_inertia) + held_bytes(p.material) + held_bytes(p.id) +
+                held_bytes(order_) + held_bytes(inverse_) + held_bytes(morton_code_) + held_bytes(part_) + held_bytes(work_);
+  m.coats = held_bytes(p.core_radius);
+  m.clumps = held_bytes(p.clump) + held_bytes(p.body_offset) + held_bytes(clumps_.x) + held_bytes(clumps_.v) + held_bytes(clumps_.q) +
+             held_bytes(clumps_.L) + held_bytes(clumps_.force) + held_bytes(clumps_.torque) + held_bytes(clumps_.mass) +
+             held_bytes(clumps_.inertia) + held_bytes(clumps_.id) + held_bytes(member_begin_) + held_bytes(member_slots_) + held_bytes(member_fill_);
+  m.neighbour_list = neighbors_.bytes() + held_bytes(old_first_) + held_bytes(old_second_) + held_bytes(old_sorted_) + held_bytes(touching_);
+  m.pair_forces = held_bytes(pair_force_) + held_bytes(pair_torque_second_) + held_bytes(row_force_) + held_bytes(row_torque_) +
+                  held_bytes(wall_scratch_) + held_bytes(thread_wall_force_) + held_bytes(thread_wall_torque_);
+  m.tangential_history = held_bytes(shear_) + held_bytes(wall_shear_) + held_bytes(old_shear_);
+  m.bonds = held_bytes(bonds_) + held_bytes(old_bonds_) + held_bytes(keep_pairs_);
+  return m;
 }
 
 void System::reduce_to_clumps() {

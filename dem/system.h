@@ -59,6 +59,13 @@ class System {
   const ContactModel& model() const { return model_; }
   const SystemOptions& options() const { return options_; }
   const NeighborList& neighbors() const { return neighbors_; }
+  // Bytes held per role. Physics a scene does not declare holds none: no tangential springs without
+  // friction, no bond states without the EVCM, no clump arrays without clumps, no core radii without coats.
+  struct Memory {
+    std::size_t particles = 0, coats = 0, clumps = 0, neighbour_list = 0, pair_forces = 0, tangential_history = 0, bonds = 0;
+    std::size_t total() const { return particles + coats + clumps + neighbour_list + pair_forces + tangential_history + bonds; }
+  };
+  Memory memory() const;
   EnergyBalance energy() const;
   // Pairs whose spheres touched in the last force computation.
   std::size_t contact_count() const;

@@ -183,3 +183,44 @@ TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][check
   System b(other.model, other.particles, other.walls, other.options);
   CHECK_THROWS_WITH(read_checkpoint(dir / "c.bin", b, p), Contains("another scene"));
 }
+
+TEST_CASE("scene: physics a scene does not declare holds no memory", "[dem][scene]") {
+  auto memory_of = [](const std::filesystem::path& file, const std::string& replace_from = "", const std::string& replace_to = "") {
+    std::string text = read_file(file);
+    if (!replace_from.empty()) {
+      const auto at = text.find(replace_from);
+      REQUIRE(at != std::string::npos);
+      text.replace(at, replace_from.size(), replace_to);
+    }
+    const auto doc = config::Document::parse(text, file.string());
+    const Scene sc = read_scene(doc);
+    System s(sc.model, sc.particles, sc.walls, sc.options, sc.clumps);
+    s.run(20);
+    return s.memory();
+  };
+  const auto fixtures = std::filesystem::path(PAVETWIN_TEST_FIXTURES_DIR);
+  const auto scenes = std::filesystem::path(PAVETWIN_TEST_DATA_DIR) / "scenes";
+  // Frictional spheres: tangential springs, nothing else.
+  const System::Memory friction = memory_of(fixtures / "tiny_pour.yaml");
+  CHECK(friction.tangential_history > 0);
+  CHECK(friction.bonds == 0);
+  CHECK(friction.clumps == 0);
+  CHECK(friction.coats == 0);
+  // Frictionless: no springs either.
+  const std::string pair = "{between: [aggregate, aggregate], restitution: 0.3, friction: 0.7}";
+  const std::string wall = "{between: [aggregate, steel], restitution: 0.5, friction: 0.3}";
+  std::string text = read_file(fixtures / "tiny_pour.yaml");
+  text.replace(text.find(pair), pair.size(), "{between: [aggregate, aggregate], restitution: 0.3, tangential: none}");
+  text.replace(text.find(wall), wall.size(), "{between: [aggregate, steel], restitution: 0.5, tangential: none}");
+  const auto dir = test::fresh_dir("scene_memory");
+  write_file_atomically(dir / "frictionless.yaml", text);
+  const System::Memory bare = memory_of(dir / "frictionless.yaml");
+  CHECK(bare.tangential_history == 0);
+  CHECK(bare.bonds == 0);
+  CHECK(bare.total() < friction.total());
+  // Clumps and EVCM bonds hold their arrays only where declared.
+  CHECK(memory_of(scenes / "clump_pour.yaml").clumps > 0);
+  const System::Memory plate = memory_of(scenes / "plate" / "plate_mortar_1p0mm_s.yaml");
+  CHECK(plate.bonds > 0);
+  CHECK(plate.clumps == 0);
+}

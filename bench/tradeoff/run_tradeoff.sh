@@ -2,7 +2,8 @@
 # Speed against accuracy (issue 9): `pavetwin tradeoff` on the small gyratory scene cut to 12
 # gyrations (no stop height), one knob at a time, the most accurate value first:
 #   time compression 25, 50, 100; stiffness scale 0.02, 0.01, 0.005; time step 0.1, 0.2, 0.3 of critical;
-#   density scale 1, 10, 30. KNOBS="key=v1,v2 ..." runs other knobs.
+#   density scale 1, 10, 30. KNOBS="key=v1,v2 ..." runs other knobs; SEEDS=N runs each value over N
+#   packings (particles.seed 1..N; the files then end in _seedsN).
 # Writes bench/results/tradeoff_<knob>.{csv,svg}. Usage: bash bench/tradeoff/run_tradeoff.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -12,9 +13,11 @@ sed -e "s/gyrate: {gyrations: 60, stop_height: 55 mm}/gyrate: {gyrations: 12}/" 
 trap 'rm -rf "$work"' EXIT
 for knob in ${KNOBS:-speedup.time_compression=25,50,100 speedup.stiffness_scale=0.02,0.01,0.005 time.step_fraction=0.1,0.2,0.3 speedup.density_scale=1,10,30}; do
   name=${knob%%=*}
-  build/apps/pavetwin -q tradeoff "$work/gyratory_12.yaml" --vary "$knob" --out "$work/$name" > /dev/null
-  { echo "# bench/tradeoff/run_tradeoff.sh: gyratory_small cut to 12 gyrations, 2 threads"; cat "$work/$name/tradeoff.csv"; } \
-    > "bench/results/tradeoff_${name#*.}.csv"
-  cp "$work/$name/tradeoff.svg" "bench/results/tradeoff_${name#*.}.svg"
-  cat "bench/results/tradeoff_${name#*.}.csv"
+  seeds=${SEEDS:-1}
+  suffix=$([[ $seeds -gt 1 ]] && echo "_seeds$seeds" || true)
+  build/apps/pavetwin -q tradeoff "${SCENE:-$work/gyratory_12.yaml}" --vary "$knob" --seeds "$seeds" --out "$work/$name" > /dev/null
+  { echo "# bench/tradeoff/run_tradeoff.sh: ${SCENE:-gyratory_small cut to 12 gyrations}, 2 threads, $seeds seed(s) a value"; cat "$work/$name/tradeoff.csv"; } \
+    > "bench/results/tradeoff_${name#*.}$suffix.csv"
+  cp "$work/$name/tradeoff.svg" "bench/results/tradeoff_${name#*.}$suffix.svg"
+  cat "bench/results/tradeoff_${name#*.}$suffix.csv"
 done
