@@ -77,17 +77,26 @@ imaging::SegmentOptions segment_options(const SegmentArgs& a) {
 // (2- and 3-class Otsu; the void threshold moved by -delta, 0, +delta with delta a tenth of the gap
 // between the void peak and the next phase's; the inset as given and 5 px deeper for a masked core;
 // denoising off and median), as a band per bin (min, max) with the spread of the mean.
+struct Variant {
+  std::string name;              // e.g. otsu3_inset0_median_shift-4.2
+  std::string method, denoise;
+  double inset_px = 0, shift_grey = 0;
+  std::vector<double> thresholds;
+  double mean_void = 0;
+  std::vector<double> binned;
+};
 struct Band {
   std::vector<double> lo, hi;
   double mean_lo = 1.0, mean_hi = 0.0;
   int variants = 0;
+  std::vector<Variant> each;     // every variant, the reference choices first
 };
 
 Band uncertainty_band(const imaging::SliceStack& stack, const imaging::SegmentOptions& base, const imaging::VoidProfile& ref) {
   Band b;
   b.lo.assign(ref.binned_void.size(), 1.0);
   b.hi.assign(ref.binned_void.size(), 0.0);
-  auto add = [&](const imaging::VoidProfile& p) {
+  auto add = [&](const imaging::VoidProfile& p, const imaging::SegmentOptions& o, double shift) {
     for (std::size_t i = 0; i < b.lo.size() && i < p.binned_void.size(); ++i) {
       b.lo[i] = std::min(b.lo[i], p.binned_void[i]);
       b.hi[i] = std::max(b.hi[i], p.binned_void[i]);
@@ -95,6 +104,16 @@ Band uncertainty_band(const imaging::SliceStack& stack, const imaging::SegmentOp
     b.mean_lo = std::min(b.mean_lo, p.total_void);
     b.mean_hi = std::max(b.mean_hi, p.total_void);
     ++b.variants;
+    Variant v;
+    v.method = o.method == imaging::ThresholdMethod::otsu2 || (o.method == imaging::ThresholdMethod::manual && o.thresholds.size() == 1) ? "otsu2" : "otsu3";
+    v.denoise = o.denoise == imaging::Denoise::median ? "median" : "none";
+    v.inset_px = o.inset_px;
+    v.shift_grey = shift;
+    v.name = fmt::format("{}_inset{:g}_{}{}", v.method, v.inset_px, v.denoise, shift == 0 ? std::string() : fmt::format("_shift{:+.1f}", shift));
+    v.thresholds = p.thresholds;
+    v.mean_void = p.total_void;
+    v.binned = p.binned_void;
+    b.each.push_back(std::move(v));
   };
   for (const auto method : {imaging::ThresholdMethod::otsu3, imaging::ThresholdMethod::otsu2}) {
     for (const double inset : {base.inset_px, base.inset_px + 5.0}) {
@@ -106,7 +125,7 @@ Band uncertainty_band(const imaging::SliceStack& stack, const imaging::SegmentOp
         o.denoise = dn;
         o.trim_ends = false;
         const imaging::VoidProfile p = imaging::segment_stack(stack, o);
-        add(p);
+        add(p, o, 0.0);
         // The void threshold moved by a tenth of the gap to the next phase's peak, both ways.
         if (p.phase_peaks.size() < 2) continue;
         const double delta = 0.1 * (p.phase_peaks[1] - p.phase_peaks[0]);
@@ -116,7 +135,7 @@ Band uncertainty_band(const imaging::SliceStack& stack, const imaging::SegmentOp
           m.thresholds = p.thresholds;
           m.thresholds[0] += sign * delta;
           if (m.thresholds.size() == 2 && m.thresholds[0] >= m.thresholds[1]) continue;
-          add(imaging::segment_stack(stack, m));
+          add(imaging::segment_stack(stack, m), m, sign * delta);
         }
       }
     }
@@ -152,7 +171,7 @@ int run_segment(const SegmentArgs& a) {
   }
   write_file_atomically(out / "radial_profile.csv", radial);
   if (!p.slice_gain.empty() || !p.ring_gain.empty()) {
-    std::string drift = "where,index,void_peak [grey],solid_peak [grey],gain,offset [grey]\n";
+    std::string drift = "where,index,void_peak_grey,solid_peak_grey,gain,offset_grey\n";
     for (std::size_t k = 0; k < p.slice_gain.size(); ++k) {
       drift += fmt::format("slice,{},{:.2f},{:.2f},{:.5f},{:.3f}\n", k, p.slice_void_peak[k], p.slice_solid_peak[k], p.slice_gain[k],
                            p.slice_offset[k]);
@@ -202,6 +221,22 @@ int run_segment(const SegmentArgs& a) {
                         double(b + 1) / p.binned_void.size(), 100 * p.binned_void[b], 100 * band.lo[b], 100 * band.hi[b]);
     }
     write_file_atomically(out / "band.csv", bc);
+    // Each variant: its choices and mean (variants.csv), and its binned profile (variant_profiles.csv).
+    std::string vc = "variant,method,inset_px,denoise,void_threshold_shift_grey,thresholds,mean_void [%]\n";
+    std::string vp = "bin,height_mid";
+    for (const auto& v : band.each) {
+      vc += fmt::format("{},{},{:g},{},{:.2f},{},{:.4f}\n", v.name, v.method, v.inset_px, v.denoise, v.shift_grey, fmt::join(v.thresholds, " "),
+                        100 * v.mean_void);
+      vp += "," + v.name + " [%]";
+    }
+    vp += "\n";
+    for (std::size_t bin = 0; bin < p.binned_void.size(); ++bin) {
+      vp += fmt::format("{},{:.5f}", bin + 1, (bin + 0.5) / p.binned_void.size());
+      for (const auto& v : band.each) vp += fmt::format(",{:.4f}", bin < v.binned.size() ? 100 * v.binned[bin] : 0.0);
+      vp += "\n";
+    }
+    write_file_atomically(out / "variants.csv", vc);
+    write_file_atomically(out / "variant_profiles.csv", vp);
     j["uncertainty"] = {{"variants", band.variants}, {"mean_void_min", band.mean_lo}, {"mean_void_max", band.mean_hi},
                         {"choices", "2- and 3-class Otsu; void threshold -/+ a tenth of the void-to-next peak gap; inset as given and "
                                     "5 px deeper (masked cores); denoising off and median"}};

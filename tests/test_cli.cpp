@@ -208,3 +208,25 @@ TEST_CASE("cli: tradeoff over seeds reports each outcome's spread, and a scene w
   CHECK(reference.substr(reference.rfind(',') + 1) != "0");
   CHECK(run("tradeoff " + scene + " --vary time.step_fraction=0.1,0.3 --seeds 0").code == 1);
 }
+
+TEST_CASE("cli: a report of the scan alone lists the profile per method, the band and the drift found", "[cli][imaging]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pavetwin_scan_report";
+  fs::remove_all(dir);
+  const std::string stack = (fs::path(PAVETWIN_TEST_DATA_DIR) / "ct" / "soil_xct_10").string();
+  const auto seg = run("-q segment " + stack + " --voxel \"0.1 mm\" --core none --drift vertical --uncertainty --last 3 --out " + (dir / "seg").string());
+  INFO(seg.output);
+  REQUIRE(seg.code == 0);
+  CHECK(fs::exists(dir / "seg" / "variants.csv"));
+  CHECK(fs::exists(dir / "seg" / "variant_profiles.csv"));
+  const auto rep = run("-q report --lab " + (dir / "seg").string() + " --out " + (dir / "scan.html").string());
+  INFO(rep.output);
+  REQUIRE(rep.code == 0);
+  std::ifstream f(dir / "scan.html");
+  const std::string html((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  CHECK_THAT(html, Contains("Air-void profile for each method") && Contains("otsu2_inset") && Contains("otsu3_inset") &&
+                       Contains("Intensity drift found") && Contains("The band (shaded) spans"));
+  const auto half = run("report --lab " + (dir / "seg").string() + " --sim somewhere");
+  CHECK(half.code == 1);
+  CHECK_THAT(half.output, Contains("--sim and --compare together"));
+}
