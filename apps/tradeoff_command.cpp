@@ -6,7 +6,8 @@
 // tradeoff.csv, tradeoff.json and tradeoff.svg (error against time). With --seeds N each value runs
 // N packings (particles.seed 1..N): errors are between the means, and each outcome's spread over the
 // seeds says how much of an error is a packing's chaos rather than the setting. Scenes without a
-// device report where their particles came to rest (the packing's centroid height). Issue 9's tool.
+// device report the peak force of the pair they follow (the plate tests), else where their particles
+// came to rest (the packing's centroid height). Issue 9's tool.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -82,6 +83,15 @@ RunOutcome run_one(const std::filesystem::path& file, const std::string& text, c
     o.values.push_back({"last pass air void [%]", 100 * s.passes.back().air_void});
     o.values.push_back({"drum height [mm]", s.passes.back().drum_height_m * 1e3});
     o.values.push_back({"tracked particle z [mm]", s.passes.back().tracked.z() * 1e3});
+  }
+  if (o.values.empty() && std::filesystem::exists(folder / "history.csv")) {
+    // A scene that follows a pair (the plate tests): the pair's peak normal force.
+    const CsvTable h = CsvTable::load(folder / "history.csv");
+    if (h.has_column("pair_normal_force")) {
+      double peak = 0;
+      for (std::size_t i = 0; i < h.rows(); ++i) peak = std::max(peak, std::abs(h.number(i, "pair_normal_force", units::dims::force)));
+      o.values.push_back({"peak pair force [N]", peak});
+    }
   }
   if (o.values.empty()) {
     // Any other scene: where its particles came to rest (the centroid height of the packing).
