@@ -133,6 +133,7 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
     fs::copy_file(fs::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_gyratory.yaml", dir / "tiny.yaml", fs::copy_options::overwrite_existing);
     std::FILE* f = std::fopen((dir / "project.yaml").c_str(), "w");
     std::fprintf(f, "name: tiny_project\noutput: %s\nscan:\n  phantom: {size: [80, 80, 40], voxel: 0.5 mm, seed: 3, count: 40}\n"
+                    "reconstruct: {spheres: 5, max_grains: 4}\n"
                     "simulate: {scene: tiny.yaml}\ncompare: {bins: 10, voxel: 0.5 mm, lab_curve: lab_curve.csv}\n", (dir / "out").c_str());
     std::fclose(f);
     f = std::fopen((dir / "lab_curve.csv").c_str(), "w");
@@ -144,7 +145,8 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   REQUIRE(r.code == 0);
   const fs::path out = dir / "out";
   for (const char* f : {"report.html", "report.json", "compare/metrics.json", "compare/profiles.csv", "segment/profile.csv",
-                        "grains/grains.csv", "grains/labels.vti", "simulate/gyrations.csv", "simulate/particles_final.csv"}) {
+                        "grains/grains.csv", "grains/labels.vti", "reconstruct/library.json", "reconstruct/library.csv", "simulate/gyrations.csv",
+                        "simulate/particles_final.csv"}) {
     CHECK(fs::exists(out / f));
   }
   std::FILE* h = std::fopen((out / "report.html").c_str(), "r");
@@ -153,7 +155,8 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   std::fclose(h);
   std::size_t svgs = 0;
   for (auto p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) ++svgs;
-  CHECK(svgs == 4);  // profiles, radial rings, height and air void against gyrations
+  CHECK(svgs == 5);  // profiles, radial rings, height and air void against gyrations, the sphere budget's cost
+  CHECK(html.find("Grains as sphere clusters") != std::string::npos);
   CHECK(html.find(">lab</text>") != std::string::npos);  // the lab compaction curve's legend
   CHECK(html.find("data:image/png;base64,") != std::string::npos);
   // A rerun after the report was lost: finished stages are skipped, the report comes back.

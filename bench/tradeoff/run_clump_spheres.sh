@@ -15,7 +15,7 @@ for n in 40 20 10 5; do values+="${values:+,}$work/t/templates/greedy_$n.json"; 
 build/apps/pavetwin -q tradeoff data/scenes/clump_pour.yaml --vary "particles.groups.0.template=$values" --seeds 2 --out "$work/run" > /dev/null
 {
   echo "# bench/tradeoff/run_clump_spheres.sh: clump_pour (60 clumps of crushed:1 + 100 spheres), 2 threads, 2 seeds a value"
-  grep -n "" "$work/t/quality.csv" | sed -n '2,$p' | awk -F, '{print "# template " $3 " spheres (budget " $3 "): " $4 " used, Dice " $5}'
+  grep -n "" "$work/t/quality.csv" | sed -n '2,$p' | awk -F, '{print "# greedy_" $3 ".json: " $4 " spheres used of " $3 ", Dice " $5}'
   sed "s|$work/t/templates/||g" "$work/run/tradeoff.csv"
 } > bench/results/tradeoff_clump_spheres.csv
 sed "s|$work/t/templates/||g" "$work/run/tradeoff.svg" > bench/results/tradeoff_clump_spheres.svg
