@@ -148,7 +148,7 @@ void add_reconstruction_section(compare::HtmlReport& r, const std::filesystem::p
   const auto bench = paper::data_dir() / ".." / "bench" / "results" / "reconstruct.csv";
   if (!std::filesystem::exists(bench)) return;
   const CsvTable b = CsvTable::load(bench);
-  compare::Chart c{"What the sphere budget costs: 1 - Dice on six irregular grains at 100 voxels across (bench/results/reconstruct.csv)", "sphere budget N",
+  compare::Chart c{"1 - Dice against the sphere budget (bench: six irregular grains)", "sphere budget N",
                    "1 - Dice [%]", {}};
   c.log_x = true;
   const std::vector<std::pair<std::string, std::string>> methods{{"greedy", "#1f77b4"}, {"medial", "#2ca02c"}, {"euclidean", "#d62728"}};
