@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
-#include <numeric>
 #include <queue>
 #include <span>
 
@@ -102,7 +101,9 @@ double least_gain(double r, const ClusterOptions& o) {
 // About a thousand lattice points a ball, whatever its size.
 int gain_stride(double r) { return std::max(1, static_cast<int>(r / 5.0)); }
 
-// Lazy greedy set cover: stale gains are upper bounds (coverage only grows), so only the top is recomputed.
+// Lazy greedy set cover: a ball's gain only falls as the cover grows, so a stale gain bounds the
+// present one and only the top of the queue is recomputed (estimated on a lattice; the winner's exact
+// gain decides).
 std::vector<Ball> select_cover(BallCover& cover, const std::vector<Ball>& cand, const ClusterOptions& o, std::vector<std::string>& notes) {
   struct Entry {
     double gain;
