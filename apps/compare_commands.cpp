@@ -101,19 +101,14 @@ int run_compare(const CompareArgs& a) {
   j["virtual_scan_voxel_m"] = vo.voxel_m;
   j["sample_cylinder_m"] = c;
   write_file_atomically(out / "metrics.json", j.dump(2) + "\n");
-  // The virtual scan through the lab's segmentation command, for its pictures and profile.
+  // The virtual scan's segmentation written as the lab's is (profiles, rings, sectors, overlays),
+  // from the profile the scan computed: segmented once, with its own settings.
   SegmentArgs seg;
   seg.stack = scan_dir.string();
-  seg.glob = "slice_*.tif";
   seg.out = (out / "virtual_segment").string();
   seg.core = "circle";
-  const double side = std::ceil(2.0 * cyl.radius_m / vo.voxel_m) + 4;
-  seg.circle = {0.5 * side, 0.5 * side, cyl.radius_m / vo.voxel_m};
-  seg.inset = 0.0;
-  seg.no_trim = true;
-  seg.otsu_only = true;
   seg.voxel = a.voxel;
-  run_segment(seg);
+  write_segmentation(seg, imaging::SliceStack::open(scan_dir, {.glob = "slice_*.tif", .voxel_m = vo.voxel_m}), scan.options, scan.profile);
   fmt::print("lab {} against simulation {}: mean air void {} (lab) / {} (exact) / {} (virtual scan); bias {}, RMSE {}, "
              "correlation {:.2f}\n",
              lab.string(), sim.string(), pct(m_exact.mean_lab), pct(m_exact.mean_sim), pct(m_virtual.mean_sim), pct(m_exact.bias),

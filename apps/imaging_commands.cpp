@@ -145,10 +145,7 @@ Band uncertainty_band(const imaging::SliceStack& stack, const imaging::SegmentOp
 
 }  // namespace
 
-int run_segment(const SegmentArgs& a) {
-  const auto stack = open_stack(a);
-  const imaging::SegmentOptions o = segment_options(a);
-  const imaging::VoidProfile p = imaging::segment_stack(stack, o);
+void write_segmentation(const SegmentArgs& a, const imaging::SliceStack& stack, const imaging::SegmentOptions& o, const imaging::VoidProfile& p) {
   const std::filesystem::path out = a.out;
   const auto voxel = stack.voxel_m();
   std::string csv = voxel ? "slice,z_mid [mm],void [%],mortar [%],aggregate [%],core_pixels\n" : "slice,void [%],mortar [%],aggregate [%],core_pixels\n";
@@ -249,6 +246,12 @@ int run_segment(const SegmentArgs& a) {
   fmt::print("{}: {} slices ({} kept), {}; thresholds {}; mean air void {:.2f} %\n", stack.name(), stack.depth(),
              p.last_kept - p.first_kept + 1, p.method, fmt::join(p.thresholds, ", "), 100 * p.total_void);
   spdlog::info("wrote {}", out.string());
+}
+
+int run_segment(const SegmentArgs& a) {
+  const auto stack = open_stack(a);
+  const imaging::SegmentOptions o = segment_options(a);
+  write_segmentation(a, stack, o, imaging::segment_stack(stack, o));
   return 0;
 }
 

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "imaging/slice_stack.h"
+#include "imaging/void_profile.h"
 
 namespace pavetwin::app {
 
@@ -22,6 +24,9 @@ struct SegmentArgs {
   double max_memory_gib = 8.0;
 };
 int run_segment(const SegmentArgs& a);
+// The segmentation's outputs (profiles, summary.json, the band when asked, overlays) of a profile
+// already computed with options `o` on `stack`; `a` names the folder and the settings' labels.
+void write_segmentation(const SegmentArgs& a, const imaging::SliceStack& stack, const imaging::SegmentOptions& o, const imaging::VoidProfile& p);
 int run_grains(const SegmentArgs& a);
 
 struct PhantomArgs {

@@ -7,4 +7,4 @@ add_library(twin_compare
   profile_metrics.cpp
 )
 pavetwin_target(twin_compare)
-target_link_libraries(twin_compare PUBLIC twin_common PRIVATE twin_imaging fmt::fmt ${VTK_LIBRARIES})
+target_link_libraries(twin_compare PUBLIC twin_common twin_imaging PRIVATE fmt::fmt ${VTK_LIBRARIES})

@@ -228,10 +228,11 @@ VirtualScan virtual_scan(const std::vector<Sphere>& spheres, const Cylinder& c, 
     so.method = imaging::ThresholdMethod::manual;
     so.thresholds = {0.5 * (po.void_grey + po.mortar_grey), 0.5 * (po.mortar_grey + po.aggregate_grey)};
   }
-  const imaging::VoidProfile p = imaging::segment_stack(stack, so);
   VirtualScan v;
+  v.profile = imaging::segment_stack(stack, so);
+  v.options = so;
   v.voxel_m = o.voxel_m;
-  for (const auto& s : p.slices) v.void_fraction.push_back(s.void_fraction);
+  for (const auto& s : v.profile.slices) v.void_fraction.push_back(s.void_fraction);
   v.truth = truth.void_fraction;
   return v;
 }

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "imaging/void_profile.h"
+
 namespace pavetwin::compare {
 
 struct Sphere {
@@ -62,6 +64,8 @@ struct VirtualScan {
   std::vector<double> void_fraction;   // measured by imaging's segmentation
   std::vector<double> truth;           // the phantom's own count (same voxels' sub-samples)
   double voxel_m = 0;
+  imaging::SegmentOptions options;     // how the slices were segmented (the one place these choices live)
+  imaging::VoidProfile profile;        // the segmentation itself: rings, sectors, thresholds for the report
 };
 VirtualScan virtual_scan(const std::vector<Sphere>& spheres, const Cylinder& region, const VirtualScanOptions& options,
                          const std::string& folder);
