@@ -30,6 +30,14 @@ ClumpTemplate ClumpTemplate::scaled(double f) const {
   return t;
 }
 
+ClumpTemplate ClumpTemplate::coated(double lambda) const {
+  ClumpTemplate t = *this;
+  for (auto& r : t.radii_m) r *= lambda;
+  t.volume_m3 *= lambda * lambda * lambda;
+  t.inertia_per_density_m5 *= std::pow(lambda, 5);
+  return t;
+}
+
 ClumpTemplate load_clump_template(const std::filesystem::path& file) {
   const std::string text = read_file(file);
   const std::string name = file.string();

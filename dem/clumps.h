@@ -32,6 +32,10 @@ struct ClumpTemplate {
   double equivalent_diameter() const;
   // The template scaled by a length factor (volume x f^3, inertia x f^5).
   ClumpTemplate scaled(double factor) const;
+  // The grain coated with mortar as a sphere is (PHYSICS.md §1): every sphere's radius x lambda about
+  // its own centre; the volume and moments those of the grain scaled by lambda (x lambda^3, x lambda^5),
+  // the coat taken at the grain's density as for coated spheres.
+  ClumpTemplate coated(double lambda) const;
 };
 
 // Reads a template file (JSON, format "pavetwin-clump-template/1", docs/formats.md); errors name the

@@ -188,11 +188,29 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     spec.fines_cutoff_m = table5->quantity_or("fines_cutoff", dims::length, "0 mm", Range::non_negative());
     const auto mat = material_at(model, *table5, "material");
     const SampleSizes sizes = sample_sizes(paper::load_tables(paper::data_dir() / "paper").particles, spec);
+    // Spheres, or grains of a template library (a scan's, `pavetwin reconstruct`): each body one of its
+    // templates, its volume-equivalent diameter the band's, coated by the same lambda.
+    std::vector<const ClumpTemplate*> library;
+    if (table5->has("template")) {
+      std::filesystem::path file = table5->string("template");
+      if (file.is_relative()) file = base / file;
+      try {
+        for (auto& t : load_clump_templates(file)) {
+          templates.push_back(std::make_unique<ClumpTemplate>(std::move(t)));
+          library.push_back(templates.back().get());
+        }
+      } catch (const InputError& e) {
+        table5->fail("template", e.what());
+      }
+    }
+    std::uniform_int_distribution<std::size_t> pick(0, library.empty() ? 0 : library.size() - 1);
     for (const double r : sizes.coated_radii_m()) {
-      radii.push_back(r);
+      const ClumpTemplate* shape = library.empty() ? nullptr : library[pick(rng)];
+      const double scale = shape ? 2.0 * r / sizes.coat_factor / shape->equivalent_diameter() : 1.0;
+      radii.push_back(shape ? shape->scaled(scale).coated(sizes.coat_factor).bounding_radius() : r);
       mats.push_back(mat);
-      shapes.push_back(nullptr);
-      scales.push_back(1.0);
+      shapes.push_back(shape);
+      scales.push_back(scale);
       coats.push_back(sizes.coat_factor);
     }
   }
@@ -243,7 +261,11 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
       const std::size_t slot = out.add(centres[i], radii[i], density, mats[i]);
       if (coats[i] != 1.0) out.set_core(slot, radii[i] / coats[i]);
     } else {
-      add_clump(out, clumps, shapes[i]->scaled(scales[i]), centres[i], random_orientation(rng), density, mats[i]);
+      const std::size_t first = out.size();
+      add_clump(out, clumps, shapes[i]->scaled(scales[i]).coated(coats[i]), centres[i], random_orientation(rng), density, mats[i]);
+      if (coats[i] != 1.0) {
+        for (std::size_t slot = first; slot < out.size(); ++slot) out.set_core(slot, out.radius[slot] / coats[i]);
+      }
     }
   }
 }

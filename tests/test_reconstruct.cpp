@@ -11,7 +11,10 @@
 #include <string>
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
+#include "common/atomic_file.h"
 #include "common/config.h"
 #include "common/errors.h"
 #include "dem/scene.h"
@@ -288,4 +291,48 @@ TEST_CASE("reconstruct: a label image becomes a template library", "[reconstruct
   std::set<long> ratios;
   for (std::size_t c = 0; c < sc.clumps.size(); ++c) ratios.insert(std::lround(1e4 * sc.clumps.inertia[c].minCoeff() / sc.clumps.inertia[c].maxCoeff()));
   CHECK(ratios.size() == 2);
+}
+
+TEST_CASE("reconstruct: a Table 5 sample made of a library's grains keeps its counts, masses and coats", "[reconstruct][compaction]") {
+  // Two templates (a crushed grain, a rounded one) as a library; the lab sample at 5 % as clumps.
+  const auto dir = test::fresh_dir("reconstruct_table5");
+  std::filesystem::create_directories(dir / "lib");
+  nlohmann::json index;
+  index["format"] = "pavetwin-clump-library/1";
+  int k = 0;
+  for (const Shape& s : {crushed_shape(1.0, 11), rounded_shape(1.0, 12)}) {
+    const VoxelGrain g = voxelize(s, 30, 3, 0.01);
+    ClusterOptions o;
+    o.max_spheres = 8;
+    TemplateRecord t;
+    t.name = fmt::format("t{}", k);
+    t.grain = mass_properties(g);
+    t.cluster = fit_spheres(g, o);
+    t.quality = measure_quality(g, t.grain, t.cluster, nullptr);
+    write_clump_template(t, dir / "lib" / (t.name + ".json"));
+    index["templates"].push_back(t.name + ".json");
+    ++k;
+  }
+  write_file_atomically(dir / "lib" / "library.json", index.dump());
+  auto scene = [&](const std::string& extra) {
+    const std::string text = "name: t5\nmaterials:\n  - {name: aggregate, density: 2650 kg/m^3, youngs_modulus: 52 MPa, poisson_ratio: 0.3}\n"
+                             "interactions:\n  - {between: [aggregate, aggregate], restitution: 0.3, friction: 0.7}\n"
+                             "particles:\n  region: {shape: box, min: [0 mm, 0 mm, 0 mm], max: [200 mm, 200 mm, 400 mm]}\n  seed: 4\n"
+                             "  table5: {sample: lab, material: aggregate, fraction: 0.05" + extra + "}\n"
+                             "time: {step_fraction: 0.2}\nstages:\n  - {name: hold, duration: 1 ms}\noutput: {folder: out/t5}\n";
+    write_file_atomically(dir / "scene.yaml", text);
+    return dem::read_scene(config::Document::load(dir / "scene.yaml"));
+  };
+  const dem::Scene spheres = scene("");
+  const dem::Scene grains = scene(", template: lib/library.json");
+  REQUIRE(spheres.clumps.size() == 0);
+  REQUIRE(grains.clumps.size() == spheres.particles.size());  // one grain per Table 5 body
+  double sphere_mass = 0, grain_mass = 0;
+  for (std::size_t i = 0; i < spheres.particles.size(); ++i) sphere_mass += spheres.particles.mass[i];
+  for (std::size_t c = 0; c < grains.clumps.size(); ++c) grain_mass += grains.clumps.mass[c];
+  CHECK(grain_mass == Approx(sphere_mass).epsilon(1e-9));  // each grain's coated volume is its sphere's
+  // Every member sphere is coated by the sample's lambda, as the spheres are.
+  const double lambda = spheres.particles.radius[0] / spheres.particles.core_radius[0];
+  CHECK(lambda > 1.05);
+  for (std::size_t i = 0; i < grains.particles.size(); ++i) CHECK(grains.particles.radius[i] / grains.particles.core_radius[i] == Approx(lambda));
 }
