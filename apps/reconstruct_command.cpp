@@ -16,6 +16,7 @@
 #include "apps/commands.h"
 #include "apps/stages.h"
 #include "common/atomic_file.h"
+#include "common/csv_table.h"
 #include "common/errors.h"
 #include "common/units.h"
 #include "imaging/grains.h"
@@ -91,6 +92,14 @@ int run_library(const ReconstructArgs& a, const std::vector<int>& budgets, const
   lo.surfaces = !a.no_surfaces;
   lo.max_grains = a.max_grains;
   const imaging::LabelImage labels = imaging::read_labels_vti(a.input);
+  // The imaging stage's own cut flags (grains cut by the core's edge, not only the image's) when its
+  // grains.csv lies beside the labels.
+  const auto grains_csv = std::filesystem::path(a.input).parent_path() / "grains.csv";
+  if (std::filesystem::exists(grains_csv)) {
+    const CsvTable g = CsvTable::load(grains_csv);
+    for (std::size_t i = 0; i < g.rows(); ++i)
+      if (g.number(i, "cut_by_edge", units::dims::none) != 0) lo.cut_labels.push_back(static_cast<int>(g.number(i, "grain", units::dims::none)));
+  }
   const reconstruct::LibrarySummary s = reconstruct::build_library(labels, a.input, lo, a.out);
   double dice = 0, worst = 1;
   for (const auto& r : s.records) {

@@ -81,6 +81,7 @@ LibrarySummary build_library(const imaging::LabelImage& labels, const std::strin
   s.grains_in_image = static_cast<long>(all.size());
   std::vector<LabelledGrain> kept;
   for (auto& g : all) {
+    if (std::find(o.cut_labels.begin(), o.cut_labels.end(), g.label) != o.cut_labels.end()) g.cut = true;
     const long n = g.grain.voxels();
     if (n < o.min_voxels) ++s.left_small;
     else if (g.cut && !o.keep_cut) ++s.left_cut;

@@ -19,6 +19,7 @@ namespace pavetwin::reconstruct {
 
 struct LibraryOptions {
   ClusterOptions cluster;
+  std::vector<int> cut_labels;  // labels known to be cut (the imaging stage's core edge: grains.csv); added to the box test
   long min_voxels = 27;
   bool keep_cut = false;        // also grains cut by the image's edge
   bool surfaces = true;         // mesh each grain (surface deviation, ParaView surfaces)
