@@ -1,6 +1,6 @@
 // `pavetwin`: the command line over the pavetwin libraries.
 // Exit codes: 0 ok, 1 bad input (the message names the file, the field and the fix), 2 internal
-// error or a stage that is not built yet, 130 stopped by Ctrl-C after saving what it could.
+// error, 130 stopped by Ctrl-C after saving what it could.
 #include <exception>
 
 #include <CLI/CLI.hpp>

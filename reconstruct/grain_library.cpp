@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
+#include "common/cancel.h"
 #include "common/errors.h"
+#include "common/progress.h"
 #include "reconstruct/surface_mesh.h"
 
 namespace pavetwin::reconstruct {
@@ -99,16 +101,27 @@ LibrarySummary build_library(const imaging::LabelImage& labels, const std::strin
   s.records.resize(kept.size());
   std::vector<std::string> errors(kept.size());
   std::vector<TriangleMesh> surfaces(o.surfaces ? kept.size() : 0);
+  Progress bar("reconstruct", static_cast<double>(kept.size()), "grains", o.progress);
+  std::size_t done = 0;
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t i = 0; i < kept.size(); ++i) {
+    if (cancel_requested()) continue;
     try {
       s.records[i] = reconstruct_grain(kept[i].grain, fmt::format("grain_{:05d}", kept[i].label), o.cluster, o.surfaces ? &surfaces[i] : nullptr);
     } catch (const std::exception& e) {
       errors[i] = e.what();
     }
+#pragma omp critical(pavetwin_library_progress)
+    bar.update(static_cast<double>(++done));
   }
+  bar.finish();
   for (const auto& e : errors)
     if (!e.empty()) throw InputError(e);
+  if (cancel_requested()) {
+    // Nothing half-made is written: the library's files appear only complete.
+    throw Cancelled(fmt::format("the library of {} was stopped after {} of {} grains; nothing was written to {}", source, done, kept.size(),
+                                out.string()));
+  }
   std::filesystem::create_directories(out / "templates");
   std::string csv = library_csv_header();
   nlohmann::json index = nlohmann::json::array();

@@ -1,8 +1,9 @@
 // A template library from a scan: every labelled grain of a label image (`pavetwin grains`' labels.vti)
 // reconstructed as a sphere cluster, one clump-template file per grain and an index (library.csv,
 // library.json), plus ParaView files of the grain surfaces and clusters. Grains cut by the image's
-// edge (their box touches it) and grains below `min_voxels` are left out unless asked for, and
-// counted. Grains are fitted in parallel (OpenMP), each on one thread.
+// edge (their box touches it, or the imaging stage flagged them cut by the core's edge) and grains
+// below `min_voxels` are left out unless asked for, and counted. Grains are fitted in parallel
+// (OpenMP), each on one thread, with a progress line; Ctrl-C stops before anything is written.
 #pragma once
 
 #include <filesystem>
@@ -24,6 +25,7 @@ struct LibraryOptions {
   bool keep_cut = false;        // also grains cut by the image's edge
   bool surfaces = true;         // mesh each grain (surface deviation, ParaView surfaces)
   int max_grains = 0;           // 0: all; else the largest this many
+  bool progress = true;         // a progress line with the time left (on a terminal)
 };
 
 // The grains of a label image, each cropped to its box with a margin; `cut` flags those touching the edge.

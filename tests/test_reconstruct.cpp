@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/atomic_file.h"
+#include "common/cancel.h"
 #include "common/config.h"
 #include "common/errors.h"
 #include "dem/scene.h"
@@ -274,6 +275,13 @@ TEST_CASE("reconstruct: a label image becomes a template library", "[reconstruct
   CHECK(std::filesystem::exists(dir / "lib" / "library.json"));
   o.min_voxels = 1 << 20;
   CHECK_THROWS_WITH(build_library(im, "test labels", o, dir / "lib2"), Contains("no grain to reconstruct"));
+  // Ctrl-C stops the library before anything of it is written.
+  LibraryOptions stop;
+  stop.progress = false;
+  request_cancel();
+  CHECK_THROWS_AS(build_library(im, "test labels", stop, dir / "lib3"), Cancelled);
+  reset_cancel();
+  CHECK_FALSE(std::filesystem::exists(dir / "lib3" / "library.json"));
   // A scene draws its clumps from the library: each body one of its templates, scaled to its size.
   {
     std::ofstream f(dir / "scene.yaml");
