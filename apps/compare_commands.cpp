@@ -405,12 +405,17 @@ int run_report(const ReportArgs& a) {
   if (std::filesystem::exists(curves)) {
     std::vector<std::vector<std::string>> cost;
     const auto& sp = simsum["speedup"];
-    const std::vector<std::pair<std::string, double>> knobs{
-        {"speedup.time_compression", sp["time_compression"].get<double>()},
-        {"speedup.stiffness_scale", sp["stiffness_scale"].get<double>()},
-        {"speedup.density_scale", sp["density_scale"].get<double>()},
-        {"time.step_fraction", simsum["time_step_fraction_of_critical"].get<double>()}};
-    for (const auto& [knob, value] : knobs) {
+    struct Knob {
+      std::string key;
+      double value;              // this run's, in SI
+      units::Dimension dim;      // of the curve's values ("5.6 mm")
+    };
+    std::vector<Knob> knobs{{"speedup.time_compression", sp["time_compression"].get<double>(), dims::none},
+                            {"speedup.stiffness_scale", sp["stiffness_scale"].get<double>(), dims::none},
+                            {"speedup.density_scale", sp["density_scale"].get<double>(), dims::none},
+                            {"time.step_fraction", simsum["time_step_fraction_of_critical"].get<double>(), dims::none}};
+    if (simsum.contains("fines_cutoff_m")) knobs.push_back({"particles.table5.fines_cutoff", simsum["fines_cutoff_m"].get<double>(), dims::length});
+    for (const auto& [knob, value, dim] : knobs) {
       // The curve over several seeds when there is one (its errors are between means, with the packings' spread).
       const std::string stem = fmt::format("tradeoff_{}", knob.substr(knob.find('.') + 1));
       std::filesystem::path file = curves / (stem + ".csv");
@@ -422,7 +427,7 @@ int run_report(const ReportArgs& a) {
       const CsvTable t = CsvTable::load(file);
       std::string found = "not measured at this value";
       for (std::size_t i = 0; i < t.rows(); ++i) {
-        if (std::abs(t.number(i, knob, dims::none) - value) <= 1e-6 * std::abs(value)) {
+        if (std::abs(units::parse_quantity(t.text(i, knob), dim) - value) <= 1e-6 * std::abs(value)) {
           found = fmt::format("{:.2f} mm of final height, {:.2f} points of air void", t.number(i, "error: final height", dims::length) * 1e3,
                               100 * t.number(i, "error: final air void", dims::none));
           if (t.has_column("spread: final height")) {
@@ -430,7 +435,7 @@ int run_report(const ReportArgs& a) {
           }
         }
       }
-      cost.push_back({knob, fmt::format("{:g}", value), t.text(0, knob), found});
+      cost.push_back({knob, dim == dims::none ? fmt::format("{:g}", value) : fmt::format("{:g} mm", value * 1e3), t.text(0, knob), found});
     }
     if (!cost.empty()) {
       r.heading("What the speed-ups cost (measured)");

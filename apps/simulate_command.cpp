@@ -54,6 +54,7 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   if (scene.temperature_extrapolated) spdlog::warn("the mortar's constants are extrapolated outside its table in this run");
   j["finished"] = s.finished;
   // Speed-ups bought (PHYSICS.md §9), repeated in every output of the run.
+  if (scene.fines_cutoff_m) j["fines_cutoff_m"] = *scene.fines_cutoff_m;
   j["speedup"] = {{"stiffness_scale", scene.speedup.stiffness_scale},
                   {"density_scale", scene.speedup.density_scale},
                   {"time_compression", scene.speedup.time_compression},

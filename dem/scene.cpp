@@ -143,7 +143,7 @@ Quat random_orientation(std::mt19937_64& rng) {
 }
 
 void read_particles(const Section& root, const ContactModel& model, const std::filesystem::path& base, Particles& out,
-                    Clumps& clumps) {
+                    Clumps& clumps, std::optional<double>& fines_cutoff_m) {
   const Section ps = root.section("particles");
   if (ps.has("file")) {
     const auto mat = material_at(model, ps, "material");
@@ -186,6 +186,7 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     spec.seed = seed;
     spec.fraction = table5->number_or("fraction", 1.0, Range{0.0, 1.0, true, true});
     spec.fines_cutoff_m = table5->quantity_or("fines_cutoff", dims::length, "0 mm", Range::non_negative());
+    fines_cutoff_m = spec.fines_cutoff_m;
     const auto mat = material_at(model, *table5, "material");
     const SampleSizes sizes = sample_sizes(paper::load_tables(paper::data_dir() / "paper").particles, spec);
     // Spheres, or grains of a template library (a scan's, `pavetwin reconstruct`): each body one of its
@@ -388,7 +389,7 @@ Scene read_scene(const config::Document& doc) {
   read_interactions(root, sc.model, mortar, sc.temperature_K.value_or(293.15));
   // Bond strengths at the scene's temperature (their decay from strength_temperature, Fig. 7).
   if (sc.temperature_K) sc.model.update_mortar(mortar, *sc.temperature_K);
-  read_particles(root, sc.model, base, sc.particles, sc.clumps);
+  read_particles(root, sc.model, base, sc.particles, sc.clumps, sc.fines_cutoff_m);
   sc.walls = read_walls(root, sc.model, compress);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);
 

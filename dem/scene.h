@@ -64,6 +64,7 @@ struct Scene {
   bool force_time_step = false;
   std::optional<double> step_fraction;  // time step as a fraction of the critical one
   SpeedUp speedup;
+  std::optional<double> fines_cutoff_m;  // a Table 5 sample's cut-off (bands at or below it in the mortar)
   std::optional<GyratorySpec> gyratory;
   std::optional<RollerSpec> roller;
   std::vector<Stage> stages;
