@@ -142,6 +142,25 @@ Quat random_orientation(std::mt19937_64& rng) {
   return Quat(a * std::sin(u2), a * std::cos(u2), b * std::sin(u3), b * std::cos(u3)).normalized();
 }
 
+// The templates a section's `template` key names (a file or a library; none without the key), kept
+// alive in `store`.
+std::vector<const ClumpTemplate*> templates_of(const Section& s, const std::filesystem::path& base,
+                                               std::vector<std::unique_ptr<ClumpTemplate>>& store) {
+  std::vector<const ClumpTemplate*> out;
+  if (!s.has("template")) return out;
+  std::filesystem::path file = s.string("template");
+  if (file.is_relative()) file = base / file;
+  try {
+    for (auto& t : load_clump_templates(file)) {
+      store.push_back(std::make_unique<ClumpTemplate>(std::move(t)));
+      out.push_back(store.back().get());
+    }
+  } catch (const InputError& e) {
+    s.fail("template", e.what());
+  }
+  return out;
+}
+
 void read_particles(const Section& root, const ContactModel& model, const std::filesystem::path& base, Particles& out,
                     Clumps& clumps, std::optional<double>& fines_cutoff_m) {
   const Section ps = root.section("particles");
@@ -191,19 +210,7 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     const SampleSizes sizes = sample_sizes(paper::load_tables(paper::data_dir() / "paper").particles, spec);
     // Spheres, or grains of a template library (a scan's, `pavetwin reconstruct`): each body one of its
     // templates, its volume-equivalent diameter the band's, coated by the same lambda.
-    std::vector<const ClumpTemplate*> library;
-    if (table5->has("template")) {
-      std::filesystem::path file = table5->string("template");
-      if (file.is_relative()) file = base / file;
-      try {
-        for (auto& t : load_clump_templates(file)) {
-          templates.push_back(std::make_unique<ClumpTemplate>(std::move(t)));
-          library.push_back(templates.back().get());
-        }
-      } catch (const InputError& e) {
-        table5->fail("template", e.what());
-      }
-    }
+    const std::vector<const ClumpTemplate*> library = templates_of(*table5, base, templates);
     std::uniform_int_distribution<std::size_t> pick(0, library.empty() ? 0 : library.size() - 1);
     for (const double r : sizes.coated_radii_m()) {
       const ClumpTemplate* shape = library.empty() ? nullptr : library[pick(rng)];
@@ -224,19 +231,7 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     // Mortar coat: the sphere's radius is lambda x the drawn (core) radius.
     const double coat = g.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
     // A template file, or a library of them (each body draws one, uniformly).
-    std::vector<const ClumpTemplate*> library;
-    if (g.has("template")) {
-      std::filesystem::path file = g.string("template");
-      if (file.is_relative()) file = base / file;
-      try {
-        for (auto& t : load_clump_templates(file)) {
-          templates.push_back(std::make_unique<ClumpTemplate>(std::move(t)));
-          library.push_back(templates.back().get());
-        }
-      } catch (const InputError& e) {
-        g.fail("template", e.what());
-      }
-    }
+    const std::vector<const ClumpTemplate*> library = templates_of(g, base, templates);
     std::uniform_real_distribution<double> u(dmin, dmax);
     std::uniform_int_distribution<std::size_t> pick(0, library.empty() ? 0 : library.size() - 1);
     for (long long i = 0; i < count; ++i) {
