@@ -5,6 +5,29 @@
 #include <cmath>
 
 namespace pavetwin::reconstruct {
+namespace {
+
+// Rows (y, z) inside the grid that the balls of positive radius among `a` and `b` can cross.
+struct Rows {
+  int y0 = 0, y1 = -1, z0 = 0, z1 = -1;
+};
+Rows rows_of(const Ball& a, const Ball& b, int ny, int nz) {
+  double lo_y = 1e300, hi_y = -1e300, lo_z = 1e300, hi_z = -1e300;
+  for (const Ball* s : {&a, &b}) {
+    if (s->r <= 0) continue;
+    lo_y = std::min(lo_y, s->c[1] - s->r);
+    hi_y = std::max(hi_y, s->c[1] + s->r);
+    lo_z = std::min(lo_z, s->c[2] - s->r);
+    hi_z = std::max(hi_z, s->c[2] + s->r);
+  }
+  if (lo_y > hi_y) return {};
+  return {std::max(0, static_cast<int>(std::ceil(lo_y))), std::min(ny - 1, static_cast<int>(std::floor(hi_y))),
+          std::max(0, static_cast<int>(std::ceil(lo_z))), std::min(nz - 1, static_cast<int>(std::floor(hi_z)))};
+}
+
+const Ball kNone{{0, 0, 0}, 0};
+
+}  // namespace
 
 BallCover::BallCover(const VoxelGrain& grain) : g_(grain), count_(grain.mask.size(), 0), grain_voxels_(grain.voxels()) {}
 
@@ -24,33 +47,14 @@ bool BallCover::fits(const Ball& b) const {
          b.c[1] + b.r <= g_.ny - 0.5 && b.c[2] + b.r <= g_.nz - 0.5;
 }
 
-void BallCover::apply(const Ball& b, int sign) {
-  const int y0 = std::max(0, static_cast<int>(std::ceil(b.c[1] - b.r))), y1 = std::min(g_.ny - 1, static_cast<int>(std::floor(b.c[1] + b.r)));
-  const int z0 = std::max(0, static_cast<int>(std::ceil(b.c[2] - b.r))), z1 = std::min(g_.nz - 1, static_cast<int>(std::floor(b.c[2] + b.r)));
-  for (int z = z0; z <= z1; ++z)
-    for (int y = y0; y <= y1; ++y) {
-      int x0, x1;
-      if (!span(b, y, z, x0, x1)) continue;
-      const std::size_t row = g_.index(0, y, z);
-      for (int x = x0; x <= x1; ++x) {
-        std::uint16_t& n = count_[row + static_cast<std::size_t>(x)];
-        const bool was = n > 0;
-        n = static_cast<std::uint16_t>(n + sign);
-        if (was != (n > 0)) {
-          const long d = sign;
-          union_voxels_ += d;
-          if (g_.mask[row + static_cast<std::size_t>(x)]) overlap_voxels_ += d;
-        }
-      }
-    }
-}
+void BallCover::add(const Ball& b) { move(kNone, b); }
+void BallCover::remove(const Ball& b) { move(b, kNone); }
 
 double BallCover::uncovered_gain(const Ball& b, int stride) const {
-  const int y0 = std::max(0, static_cast<int>(std::ceil(b.c[1] - b.r))), y1 = std::min(g_.ny - 1, static_cast<int>(std::floor(b.c[1] + b.r)));
-  const int z0 = std::max(0, static_cast<int>(std::ceil(b.c[2] - b.r))), z1 = std::min(g_.nz - 1, static_cast<int>(std::floor(b.c[2] + b.r)));
+  const Rows r = rows_of(b, kNone, g_.ny, g_.nz);
   long n = 0;
-  for (int z = z0 + (stride - z0 % stride) % stride; z <= z1; z += stride)
-    for (int y = y0 + (stride - y0 % stride) % stride; y <= y1; y += stride) {
+  for (int z = r.z0 + (stride - r.z0 % stride) % stride; z <= r.z1; z += stride)
+    for (int y = r.y0 + (stride - r.y0 % stride) % stride; y <= r.y1; y += stride) {
       int x0, x1;
       if (!span(b, y, z, x0, x1)) continue;
       const std::size_t row = g_.index(0, y, z);
@@ -64,12 +68,9 @@ double BallCover::uncovered_gain(const Ball& b, int stride) const {
 
 template <typename Leave, typename Arrive>
 void BallCover::for_each_difference(const Ball& a, const Ball& b, Leave&& leave, Arrive&& arrive) const {
-  const double lo_y = std::min(a.c[1] - a.r, b.c[1] - b.r), hi_y = std::max(a.c[1] + a.r, b.c[1] + b.r);
-  const double lo_z = std::min(a.c[2] - a.r, b.c[2] - b.r), hi_z = std::max(a.c[2] + a.r, b.c[2] + b.r);
-  const int y0 = std::max(0, static_cast<int>(std::ceil(lo_y))), y1 = std::min(g_.ny - 1, static_cast<int>(std::floor(hi_y)));
-  const int z0 = std::max(0, static_cast<int>(std::ceil(lo_z))), z1 = std::min(g_.nz - 1, static_cast<int>(std::floor(hi_z)));
-  for (int z = z0; z <= z1; ++z)
-    for (int y = y0; y <= y1; ++y) {
+  const Rows r = rows_of(a, b, g_.ny, g_.nz);
+  for (int z = r.z0; z <= r.z1; ++z)
+    for (int y = r.y0; y <= r.y1; ++y) {
       int a0 = 0, a1 = -1, b0 = 0, b1 = -1;
       const bool in_a = span(a, y, z, a0, a1), in_b = span(b, y, z, b0, b1);
       if (!in_a && !in_b) continue;
@@ -112,10 +113,21 @@ BallCover::Change BallCover::move_change(const Ball& a, const Ball& b) const {
 }
 
 void BallCover::move(const Ball& a, const Ball& b) {
-  const Change c = move_change(a, b);
-  for_each_difference(a, b, [&](std::size_t i) { --count_[i]; }, [&](std::size_t i) { ++count_[i]; });
-  union_voxels_ += c.union_voxels;
-  overlap_voxels_ += c.overlap_voxels;
+  // The counts and the totals in one walk over the voxels between the two spans.
+  for_each_difference(
+      a, b,
+      [&](std::size_t i) {
+        if (--count_[i] == 0) {
+          --union_voxels_;
+          if (g_.mask[i]) --overlap_voxels_;
+        }
+      },
+      [&](std::size_t i) {
+        if (count_[i]++ == 0) {
+          ++union_voxels_;
+          if (g_.mask[i]) ++overlap_voxels_;
+        }
+      });
 }
 
 double BallCover::dice_after(const Change& c) const {

@@ -22,8 +22,8 @@ class BallCover {
  public:
   explicit BallCover(const VoxelGrain& grain);
 
-  void add(const Ball& b) { apply(b, +1); }
-  void remove(const Ball& b) { apply(b, -1); }
+  void add(const Ball& b);
+  void remove(const Ball& b);
   // Grain voxels inside `b` that no ball covers yet, estimated on the lattice of every `stride`-th
   // voxel in x, y and z (times stride^3); stride 1 counts exactly.
   double uncovered_gain(const Ball& b, int stride) const;
@@ -33,7 +33,8 @@ class BallCover {
     long overlap_voxels = 0;
   };
   Change move_change(const Ball& a, const Ball& b) const;
-  // Moves one ball from `a` to `b` (touching only the voxels between the two).
+  // Moves one ball from `a` to `b` (touching only the voxels between the two). Adding and removing
+  // are moves from and to a ball of no radius.
   void move(const Ball& a, const Ball& b);
   // Whether `b` stays inside the grid (the margin of empty voxels is where a ball may bulge).
   bool fits(const Ball& b) const;
@@ -47,7 +48,6 @@ class BallCover {
   bool covered(std::size_t voxel) const { return count_[voxel] > 0; }
 
  private:
-  void apply(const Ball& b, int sign);
   // The covered span [x0, x1] of row (y, z); false when the ball misses the row.
   bool span(const Ball& b, int y, int z, int& x0, int& x1) const;
   // Calls leave(voxel) for the voxels in a and not in b, arrive(voxel) for those in b and not in a.
