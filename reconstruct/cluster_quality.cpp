@@ -55,15 +55,10 @@ MassProperties cluster_mass_properties(const SphereCluster& c, double h) {
       }
     }
   }
-  MassProperties mp;
-  mp.volume_m3 = v;
   const Vec3d g{sx / v, sy / v, sz / v};
-  mp.centroid_m = g;
   const double cxx = sxx - v * g[0] * g[0], cyy = syy - v * g[1] * g[1], czz = szz - v * g[2] * g[2];
   const double cxy = sxy - v * g[0] * g[1], cxz = sxz - v * g[0] * g[2], cyz = syz - v * g[1] * g[2];
-  const std::array<double, 9> inertia{cyy + czz, -cxy, -cxz, -cxy, cxx + czz, -cyz, -cxz, -cyz, cxx + cyy};
-  principal_axes(inertia, mp.principal_m5, mp.axes);
-  return mp;
+  return mass_properties_from_moments(v, g, {cxx, cxy, cxz, cxy, cyy, cyz, cxz, cyz, czz});
 }
 
 ClusterQuality measure_quality(const VoxelGrain& grain_in, const MassProperties& gm, const SphereCluster& c, const TriangleMesh* surface) {

@@ -7,6 +7,20 @@
 #include "reconstruct/surface_mesh.h"
 
 namespace pavetwin::reconstruct {
+namespace {
+
+// The signed volume of the tetrahedron of the origin and a, b, c: a.(b x c)/6.
+double tetra_volume(const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+}
+
+}  // namespace
+
+double signed_volume_m3(const TriangleMesh& m) {
+  double v = 0;
+  for (const auto& t : m.triangles) v += tetra_volume(m.vertices_m[t[0]], m.vertices_m[t[1]], m.vertices_m[t[2]]);
+  return v;
+}
 
 MassProperties mesh_mass_properties(const TriangleMesh& m) {
   double vol = 0;
@@ -21,7 +35,7 @@ MassProperties mesh_mass_properties(const TriangleMesh& m) {
     const Vec3d& a = p[0];
     const Vec3d& b = p[1];
     const Vec3d& c = p[2];
-    const double v = (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+    const double v = tetra_volume(a, b, c);
     vol += v;
     const Vec3d s{a[0] + b[0] + c[0], a[1] + b[1] + c[1], a[2] + b[2] + c[2]};
     for (std::size_t i = 0; i < 3; ++i) {
@@ -30,22 +44,15 @@ MassProperties mesh_mass_properties(const TriangleMesh& m) {
     }
   }
   if (!(vol > 0)) throw InputError(fmt::format("{}: the surface encloses no volume ({:.3g} m^3): is it inside out or flat?", m.source, vol));
-  MassProperties mp;
-  mp.volume_m3 = vol;
-  Vec3d g{};
+  Vec3d g{}, centroid{};
   for (std::size_t i = 0; i < 3; ++i) {
     g[i] = first[i] / vol;
-    mp.centroid_m[i] = o[i] + g[i];
+    centroid[i] = o[i] + g[i];
   }
   std::array<double, 9> cov{};  // about the centroid
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t j = 0; j < 3; ++j) cov[3 * i + j] = second[3 * i + j] - vol * g[i] * g[j];
-  const double trace = cov[0] + cov[4] + cov[8];
-  std::array<double, 9> inertia{};
-  for (std::size_t i = 0; i < 3; ++i)
-    for (std::size_t j = 0; j < 3; ++j) inertia[3 * i + j] = (i == j ? trace : 0.0) - cov[3 * i + j];
-  principal_axes(inertia, mp.principal_m5, mp.axes);
-  return mp;
+  return mass_properties_from_moments(vol, centroid, cov);
 }
 
 }  // namespace pavetwin::reconstruct

@@ -33,6 +33,8 @@ TriangleMesh mesh_of_grain(const VoxelGrain& g, int smoothing_iterations = 15);
 // when its centre is; rows are filled by ray parity against an AABB tree).
 VoxelGrain voxelize_mesh(const TriangleMesh& m, int voxels_across, int margin = 3);
 
+// The volume the faces enclose, negative when they face inward (signed tetrahedra from the origin).
+double signed_volume_m3(const TriangleMesh& m);
 // Volume, centroid and principal moments of the closed mesh's solid (signed tetrahedra from the origin).
 MassProperties mesh_mass_properties(const TriangleMesh& m);
 

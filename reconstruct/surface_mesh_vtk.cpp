@@ -33,17 +33,6 @@ void write_polydata(vtkPolyData* pd, const std::filesystem::path& file) {
   if (w->Write() != 1) throw InputError(fmt::format("{}: cannot be written", file.string()));
 }
 
-double signed_volume(const TriangleMesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles) {
-    const Vec3d& a = m.vertices_m[t[0]];
-    const Vec3d& b = m.vertices_m[t[1]];
-    const Vec3d& c = m.vertices_m[t[2]];
-    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
-  }
-  return v / 6.0;
-}
-
 }  // namespace
 
 TriangleMesh mesh_of_grain(const VoxelGrain& g, int smoothing_iterations) {
@@ -89,7 +78,7 @@ TriangleMesh mesh_of_grain(const VoxelGrain& g, int smoothing_iterations) {
   }
   if (m.triangles.empty()) throw InputError(fmt::format("{}: no surface could be made of the grain", g.source));
   // Flying edges orients its triangles along the scalar's gradient; make them face outward.
-  if (signed_volume(m) < 0)
+  if (signed_volume_m3(m) < 0)
     for (auto& t : m.triangles) std::swap(t[1], t[2]);
   return m;
 }

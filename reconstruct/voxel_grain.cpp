@@ -16,17 +16,22 @@ long VoxelGrain::voxels() const { return static_cast<long>(std::count_if(mask.be
 
 double MassProperties::equivalent_diameter_m() const { return std::cbrt(6.0 * volume_m3 / std::numbers::pi); }
 
-void principal_axes(const std::array<double, 9>& tensor, Vec3d& moments, std::array<Vec3d, 3>& axes) {
+MassProperties mass_properties_from_moments(double volume_m3, const Vec3d& centroid_m, const std::array<double, 9>& c) {
   Eigen::Matrix3d t;
+  const double trace = c[0] + c[4] + c[8];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) t(r, c) = tensor[static_cast<std::size_t>(3 * r + c)];
+    for (int k = 0; k < 3; ++k) t(r, k) = (r == k ? trace : 0.0) - c[static_cast<std::size_t>(3 * r + k)];
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(t);
   Eigen::Matrix3d v = es.eigenvectors();  // eigenvalues ascending
   if (v.determinant() < 0) v.col(2) = -v.col(2);
+  MassProperties m;
+  m.volume_m3 = volume_m3;
+  m.centroid_m = centroid_m;
   for (int k = 0; k < 3; ++k) {
-    moments[static_cast<std::size_t>(k)] = es.eigenvalues()(k);
-    axes[static_cast<std::size_t>(k)] = {v(0, k), v(1, k), v(2, k)};
+    m.principal_m5[static_cast<std::size_t>(k)] = es.eigenvalues()(k);
+    m.axes[static_cast<std::size_t>(k)] = {v(0, k), v(1, k), v(2, k)};
   }
+  return m;
 }
 
 MassProperties mass_properties(const VoxelGrain& g) {
@@ -56,18 +61,14 @@ MassProperties mass_properties(const VoxelGrain& g) {
         xz += dx * dz;
         yz += dy * dz;
       }
-  // Each voxel cube adds its own second moment, 1/12 per axis (so 1/6 to each moment of inertia).
+  // Each voxel cube adds its own second moment, 1/12 per axis.
   const double self = n / 12.0;
   xx += self;
   yy += self;
   zz += self;
   const double h5 = std::pow(h, 5);
-  const std::array<double, 9> tensor{(yy + zz) * h5, -xy * h5, -xz * h5, -xy * h5, (xx + zz) * h5, -yz * h5, -xz * h5, -yz * h5, (xx + yy) * h5};
-  MassProperties m;
-  m.volume_m3 = n * h * h * h;
-  m.centroid_m = {g.origin_m[0] + cx * h, g.origin_m[1] + cy * h, g.origin_m[2] + cz * h};
-  principal_axes(tensor, m.principal_m5, m.axes);
-  return m;
+  const std::array<double, 9> covariance{xx * h5, xy * h5, xz * h5, xy * h5, yy * h5, yz * h5, xz * h5, yz * h5, zz * h5};
+  return mass_properties_from_moments(n * h * h * h, {g.origin_m[0] + cx * h, g.origin_m[1] + cy * h, g.origin_m[2] + cz * h}, covariance);
 }
 
 VoxelGrain cropped(const VoxelGrain& g, int margin) {

@@ -42,9 +42,11 @@ struct MassProperties {
 
 MassProperties mass_properties(const VoxelGrain& g);
 
-// Principal moments and axes of a symmetric inertia tensor (row-major 3 x 3), smallest first,
-// right-handed. Shared by the voxel and mesh mass properties.
-void principal_axes(const std::array<double, 9>& tensor, Vec3d& moments, std::array<Vec3d, 3>& axes);
+// The mass properties of a solid of `volume_m3` and `centroid_m` whose second moments about the
+// centroid are `covariance` (the integral of (x - c)(x - c)^T over the solid, row-major [m^5]): the
+// inertia tensor trace(C) I - C, its eigenvalues smallest first, right-handed axes. Shared by the voxel,
+// mesh and sphere-cluster mass properties.
+MassProperties mass_properties_from_moments(double volume_m3, const Vec3d& centroid_m, const std::array<double, 9>& covariance);
 
 // The grain re-cropped to its occupied box plus `margin` empty voxels on every side (a margin of at
 // least 2 lets spheres reach the surface without leaving the box). Throws InputError when empty.
