@@ -16,7 +16,7 @@
 
 namespace pavetwin::reconstruct {
 
-std::vector<LabelledGrain> grains_of_labels(const imaging::LabelImage& im, long min_voxels, const std::string& source) {
+std::vector<LabelledGrain> grains_of_labels(const imaging::LabelImage& im, long min_voxels, const std::string& source, long* labelled) {
   struct Box {
     int lo[3] = {1 << 30, 1 << 30, 1 << 30}, hi[3] = {-1, -1, -1};
     long voxels = 0;
@@ -35,12 +35,14 @@ std::vector<LabelledGrain> grains_of_labels(const imaging::LabelImage& im, long 
         }
         ++b.voxels;
       }
+  if (labelled) *labelled = static_cast<long>(boxes.size());
   std::vector<LabelledGrain> out;
   constexpr int margin = 3;
   for (const auto& [label, b] : boxes) {
     if (b.voxels < min_voxels) continue;
     LabelledGrain lg;
     lg.label = label;
+    lg.voxels = b.voxels;
     lg.cut = b.lo[0] == 0 || b.lo[1] == 0 || b.lo[2] == 0 || b.hi[0] == im.nx - 1 || b.hi[1] == im.ny - 1 || b.hi[2] == im.nz - 1;
     VoxelGrain& g = lg.grain;
     g.nx = b.hi[0] - b.lo[0] + 1 + 2 * margin;
@@ -78,19 +80,19 @@ TemplateRecord reconstruct_grain(const VoxelGrain& grain, const std::string& nam
 
 LibrarySummary build_library(const imaging::LabelImage& labels, const std::string& source, const LibraryOptions& o, const std::filesystem::path& out) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<LabelledGrain> all = grains_of_labels(labels, 1, source);
   LibrarySummary s;
-  s.grains_in_image = static_cast<long>(all.size());
+  std::vector<LabelledGrain> all = grains_of_labels(labels, o.min_voxels, source, &s.grains_in_image);
+  s.left_small = s.grains_in_image - static_cast<long>(all.size());
+  std::vector<int> cut_labels = o.cut_labels;
+  std::sort(cut_labels.begin(), cut_labels.end());
   std::vector<LabelledGrain> kept;
   for (auto& g : all) {
-    if (std::find(o.cut_labels.begin(), o.cut_labels.end(), g.label) != o.cut_labels.end()) g.cut = true;
-    const long n = g.grain.voxels();
-    if (n < o.min_voxels) ++s.left_small;
-    else if (g.cut && !o.keep_cut) ++s.left_cut;
+    if (std::binary_search(cut_labels.begin(), cut_labels.end(), g.label)) g.cut = true;
+    if (g.cut && !o.keep_cut) ++s.left_cut;
     else kept.push_back(std::move(g));
   }
   if (o.max_grains > 0 && static_cast<int>(kept.size()) > o.max_grains) {
-    std::stable_sort(kept.begin(), kept.end(), [](const LabelledGrain& a, const LabelledGrain& b) { return a.grain.voxels() > b.grain.voxels(); });
+    std::stable_sort(kept.begin(), kept.end(), [](const LabelledGrain& a, const LabelledGrain& b) { return a.voxels > b.voxels; });
     s.left_over_max = static_cast<long>(kept.size()) - o.max_grains;
     kept.resize(static_cast<std::size_t>(o.max_grains));
   }

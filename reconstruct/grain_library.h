@@ -28,13 +28,16 @@ struct LibraryOptions {
   bool progress = true;         // a progress line with the time left (on a terminal)
 };
 
-// The grains of a label image, each cropped to its box with a margin; `cut` flags those touching the edge.
+// The grains of a label image of at least `min_voxels`, each cropped to its box with a margin; `cut`
+// flags those touching the edge. `labelled` (optional) receives how many labels the image holds.
 struct LabelledGrain {
   int label = 0;
   bool cut = false;
+  long voxels = 0;
   VoxelGrain grain;
 };
-std::vector<LabelledGrain> grains_of_labels(const imaging::LabelImage& labels, long min_voxels, const std::string& source);
+std::vector<LabelledGrain> grains_of_labels(const imaging::LabelImage& labels, long min_voxels, const std::string& source,
+                                            long* labelled = nullptr);
 
 // One grain: fit, mass properties from the grain, quality; with `surface`, the grain is meshed, the
 // surface deviation measured against the mesh, and the mesh handed back there.
