@@ -41,6 +41,12 @@ std::vector<double> column(const CsvTable& t, const std::string& name, const uni
   return v;
 }
 
+// Fractions as percentages, for the charts.
+std::vector<double> percent(std::vector<double> v) {
+  for (auto& x : v) x *= 100.0;
+  return v;
+}
+
 nlohmann::json metrics_json(const compare::ProfileMetrics& m) {
   return {{"bins", m.bins},           {"mean_lab", m.mean_lab},         {"mean_sim", m.mean_sim},
           {"bias", m.bias},           {"rmse", m.rmse},                 {"max_abs_diff", m.max_abs_diff},
@@ -176,10 +182,6 @@ int run_scan_report(const ReportArgs& a) {
                           labsum["size_px"][0].get<long>(), labsum["size_px"][1].get<long>(), labsum["bits"].get<long>(),
                           labsum["voxel_m"].is_null() ? "; voxel size unknown" : fmt::format("; voxel {:.4g} mm", labsum["voxel_m"].get<double>() * 1e3),
                           labsum["method"].get<std::string>()));
-  auto percent = [](std::vector<double> v) {
-    for (auto& x : v) x *= 100.0;
-    return v;
-  };
   r.heading("Air-void profile for each method");
   const CsvTable binned = CsvTable::load(lab / "binned_profile.csv");
   std::vector<double> h;
@@ -279,10 +281,6 @@ int run_report(const ReportArgs& a) {
                           labsum["method"].get<std::string>(), simsum["scene"].get<std::string>(), simsum["particles"].get<long>()));
   r.heading("Air-void profiles");
   const auto h = column(prof, "height_mid");
-  auto percent = [](std::vector<double> v) {
-    for (auto& x : v) x *= 100.0;
-    return v;
-  };
   compare::Chart pc{"Air void over the sample's height (normalised)", "height [-]", "air void [%]", {}, false, true};
   compare::Series lab_series{"lab (CT)", h, percent(column(prof, "lab_void")), "#d62728"};
   std::string band_note;

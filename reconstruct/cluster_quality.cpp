@@ -74,7 +74,7 @@ ClusterQuality measure_quality(const VoxelGrain& grain_in, const MassProperties&
       const double hi = lo + (k == 0 ? tight.nx : k == 1 ? tight.ny : tight.nz) * tight.voxel_m;
       bulge = std::max({bulge, lo - (c.centres_m[i][k] - c.radii_m[i]), c.centres_m[i][k] + c.radii_m[i] - hi});
     }
-  const VoxelGrain g = cropped(grain_in, 2 + static_cast<int>(std::ceil(bulge / grain_in.voxel_m)));
+  const VoxelGrain g = cropped(tight, 2 + static_cast<int>(std::ceil(bulge / grain_in.voxel_m)));
   BallCover cover(g);
   for (std::size_t i = 0; i < c.radii_m.size(); ++i) {
     Ball b;
