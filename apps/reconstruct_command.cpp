@@ -142,12 +142,7 @@ int run_single(const ReconstructArgs& a, const std::vector<int>& budgets, const 
       o.max_spheres = n;
       o.target_dice = a.target_dice;
       o.min_radius_voxels = a.min_radius_voxels;
-      rc::TemplateRecord t;
-      t.name = fmt::format("{}_{}", rc::method_name(m), n);
-      t.source = grain.source;
-      t.grain = mass;
-      t.cluster = rc::fit_spheres(grain, o);
-      t.quality = rc::measure_quality(grain, mass, t.cluster, with_surface ? &surface : nullptr);
+      const rc::TemplateRecord t = rc::reconstruct_grain(grain, fmt::format("{}_{}", rc::method_name(m), n), o, mass, with_surface ? &surface : nullptr);
       const double exact_ratio = exact_volume > 0 ? rc::cluster_mass_properties(t.cluster, 0.5 * grain.voxel_m).volume_m3 / exact_volume : 0.0;
       const std::string file = "templates/" + t.name + ".json";
       rc::write_clump_template(t, std::filesystem::path(a.out) / file);

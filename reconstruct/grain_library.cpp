@@ -63,18 +63,14 @@ std::vector<LabelledGrain> grains_of_labels(const imaging::LabelImage& im, long 
   return out;
 }
 
-TemplateRecord reconstruct_grain(const VoxelGrain& grain, const std::string& name, const ClusterOptions& options, TriangleMesh* surface) {
+TemplateRecord reconstruct_grain(const VoxelGrain& grain, const std::string& name, const ClusterOptions& options, const MassProperties& mass,
+                                 const TriangleMesh* surface) {
   TemplateRecord t;
   t.name = name;
   t.source = grain.source;
-  t.grain = mass_properties(grain);
+  t.grain = mass;
   t.cluster = fit_spheres(grain, options);
-  if (surface) {
-    // VTK's pipeline objects are made and run one at a time.
-#pragma omp critical(pavetwin_vtk)
-    *surface = mesh_of_grain(grain);
-  }
-  t.quality = measure_quality(grain, t.grain, t.cluster, surface);
+  t.quality = measure_quality(grain, mass, t.cluster, surface);
   return t;
 }
 
@@ -109,7 +105,13 @@ LibrarySummary build_library(const imaging::LabelImage& labels, const std::strin
   for (std::size_t i = 0; i < kept.size(); ++i) {
     if (cancel_requested()) continue;
     try {
-      s.records[i] = reconstruct_grain(kept[i].grain, fmt::format("grain_{:05d}", kept[i].label), o.cluster, o.surfaces ? &surfaces[i] : nullptr);
+      if (o.surfaces) {
+        // VTK's pipeline objects are made and run one at a time.
+#pragma omp critical(pavetwin_vtk)
+        surfaces[i] = mesh_of_grain(kept[i].grain);
+      }
+      s.records[i] = reconstruct_grain(kept[i].grain, fmt::format("grain_{:05d}", kept[i].label), o.cluster, mass_properties(kept[i].grain),
+                                       o.surfaces ? &surfaces[i] : nullptr);
     } catch (const std::exception& e) {
       errors[i] = e.what();
     }

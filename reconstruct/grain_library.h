@@ -39,9 +39,10 @@ struct LabelledGrain {
 std::vector<LabelledGrain> grains_of_labels(const imaging::LabelImage& labels, long min_voxels, const std::string& source,
                                             long* labelled = nullptr);
 
-// One grain: fit, mass properties from the grain, quality; with `surface`, the grain is meshed, the
-// surface deviation measured against the mesh, and the mesh handed back there.
-TemplateRecord reconstruct_grain(const VoxelGrain& grain, const std::string& name, const ClusterOptions& options, TriangleMesh* surface);
+// One grain's template: the fit and its quality, with the grain's own mass properties (from its voxels,
+// or from the mesh it was voxelised from) and, when given, its surface for the surface deviation.
+TemplateRecord reconstruct_grain(const VoxelGrain& grain, const std::string& name, const ClusterOptions& options, const MassProperties& mass,
+                                 const TriangleMesh* surface);
 
 struct LibrarySummary {
   std::vector<TemplateRecord> records;
