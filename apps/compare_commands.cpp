@@ -41,6 +41,15 @@ std::vector<double> column(const CsvTable& t, const std::string& name, const uni
   return v;
 }
 
+// The PNG pictures of a folder (a segmentation's overlays), in name order.
+std::vector<std::filesystem::path> pngs_in(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> pngs;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".png") pngs.push_back(e.path());
+  std::sort(pngs.begin(), pngs.end());
+  return pngs;
+}
+
 // Fractions as percentages, for the charts.
 std::vector<double> percent(std::vector<double> v) {
   for (auto& x : v) x *= 100.0;
@@ -259,9 +268,7 @@ int run_scan_report(const ReportArgs& a) {
                                  {"core", labsum["core"].dump()},
                                  {"denoising", labsum["denoise"].get<std::string>()}});
   std::vector<std::pair<std::filesystem::path, std::string>> pics;
-  for (const auto& e : std::filesystem::directory_iterator(lab))
-    if (e.path().extension() == ".png") pics.push_back({e.path(), e.path().filename().string() + ": void red, mortar orange, core green"});
-  std::sort(pics.begin(), pics.end());
+  for (const auto& png : pngs_in(lab)) pics.push_back({png, png.filename().string() + ": void red, mortar orange, core green"});
   r.pictures(pics);
   r.write(a.out);
   fmt::print("report: {} ({} charts)\n", a.out, r.charts());
@@ -374,11 +381,7 @@ int run_report(const ReportArgs& a) {
   r.heading("CT slice and virtual slice at mid-height");
   std::vector<std::pair<std::filesystem::path, std::string>> pics;
   auto middle_png = [](const std::filesystem::path& dir) {
-    std::vector<std::filesystem::path> pngs;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) {
-      if (e.path().extension() == ".png") pngs.push_back(e.path());
-    }
-    std::sort(pngs.begin(), pngs.end());
+    const auto pngs = pngs_in(dir);
     return pngs.empty() ? std::filesystem::path() : pngs[pngs.size() / 2];
   };
   if (const auto p = middle_png(lab); !p.empty()) pics.push_back({p, "lab CT: void red, mortar orange, core green"});
