@@ -213,7 +213,7 @@ int run_scan_report(const ReportArgs& a) {
     std::size_t line = 0;
     for (std::size_t i = 0; i < vt.rows(); ++i) {
       const std::string name = vt.text(i, "variant");
-      const double shift = vt.number(i, "void_threshold_shift_grey", dims::none);
+      const double shift = vt.number(i, "void_threshold_shift_levels", dims::none);
       if (shift == 0.0 && line < colours.size()) {
         pc.series.push_back({name, column(vp, "height_mid"), percent(column(vp, name)), colours[line], line % 2 == 1});
         ++line;
@@ -221,10 +221,14 @@ int run_scan_report(const ReportArgs& a) {
       rows.push_back({name, vt.text(i, "thresholds"), fmt::format("{:.2f} %", 100 * vt.number(i, "mean_void", dims::none))});
     }
     r.chart(pc);
-    r.paragraph(fmt::format("The band (shaded) spans {} variants: mean air void {:.2f} to {:.2f} %; the chosen method gives {:.2f} %. {}",
-                            labsum["uncertainty"]["variants"].get<int>(), 100 * labsum["uncertainty"]["mean_void_min"].get<double>(),
-                            100 * labsum["uncertainty"]["mean_void_max"].get<double>(), 100 * labsum["total_void"].get<double>(),
-                            labsum["uncertainty"]["choices"].get<std::string>()));
+    const auto& u = labsum["uncertainty"];
+    const bool holds = u.value("band_holds_every_variant", false);
+    r.paragraph(fmt::format("The band (shaded) spans {} variants ({} duplicates left out): mean air void {:.2f} to {:.2f} %; the chosen method "
+                            "gives {:.2f} %. {}. {}",
+                            u["variants"].get<int>(), u.value("duplicates_left_out", 0), 100 * u["mean_void_min"].get<double>(),
+                            100 * u["mean_void_max"].get<double>(), 100 * labsum["total_void"].get<double>(), u["choices"].get<std::string>(),
+                            holds ? "The band holds the profile of every variant it names in every bin (checked)"
+                                  : "WARNING: some variant's profile leaves the band"));
     r.table({"variant (method, inset, denoising, void threshold shift)", "thresholds [grey]", "mean air void"}, rows);
   } else {
     r.chart(pc);
@@ -233,26 +237,31 @@ int run_scan_report(const ReportArgs& a) {
   r.heading("Intensity drift found");
   if (std::filesystem::exists(lab / "drift.csv")) {
     const CsvTable d = CsvTable::load(lab / "drift.csv");
-    std::vector<double> k, solid, vpk;
+    std::vector<double> k, solid, vpk, solid_fit, void_fit;
     for (std::size_t i = 0; i < d.rows(); ++i) {
       if (d.text(i, "where") != "slice") continue;
       // A peak that could not be followed in a slice is written as nan: left out of the chart.
-      const double sp = std::strtod(d.text(i, "solid_peak_grey").c_str(), nullptr), vq = std::strtod(d.text(i, "void_peak_grey").c_str(), nullptr);
-      if (!std::isfinite(sp) || !std::isfinite(vq)) continue;
+      const double sp = std::strtod(d.text(i, "solid_anchor_grey").c_str(), nullptr), vq = std::strtod(d.text(i, "void_anchor_grey").c_str(), nullptr);
+      const double sf = std::strtod(d.text(i, "solid_fit_grey").c_str(), nullptr), vf = std::strtod(d.text(i, "void_fit_grey").c_str(), nullptr);
+      if (!std::isfinite(sp) || !std::isfinite(vq) || !std::isfinite(sf) || !std::isfinite(vf)) continue;
       k.push_back(d.number(i, "index", dims::none));
       solid.push_back(sp);
       vpk.push_back(vq);
+      solid_fit.push_back(sf);
+      void_fit.push_back(vf);
     }
     if (!k.empty()) {
-      r.chart(compare::Chart{"Phase peaks per slice (the drift the correction aligns)", "slice", "grey level",
-                             {{"solid peak", k, solid, "#1f77b4"}, {"void peak", k, vpk, "#d62728"}}});
+      r.chart(compare::Chart{"Class medians per slice and their smooth fit (the drift the correction aligns)", "slice", "grey level",
+                             {{"densest class", k, solid, "#1f77b4"}, {"densest class, fitted", k, solid_fit, "#1f77b4", true},
+                              {"void class", k, vpk, "#d62728"}, {"void class, fitted", k, void_fit, "#d62728", true}}});
     }
     std::vector<std::string> found;
     if (labsum.contains("drift_found")) {
       for (const auto& [key, range] : labsum["drift_found"].items()) {
         const std::string where = key.starts_with("slice") ? "over the slices" : "over the rings";
-        if (range.is_null()) found.push_back(fmt::format("no solid peak could be followed {} (no separated phase peaks): the maps stay the identity", where));
-        else found.push_back(fmt::format("the solid peak runs from {:.1f} to {:.1f} grey {}", range[0].get<double>(), range[1].get<double>(), where));
+        if (!range.is_array()) continue;
+        const std::string what = key.find("gain") != std::string::npos ? "the gain" : key.find("void") != std::string::npos ? "the void class's median" : "the densest class's median";
+        found.push_back(fmt::format("{} runs from {:.3g} to {:.3g} {}", what, range[0].get<double>(), range[1].get<double>(), where));
       }
     }
     r.paragraph(fmt::format("Drift correction: {}. Found: {}.", labsum["drift_correction"].get<std::string>(),

@@ -22,6 +22,7 @@
 #include "imaging/grains.h"
 #include "imaging/phantom.h"
 #include "imaging/slice_stack.h"
+#include "imaging/uncertainty.h"
 #include "imaging/void_profile.h"
 
 namespace pavetwin::app {
@@ -56,7 +57,8 @@ imaging::SegmentOptions segment_options(const SegmentArgs& a) {
   o.mask_file = a.mask;
   o.sentinel = a.sentinel;
   o.trim_ends = !a.no_trim;
-  o.method = a.method == "otsu2" ? imaging::ThresholdMethod::otsu2
+  o.method = a.binary ? imaging::ThresholdMethod::binary
+             : a.method == "otsu2" ? imaging::ThresholdMethod::otsu2
              : a.method == "manual" ? imaging::ThresholdMethod::manual
                                     : imaging::ThresholdMethod::otsu3;
   o.thresholds = a.thresholds;
@@ -67,80 +69,14 @@ imaging::SegmentOptions segment_options(const SegmentArgs& a) {
                                        : imaging::Denoise::none;
   o.correct_vertical_drift = a.drift == "vertical" || a.drift == "both";
   o.correct_radial_drift = a.drift == "radial" || a.drift == "both";
+  o.envelope = a.envelope == "off" ? imaging::EnvelopeMode::off : a.envelope == "on" ? imaging::EnvelopeMode::on : imaging::EnvelopeMode::automatic;
+  o.envelope_radius_px = a.envelope_radius;
+  o.min_cover = a.min_cover;
+  o.max_bytes = static_cast<std::uint64_t>(a.max_memory_gib * 1073741824.0);
   o.bins = a.bins;
   o.rings = a.rings;
   o.sectors = a.sectors;
   return o;
-}
-
-// The profile's uncertainty (issue 10): the binned profile recomputed over the reasonable choices
-// (2- and 3-class Otsu; the void threshold moved by -delta, 0, +delta with delta a tenth of the gap
-// between the void peak and the next phase's; the inset as given and 5 px deeper for a masked core;
-// denoising off and median), as a band per bin (min, max) with the spread of the mean.
-struct Variant {
-  std::string name;              // e.g. otsu3_inset0_median_shift-4.2
-  std::string method, denoise;
-  double inset_px = 0, shift_grey = 0;
-  std::vector<double> thresholds;
-  double mean_void = 0;
-  std::vector<double> binned;
-};
-struct Band {
-  std::vector<double> lo, hi;
-  double mean_lo = 1.0, mean_hi = 0.0;
-  int variants = 0;
-  std::vector<Variant> each;     // every variant, the reference choices first
-};
-
-Band uncertainty_band(const imaging::SliceStack& stack, const imaging::SegmentOptions& base, const imaging::VoidProfile& ref) {
-  Band b;
-  b.lo.assign(ref.binned_void.size(), 1.0);
-  b.hi.assign(ref.binned_void.size(), 0.0);
-  auto add = [&](const imaging::VoidProfile& p, const imaging::SegmentOptions& o, double shift) {
-    for (std::size_t i = 0; i < b.lo.size() && i < p.binned_void.size(); ++i) {
-      b.lo[i] = std::min(b.lo[i], p.binned_void[i]);
-      b.hi[i] = std::max(b.hi[i], p.binned_void[i]);
-    }
-    b.mean_lo = std::min(b.mean_lo, p.total_void);
-    b.mean_hi = std::max(b.mean_hi, p.total_void);
-    ++b.variants;
-    Variant v;
-    v.method = o.method == imaging::ThresholdMethod::otsu2 || (o.method == imaging::ThresholdMethod::manual && o.thresholds.size() == 1) ? "otsu2" : "otsu3";
-    v.denoise = o.denoise == imaging::Denoise::median ? "median" : "none";
-    v.inset_px = o.inset_px;
-    v.shift_grey = shift;
-    v.name = fmt::format("{}_inset{:g}_{}{}", v.method, v.inset_px, v.denoise, shift == 0 ? std::string() : fmt::format("_shift{:+.1f}", shift));
-    v.thresholds = p.thresholds;
-    v.mean_void = p.total_void;
-    v.binned = p.binned_void;
-    b.each.push_back(std::move(v));
-  };
-  for (const auto method : {imaging::ThresholdMethod::otsu3, imaging::ThresholdMethod::otsu2}) {
-    for (const double inset : {base.inset_px, base.inset_px + 5.0}) {
-      if (base.core == imaging::CoreMode::none && inset != base.inset_px) continue;
-      for (const auto dn : {imaging::Denoise::none, imaging::Denoise::median}) {
-        imaging::SegmentOptions o = base;
-        o.method = method;
-        o.inset_px = inset;
-        o.denoise = dn;
-        o.trim_ends = false;
-        const imaging::VoidProfile p = imaging::segment_stack(stack, o);
-        add(p, o, 0.0);
-        // The void threshold moved by a tenth of the gap to the next phase's peak, both ways.
-        if (p.phase_peaks.size() < 2) continue;
-        const double delta = 0.1 * (p.phase_peaks[1] - p.phase_peaks[0]);
-        for (const double sign : {-1.0, 1.0}) {
-          imaging::SegmentOptions m = o;
-          m.method = imaging::ThresholdMethod::manual;
-          m.thresholds = p.thresholds;
-          m.thresholds[0] += sign * delta;
-          if (m.thresholds.size() == 2 && m.thresholds[0] >= m.thresholds[1]) continue;
-          add(imaging::segment_stack(stack, m), m, sign * delta);
-        }
-      }
-    }
-  }
-  return b;
 }
 
 }  // namespace
@@ -167,30 +103,42 @@ void write_segmentation(const SegmentArgs& a, const imaging::SliceStack& stack, 
                           100 * p.ring_void[i]);
   }
   write_file_atomically(out / "radial_profile.csv", radial);
-  if (!p.slice_gain.empty() || !p.ring_gain.empty()) {
-    std::string drift = "where,index,void_peak_grey,solid_peak_grey,gain,offset_grey\n";
-    for (std::size_t k = 0; k < p.slice_gain.size(); ++k) {
-      drift += fmt::format("slice,{},{:.2f},{:.2f},{:.5f},{:.3f}\n", k, p.slice_void_peak[k], p.slice_solid_peak[k], p.slice_gain[k],
-                           p.slice_offset[k]);
+  const auto& d = p.drift;
+  if (!d.slice_gain.empty() || !d.ring_gain.empty()) {
+    // The anchors (class medians) as measured and as fitted, and the map applied, per slice and ring.
+    std::string drift = "where,index,void_anchor_grey,solid_anchor_grey,void_fit_grey,solid_fit_grey,gain,offset_grey\n";
+    for (std::size_t k = 0; k < d.slice_gain.size(); ++k) {
+      drift += fmt::format("slice,{},{:.3f},{:.3f},{:.3f},{:.3f},{:.5f},{:.3f}\n", k, d.slice_void[k], d.slice_solid[k], d.slice_void_fit[k],
+                           d.slice_solid_fit[k], d.slice_gain[k], d.slice_offset[k]);
     }
-    for (std::size_t k = 0; k < p.ring_gain.size(); ++k) {
-      drift += fmt::format("ring,{},{:.2f},{:.2f},{:.5f},{:.3f}\n", k, p.ring_void_peak[k], p.ring_solid_peak[k], p.ring_gain[k],
-                           p.ring_offset[k]);
+    for (std::size_t k = 0; k < d.ring_gain.size(); ++k) {
+      drift += fmt::format("ring,{},{:.3f},{:.3f},{:.3f},{:.3f},{:.5f},{:.3f}\n", k, d.ring_void[k], d.ring_solid[k], d.ring_void_fit[k],
+                           d.ring_solid_fit[k], d.ring_gain[k], d.ring_offset[k]);
     }
     write_file_atomically(out / "drift.csv", drift);
   }
+  for (const auto& w : p.warnings) spdlog::warn("{}", w);
   nlohmann::json j;
   j["stack"] = stack.name();
   j["slices"] = stack.depth();
   j["slices_kept"] = {p.first_kept, p.last_kept};
+  j["slices_left_out"] = {{"low_cover", p.slices_low_cover}, {"trimmed", p.slices_trimmed}};
   j["size_px"] = {stack.width(), stack.height()};
   j["bits"] = stack.bits();
   j["voxel_m"] = voxel ? nlohmann::json(*voxel) : nlohmann::json(nullptr);
   j["core"] = {{"mode", a.core}, {"cx_px", p.core.cx}, {"cy_px", p.core.cy}, {"r_px", p.core.r}, {"inset_px", o.inset_px}};
   j["method"] = p.method;
   j["thresholds"] = p.thresholds;
+  j["threshold_rules"] = p.threshold_rules;
   j["otsu_thresholds"] = p.otsu_thresholds;
   j["phase_peaks"] = p.phase_peaks;
+  j["grey_range"] = {{"lo", p.range.lo}, {"hi", p.range.hi}, {"quantile_0.1%", p.range.q_lo}, {"quantile_99.9%", p.range.q_hi},
+                     {"levels", p.range.levels}, {"grey_step", p.range.grey_step}, {"clipped_low", p.range.clipped_low},
+                     {"clipped_high", p.range.clipped_high}};
+  j["envelope"] = {{"mode", a.envelope}, {"radius_px", o.envelope_radius_px}, {"outer_air_voxels", p.outer_air_voxels},
+                   {"face_void", {{"bottom", p.face_void[0]}, {"top", p.face_void[1]}, {"lateral", p.face_void[2]}}},
+                   {"open_faces", {{"bottom", p.open_faces[0]}, {"top", p.open_faces[1]}, {"lateral", p.open_faces[2]}}}};
+  j["warnings"] = p.warnings;
   j["denoise"] = a.denoise;
   j["drift_correction"] = a.drift;
   auto span = [](const std::vector<double>& v) {
@@ -198,20 +146,24 @@ void write_segmentation(const SegmentArgs& a, const imaging::SliceStack& stack, 
     for (double x : v) if (std::isfinite(x)) f.push_back(x);
     return f.empty() ? nlohmann::json(nullptr) : nlohmann::json({*std::min_element(f.begin(), f.end()), *std::max_element(f.begin(), f.end())});
   };
-  if (!p.slice_solid_peak.empty()) j["drift_found"]["slice_solid_peak_range"] = span(p.slice_solid_peak);
-  if (!p.ring_solid_peak.empty()) j["drift_found"]["ring_solid_peak_range"] = span(p.ring_solid_peak);
+  if (!d.slice_gain.empty()) {
+    j["drift_found"]["slice_solid_anchor_range"] = span(d.slice_solid_fit);
+    j["drift_found"]["slice_void_anchor_range"] = span(d.slice_void_fit);
+    j["drift_found"]["slice_gain_range"] = span(d.slice_gain);
+  }
+  if (!d.ring_gain.empty()) {
+    j["drift_found"]["ring_solid_anchor_range"] = span(d.ring_solid_fit);
+    j["drift_found"]["ring_gain_range"] = span(d.ring_gain);
+  }
+  if (!d.slice_gain.empty() || !d.ring_gain.empty()) j["drift_found"]["rounds"] = d.rounds;
   j["total_void"] = p.total_void;
   j["threshold_search_s"] = p.threshold_s;
+  j["memory_bytes"] = p.memory_bytes;
   j["binned_void"] = p.binned_void;
   j["ring_void"] = p.ring_void;
   j["sector_void"] = p.sector_void;
   if (a.uncertainty) {
-    // Bins of the kept slices of the reference run: the variants keep every slice, so the band
-    // is computed on the reference's kept range.
-    SegmentArgs range = a;
-    range.first = a.first + p.first_kept;
-    range.last = a.first + p.last_kept;
-    const Band band = uncertainty_band(open_stack(range), o, p);
+    const imaging::ProfileBand band = imaging::uncertainty_band(stack, o, p);
     std::string bc = "bin,height_from,height_to,void [%],void_min [%],void_max [%]\n";
     for (std::size_t b = 0; b < p.binned_void.size(); ++b) {
       bc += fmt::format("{},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f}\n", b + 1, double(b) / p.binned_void.size(),
@@ -219,25 +171,30 @@ void write_segmentation(const SegmentArgs& a, const imaging::SliceStack& stack, 
     }
     write_file_atomically(out / "band.csv", bc);
     // Each variant: its choices and mean (variants.csv), and its binned profile (variant_profiles.csv).
-    std::string vc = "variant,method,inset_px,denoise,void_threshold_shift_grey,thresholds,mean_void [%]\n";
+    std::string vc = "variant,method,inset_px,denoise,void_threshold_shift_levels,thresholds,mean_void [%]\n";
     std::string vp = "bin,height_mid";
-    for (const auto& v : band.each) {
-      vc += fmt::format("{},{},{:g},{},{:.2f},{},{:.4f}\n", v.name, v.method, v.inset_px, v.denoise, v.shift_grey, fmt::join(v.thresholds, " "),
+    bool all_inside = true;
+    for (const auto& v : band.variants) {
+      vc += fmt::format("{},{},{:g},{},{},{:.2f},{:.4f}\n", v.name, v.method, v.inset_px, v.denoise, v.shift_levels, fmt::join(v.thresholds, " "),
                         100 * v.mean_void);
       vp += "," + v.name + " [%]";
+      all_inside = all_inside && band.contains(v.binned);
     }
     vp += "\n";
     for (std::size_t bin = 0; bin < p.binned_void.size(); ++bin) {
       vp += fmt::format("{},{:.5f}", bin + 1, (bin + 0.5) / p.binned_void.size());
-      for (const auto& v : band.each) vp += fmt::format(",{:.4f}", bin < v.binned.size() ? 100 * v.binned[bin] : 0.0);
+      for (const auto& v : band.variants) vp += fmt::format(",{:.4f}", bin < v.binned.size() ? 100 * v.binned[bin] : 0.0);
       vp += "\n";
     }
     write_file_atomically(out / "variants.csv", vc);
     write_file_atomically(out / "variant_profiles.csv", vp);
-    j["uncertainty"] = {{"variants", band.variants}, {"mean_void_min", band.mean_lo}, {"mean_void_max", band.mean_hi},
-                        {"choices", "2- and 3-class Otsu; void threshold -/+ a tenth of the void-to-next peak gap; inset as given and "
-                                    "5 px deeper (masked cores); denoising off and median"}};
-    fmt::print("uncertainty over {} variants: mean air void {:.2f} to {:.2f} %\n", band.variants, 100 * band.mean_lo, 100 * band.mean_hi);
+    j["uncertainty"] = {{"variants", band.variants.size()}, {"duplicates_left_out", band.duplicates}, {"mean_void_min", band.mean_lo},
+                        {"mean_void_max", band.mean_hi}, {"band_holds_every_variant", all_inside},
+                        {"choices", "2- and 3-class Otsu; the void threshold as found and one occupied grey level down and up; inset as "
+                                    "given and 5 px deeper (masked cores); denoising off and median; all on the reported profile's voxels "
+                                    "(its specimen, outer air and kept slices)"}};
+    fmt::print("uncertainty over {} variants ({} duplicates left out): mean air void {:.2f} to {:.2f} %\n", band.variants.size(), band.duplicates,
+               100 * band.mean_lo, 100 * band.mean_hi);
   }
   write_file_atomically(out / "summary.json", j.dump(2) + "\n");
   std::vector<int> overlays = a.overlays;
@@ -339,6 +296,12 @@ int run_phantom(const PhantomArgs& a) {
   o.bits = a.bits;
   o.subsamples = a.subsamples;
   o.ring_gap_m = a.ring_gap_mm * 1e-3;
+  o.vertical_drift = a.drift;
+  o.full_scale = a.full_scale;
+  o.grey_step = a.grey_step;
+  o.hot_pixels = a.hot_pixels;
+  o.surface_m = a.surface_mm * 1e-3;
+  o.surface_amplitude_m = a.surface_amplitude_mm * 1e-3;
   o.seed = a.seed;
   // A random packing in the specimen (dem's insertion of the cores without overlap; the coats may
   // overlap, as mortar bridges do).
@@ -395,6 +358,13 @@ void add_stack_options(CLI::App* sub, SegmentArgs& a) {
   sub->add_option("--drift", a.drift, "correct intensity drift before the thresholds: none, vertical, radial, both")
       ->check(CLI::IsMember({"none", "vertical", "radial", "both"}));
   sub->add_flag("--otsu-only", a.otsu_only, "use Otsu's thresholds as found (no move to the phases' peak midpoints)");
+  sub->add_flag("--binary", a.binary, "the stack is a binary mask already: zero | nonzero = solid (aggregate)");
+  sub->add_option("--envelope", a.envelope, "leave out air connected to the outside (a free surface, air around a core): auto (where a face "
+                                            "of the volume is open to air), on (every face), off")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  sub->add_option("--envelope-radius", a.envelope_radius, "the rolling ball's radius that separates outer air from pores [px]");
+  sub->add_option("--min-cover", a.min_cover, "end slices whose specimen covers less than this share of the fullest slice's are left out (outer air, 3D masks)");
+  sub->add_option("--max-memory", a.max_memory_gib, "refuse to hold more than this many GiB (the stack in memory, 3D masks and labels)");
 }
 
 }  // namespace
@@ -412,7 +382,6 @@ void add_imaging_commands(CLI::App& app, Outcome& outcome) {
   gs->method = "otsu3";
   CLI::App* gr = app.add_subcommand("grains", "label the aggregate grains of a CT stack in 3D: sizes, axes, gradation, labels.vti");
   add_stack_options(gr, *gs);
-  gr->add_option("--max-memory", gs->max_memory_gib, "refuse 3D labelling above this many GiB");
   gr->callback([gs, &outcome] { outcome.exit_code = run_grains(*gs); });
 
   auto p = std::make_shared<PhantomArgs>();
@@ -429,6 +398,12 @@ void add_imaging_commands(CLI::App& app, Outcome& outcome) {
   ph->add_option("--beam-hardening", p->beam, "cupping b: intensity x (1 + b (r/R)^2)");
   ph->add_option("--ring-gap", p->ring_gap_mm, "a container ring this far outside the specimen [mm] (0: none)");
   ph->add_option("--bits", p->bits, "8 or 16")->check(CLI::IsMember({8, 16}));
+  ph->add_option("--full-scale", p->full_scale, "the file grey of the model's 255 (e.g. 4095: a 12-bit scan in 16-bit files; 0: the type's top)");
+  ph->add_option("--grey-step", p->grey_step, "store greys in steps of this many levels (a scan rescaled to 8 bits: 6)");
+  ph->add_option("--hot-pixels", p->hot_pixels, "saturated pixels per slice");
+  ph->add_option("--drift", p->drift, "vertical drift d: intensity x (1 + d (z/H - 1/2))");
+  ph->add_option("--surface", p->surface_mm, "a free surface at this height [mm], air above (0: none)");
+  ph->add_option("--surface-amplitude", p->surface_amplitude_mm, "the free surface's waviness [mm]");
   ph->add_option("--subsamples", p->subsamples, "partial-volume sub-samples per voxel edge");
   ph->add_option("--seed", p->seed, "random seed");
   ph->callback([p, &outcome] { outcome.exit_code = run_phantom(*p); });

@@ -92,6 +92,9 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
     }
   }
   seg.method = scan.choice_or("method", kMethods, "otsu3");
+  // A phantom fills its cylinder from bottom to top: it has no outer air to look for.
+  static constexpr std::array<std::string_view, 3> kEnvelopes{"auto", "on", "off"};
+  seg.envelope = scan.choice_or("envelope", kEnvelopes, phantom ? "off" : "auto");
   seg.uncertainty = scan.boolean_or("uncertainty", true);
   const config::Section cmp = root.section("compare");
   seg.bins = static_cast<int>(cmp.integer_or("bins", 30, Range::closed(1, 10000)));

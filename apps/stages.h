@@ -14,13 +14,13 @@ namespace pavetwin::app {
 
 struct SegmentArgs {
   std::string stack, out = "out/segment", voxel, glob, core = "cylinder", method = "otsu3", denoise = "none", drift = "none";
-  std::string mask;
+  std::string mask, envelope = "auto";
   std::optional<double> sentinel;
   std::vector<double> circle, thresholds;
   std::vector<int> raw_size, overlays;
   int raw_bits = 16, first = 0, last = -1, bins = 30, rings = 5, sectors = 4;
-  double inset = 2.0;
-  bool no_trim = false, otsu_only = false, uncertainty = false;
+  double inset = 2.0, envelope_radius = 8.0, min_cover = 0.99;
+  bool no_trim = false, otsu_only = false, uncertainty = false, binary = false;
   double max_memory_gib = 8.0;
 };
 int run_segment(const SegmentArgs& a);
@@ -34,6 +34,8 @@ struct PhantomArgs {
   std::vector<int> size{200, 200, 60};
   int count = 600, bits = 8, subsamples = 3;
   double dmin_mm = 3.0, dmax_mm = 8.0, coat = 1.25, noise = 8.0, blur = 0.7, beam = 0.0, ring_gap_mm = 0.0;
+  double drift = 0.0, full_scale = 0.0, grey_step = 1.0, surface_mm = 0.0, surface_amplitude_mm = 0.0;
+  int hot_pixels = 0;
   unsigned long long seed = 1;
 };
 int run_phantom(const PhantomArgs& a);

@@ -222,6 +222,7 @@ VirtualScan virtual_scan(const std::vector<Sphere>& spheres, const Cylinder& c, 
   so.circle_r = c.radius_m / o.voxel_m;
   so.inset_px = 0.0;
   so.trim_ends = false;
+  so.envelope = imaging::EnvelopeMode::off;  // the cylinder to the packing's top, as the exact profile's
   so.bins = po.depth;
   so.midpoint = o.thresholds == VirtualScanOptions::Thresholds::lab;
   if (o.thresholds == VirtualScanOptions::Thresholds::known) {

@@ -12,13 +12,16 @@ endforeach()
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 add_library(twin_imaging
+  drift.cpp
+  envelope.cpp
   grains.cpp
   labels_vti.cpp
   phantom.cpp
   slice_stack.cpp
   thresholds.cpp
+  uncertainty.cpp
   void_profile.cpp
 )
 pavetwin_target(twin_imaging)
-target_link_libraries(twin_imaging PUBLIC twin_common PRIVATE ${OPENCV_MODULE_LIBS} fmt::fmt Eigen3::Eigen ${VTK_LIBRARIES})
+target_link_libraries(twin_imaging PUBLIC twin_common PRIVATE ${OPENCV_MODULE_LIBS} OpenMP::OpenMP_CXX fmt::fmt Eigen3::Eigen ${VTK_LIBRARIES})
 target_include_directories(twin_imaging SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})

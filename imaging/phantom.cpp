@@ -77,7 +77,9 @@ PhantomTruth write_phantom(const std::vector<PhantomSphere>& spheres, const Phan
           const double r = std::sqrt(x * x + y * y);
           const std::uint8_t p = phase[static_cast<std::size_t>(j) * W + i];
           double grey = o.void_grey;
-          if (r <= R) {
+          const double zs = o.surface_m + o.surface_amplitude_m * std::sin(2 * M_PI * (i + 0.5) * h / (0.5 * o.width * o.voxel_m)) *
+                                              std::sin(2 * M_PI * (j + 0.5) * h / (0.5 * o.height * o.voxel_m));
+          if (r <= R && (o.surface_m <= 0 || z <= zs)) {
             ++n_in;
             if (p == 0) ++n_void;
             grey = p == 0 ? o.void_grey : p == 1 ? o.mortar_grey : o.aggregate_grey;
@@ -90,19 +92,30 @@ PhantomTruth write_phantom(const std::vector<PhantomSphere>& spheres, const Phan
     }
     acc /= static_cast<double>(ss * ss * ss);
     if (o.blur_px > 0) cv::GaussianBlur(acc, acc, cv::Size(0, 0), o.blur_px);
-    const double scale = o.bits == 8 ? 1.0 : 257.0;
+    const double top = o.bits == 8 ? 255.0 : 65535.0;
+    const double scale = (o.full_scale > 0 ? o.full_scale : top) / 255.0;
+    const double step = std::max(1.0, o.grey_step);
     cv::Mat out(o.height, o.width, o.bits == 8 ? CV_8U : CV_16U);
     for (int y = 0; y < o.height; ++y) {
       for (int x = 0; x < o.width; ++x) {
         const double rx = (x + 0.5) * o.voxel_m - cx, ry = (y + 0.5) * o.voxel_m - cy;
         const double cup = (1.0 + o.beam_hardening * (rx * rx + ry * ry) / (R * R)) *
                            (1.0 + o.vertical_drift * ((k + 0.5) / o.depth - 0.5));
-        const double v = std::clamp((acc.at<double>(y, x) * cup + noise(rng)) * scale, 0.0, o.bits == 8 ? 255.0 : 65535.0);
+        const double v = std::clamp(step * std::round((acc.at<double>(y, x) * cup + noise(rng)) * scale / step), 0.0, top);
         if (o.bits == 8) {
           out.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::lround(v));
         } else {
           out.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(std::lround(v));
         }
+      }
+    }
+    std::uniform_int_distribution<int> px(0, o.width * o.height - 1);
+    for (int i = 0; i < o.hot_pixels; ++i) {
+      const int at = px(rng);
+      if (o.bits == 8) {
+        out.at<std::uint8_t>(at / o.width, at % o.width) = 255;
+      } else {
+        out.at<std::uint16_t>(at / o.width, at % o.width) = 65535;
       }
     }
     const auto file = folder / fmt::format("slice_{:04}.tif", k);

@@ -4,7 +4,11 @@
 // is air void; outside it is air (and, optionally, a container ring separated by an air gap).
 // Partial volume: every voxel is the mean of s^3 sub-samples; then an in-plane Gaussian blur, a
 // radial "cupping" of beam hardening (intensity x (1 + b (r/R)^2)), a drift along the height
-// (intensity x (1 + d (z/H - 1/2))) and Gaussian noise. The exact
+// (intensity x (1 + d (z/H - 1/2))) and Gaussian noise; then the greys as a scanner stores them:
+// scaled to the file's full scale (a 12-bit scan in a 16-bit file: 4095), quantised in steps (a scan
+// rescaled to 8 bits in steps of 6), with hot pixels at the file's top value. Optionally a free
+// surface: above z_s(x, y) = surface + a sin(2 pi x / L) sin(2 pi y / L) (L: half the frame) all is
+// air, and the truth counts the specimen below it only. The exact
 // void fraction of every slice inside the specimen is counted from the same sub-samples and
 // written beside the slices (truth.csv).
 #pragma once
@@ -33,7 +37,12 @@ struct PhantomOptions {
   double noise_grey = 8.0;                     // Gaussian sigma
   double beam_hardening = 0.0;                 // b of the cupping
   double vertical_drift = 0.0;                 // d: intensity x (1 + d (z/H - 1/2)), a scanner's drift
-  int bits = 8;                                // 8 or 16 (16: greys x 257)
+  int bits = 8;                                // 8 or 16
+  double full_scale = 0;                       // the grey that 255 of the model maps to (0: 255 or 65535)
+  double grey_step = 1;                        // stored greys are multiples of this (in the file's greys)
+  int hot_pixels = 0;                          // per slice, at the file's top value
+  double surface_m = 0;                        // > 0: a free surface at this height, air above
+  double surface_amplitude_m = 0;
   std::uint64_t seed = 1;
 };
 

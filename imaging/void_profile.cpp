@@ -1,9 +1,10 @@
-// Core detection, global segmentation and void profiles (OpenCV for filters and contours).
+// The specimen, the segmentation and the void profiles (OpenCV for filters and contours).
 #include "imaging/void_profile.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cctype>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -12,7 +13,7 @@
 #include <opencv2/photo.hpp>
 
 #include "common/errors.h"
-#include "imaging/thresholds.h"
+#include "imaging/envelope.h"
 
 namespace pavetwin::imaging {
 namespace {
@@ -23,8 +24,7 @@ cv::Mat to_mat(const Slice& s) {
   return m;
 }
 
-// Denoising on a slice (16-bit data goes through 8 bits for the filters that need it only when the
-// data is 8-bit; otherwise median works on 16 bits and the others on float).
+// Denoising of a slice: median 3x3 on 16 bits, bilateral on float, non-local means on 8-bit data.
 Slice denoise(Slice s, Denoise d, int bits) {
   if (d == Denoise::none) return s;
   cv::Mat m = to_mat(s), out;
@@ -53,44 +53,564 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-// Whether pixel (x, y) of a slice `width` wide lies in the specimen: inside the core circle (inset;
-// a core of radius 0 is the whole frame) and inside the user's mask.
-bool in_specimen(const VoidProfile& p, double inset_px, int x, int y, int width) {
+std::uint32_t top_grey(int bits) { return bits == 8 ? 255u : 65535u; }
+
+Slice slice_of(const Volume& v, int k) {
+  Slice s;
+  s.width = v.width;
+  s.height = v.height;
+  const auto* p = v.voxels.data() + static_cast<std::size_t>(k) * v.plane();
+  s.pixels.assign(p, p + v.plane());
+  return s;
+}
+
+// Whether pixel (x, y) lies in the specimen's cross-section: inside the core circle (inset; a core
+// of radius 0 is the whole frame) and inside the 2D mask.
+bool in_section(const VoidProfile& p, int x, int y, int width) {
   if (!p.user_mask.empty() && !p.user_mask[static_cast<std::size_t>(y) * width + x]) return false;
   if (!(p.core.r > 0)) return true;
-  const double rin = p.core.r - inset_px, dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
+  const double rin = p.core.r - p.inset_px, dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
   return dx * dx + dy * dy <= rin * rin;
 }
 
-// Phases of a slice already read (and denoised): see phase_slice().
-std::vector<std::uint8_t> phases_of(const Slice& s, int k, const VoidProfile& p, const SegmentOptions& o) {
-  std::vector<std::uint8_t> out(s.pixels.size(), kOutsideCore);
-  for (int y = 0; y < s.height; ++y) {
-    for (int x = 0; x < s.width; ++x) {
-      if (!in_specimen(p, o.inset_px, x, y, s.width)) continue;
-      if (o.sentinel && s.at(x, y) == *o.sentinel) continue;
-      const double v = corrected_grey(p, k, x, y, s.at(x, y));
-      out[static_cast<std::size_t>(y) * s.width + x] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
+bool outside(const VoidProfile& p, std::size_t voxel) { return !p.outside3d.empty() && p.outside3d[voxel]; }
+
+// The cross-section's pixels with their ring, sector and drift ring.
+struct Section {
+  std::vector<std::uint32_t> px;
+  std::vector<std::uint16_t> ring, sector, dring;
+};
+
+Section section_of(const VoidProfile& p, const Volume& v, const SegmentOptions& o) {
+  Section s;
+  const bool masked = p.core.r > 0;
+  const double rin = masked ? p.core.r - p.inset_px : 0.0;
+  const int rings = std::max(1, o.rings), sectors = std::max(1, o.sectors);
+  for (int y = 0; y < v.height; ++y) {
+    for (int x = 0; x < v.width; ++x) {
+      if (!in_section(p, x, y, v.width)) continue;
+      s.px.push_back(static_cast<std::uint32_t>(y * v.width + x));
+      s.dring.push_back(static_cast<std::uint16_t>(p.drift_ring_of(x, y)));
+      if (!masked) continue;
+      const double dx = x + 0.5 - p.core.cx, dy = y + 0.5 - p.core.cy;
+      s.ring.push_back(static_cast<std::uint16_t>(std::min(rings - 1, static_cast<int>(std::sqrt(dx * dx + dy * dy) / rin * rings))));
+      double ang = std::atan2(-dy, dx);  // image y runs down
+      if (ang < 0) ang += 2 * std::numbers::pi;
+      s.sector.push_back(static_cast<std::uint16_t>(std::min(sectors - 1, static_cast<int>(ang / (2 * std::numbers::pi) * sectors))));
     }
   }
-  return out;
+  return s;
 }
 
-std::uint16_t clamp_grey(double v, std::uint32_t top) {
-  return static_cast<std::uint16_t>(std::clamp(std::lround(v), 0L, static_cast<long>(top)));
+// The count of every raw grey level over the specimen's voxels of slices [first, last].
+std::vector<std::uint64_t> level_counts(const Volume& v, const Section& sec, const VoidProfile& p, int first, int last) {
+  std::vector<std::uint64_t> total(top_grey(v.bits) + 1, 0);
+#pragma omp parallel
+  {
+    std::vector<std::uint64_t> mine(total.size(), 0);
+#pragma omp for schedule(static)
+    for (int k = first; k <= last; ++k) {
+      const std::size_t base = static_cast<std::size_t>(k) * v.plane();
+      for (const std::uint32_t px : sec.px) {
+        if (!outside(p, base + px)) ++mine[v.voxels[base + px]];
+      }
+    }
+#pragma omp critical
+    for (std::size_t g = 0; g < total.size(); ++g) total[g] += mine[g];
+  }
+  return total;
+}
+
+// Histograms per slice (and drift ring) of every slice, on the grid of the range.
+PartHistograms part_histograms(const Volume& v, const Section& sec, const VoidProfile& p, const GreyRange& r, int rings) {
+  PartHistograms h;
+  h.slices = v.depth;
+  h.rings = rings;
+  h.grid = level_histogram({}, r);
+  h.counts.assign(static_cast<std::size_t>(v.depth) * rings * h.bins(), 0);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < v.depth; ++k) {
+    const std::size_t base = static_cast<std::size_t>(k) * v.plane();
+    for (std::size_t i = 0; i < sec.px.size(); ++i) {
+      const std::size_t at = base + sec.px[i];
+      if (outside(p, at)) continue;
+      const int ring = rings > 1 ? sec.dring[i] : 0;
+      ++h.counts[(static_cast<std::size_t>(k) * rings + ring) * h.bins() + h.grid.bin_of(v.voxels[at])];
+    }
+  }
+  return h;
+}
+
+GreyHistogram pooled(const PartHistograms& parts, int first, int last) {
+  GreyHistogram h = parts.grid;
+  std::fill(h.counts.begin(), h.counts.end(), 0);
+  for (int k = first; k <= last; ++k) {
+    for (int r = 0; r < parts.rings; ++r) {
+      const std::uint32_t* c = parts.part(k, r);
+      for (std::size_t b = 0; b < h.counts.size(); ++b) h.counts[b] += c[b];
+    }
+  }
+  return h;
+}
+
+struct Found {
+  std::vector<double> thresholds, otsu, peaks;
+  std::vector<std::string> rules;
+};
+
+Found thresholds_for(const GreyHistogram& h, const SegmentOptions& o) {
+  Found f;
+  switch (o.method) {
+    case ThresholdMethod::otsu2:
+    case ThresholdMethod::otsu3:
+      f.otsu = otsu_thresholds(h, o.method == ThresholdMethod::otsu2 ? 2 : 3);
+      f.thresholds = f.otsu;
+      f.rules.assign(f.otsu.size(), "Otsu");
+      break;
+    case ThresholdMethod::manual:
+      f.thresholds = o.thresholds;
+      f.rules.assign(f.thresholds.size(), "manual");
+      break;
+    case ThresholdMethod::binary:
+      f.thresholds = {0.5};
+      f.rules = {"binary mask: zero | nonzero"};
+      break;
+  }
+  for (const auto& pk : class_peaks(h, f.thresholds)) f.peaks.push_back(pk.grey);
+  if (!f.otsu.empty() && o.midpoint) f.thresholds = midpoint_thresholds(h, class_peaks(h, f.otsu), f.otsu, &f.rules);
+  if (o.void_shift_levels != 0) {
+    const double moved = shift_by_levels(h, f.thresholds[0], o.void_shift_levels);
+    if (f.thresholds.size() < 2 || moved < f.thresholds[1]) {
+      f.rules[0] += fmt::format("; moved {:+d} grey level{} ({:.1f} -> {:.1f})", o.void_shift_levels, std::abs(o.void_shift_levels) == 1 ? "" : "s",
+                                f.thresholds[0], moved);
+      f.thresholds[0] = moved;
+    }
+  }
+  return f;
+}
+
+std::string method_name(const SegmentOptions& o) {
+  switch (o.method) {
+    case ThresholdMethod::otsu2: return "Otsu, 2 classes (void | solid)";
+    case ThresholdMethod::otsu3: return "multi-level Otsu, 3 classes (void | mortar | aggregate)";
+    case ThresholdMethod::manual: return "manual thresholds";
+    case ThresholdMethod::binary: return "binary mask (zero | nonzero = solid)";
+  }
+  return "";
+}
+
+// Thresholds (and drift) on slices [first, last] of the specimen, then every slice of the range
+// classified and counted into `all` (per slice) and the ring and sector sums.
+struct Counts {
+  std::vector<SliceResult> all;
+  std::vector<double> ring_void, ring_all, sec_void, sec_all;  // per slice x ring (sector)
+};
+
+Counts classify(const Volume& v, const Section& sec, VoidProfile& p, const SegmentOptions& o, int first, int last) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::vector<std::uint64_t> levels = level_counts(v, sec, p, first, last);
+  p.range = robust_range(levels);
+  std::uint64_t n = 0;
+  for (auto c : levels) n += c;
+  if (n == 0) throw InputError(fmt::format("{}: no voxels inside the specimen; check the core circle, inset, masks or sentinel", v.name));
+  if (o.method == ThresholdMethod::otsu2 || o.method == ThresholdMethod::otsu3) {
+    // An automatic threshold splits what is there: a specimen of fewer grey levels than classes has
+    // no phases to separate, and any split would be invented.
+    const long distinct = std::count_if(levels.begin(), levels.end(), [](std::uint64_t c) { return c > 0; });
+    const long classes = o.method == ThresholdMethod::otsu2 ? 2 : 3;
+    if (distinct < classes) {
+      throw InputError(fmt::format("{}: the specimen holds {} grey level{} in every slice, too few for {} classes: there are no phases to "
+                                   "separate (an empty or saturated scan, or a core or mask outside the specimen); give manual thresholds "
+                                   "if the phase is known",
+                                   v.name, distinct, distinct == 1 ? "" : "s", classes));
+    }
+  }
+  if (o.method == ThresholdMethod::binary) p.range = GreyRange{0, top_grey(v.bits), 0, 0, 0, top_grey(v.bits), 0, 1.0};
+  const bool drift = o.correct_vertical_drift || o.correct_radial_drift;
+  const PartHistograms parts = part_histograms(v, sec, p, p.range, o.correct_radial_drift ? p.drift_rings : 1);
+  auto find = [&](const GreyHistogram& h) { return thresholds_for(h, o).thresholds; };
+  p.drift = drift ? estimate_drift(parts, o.correct_vertical_drift, o.correct_radial_drift, first, last, find) : DriftMaps{};
+  const GreyHistogram h = drift ? corrected_histogram(parts, p.drift, first, last) : pooled(parts, first, last);
+  const Found f = thresholds_for(h, o);
+  p.thresholds = f.thresholds;
+  p.otsu_thresholds = f.otsu;
+  p.threshold_rules = f.rules;
+  p.phase_peaks = f.peaks;
+  p.two_phase = p.thresholds.size() == 1;
+  p.method = method_name(o) + ", whole-volume histogram over the specimen's grey range";
+  if (!f.otsu.empty() && o.midpoint) p.method += "; thresholds moved to the phases' peak midpoints where the density dips between them";
+  if (drift) {
+    p.method += fmt::format("; {} drift corrected before the thresholds", o.correct_radial_drift && o.correct_vertical_drift ? "radial and vertical"
+                                                                          : o.correct_radial_drift                           ? "radial"
+                                                                                                                             : "vertical");
+  }
+  p.threshold_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  // Per slice and drift ring, the thresholds in raw greys (the maps are increasing: v' < T <=> v < T_raw).
+  const int dr = p.drift_rings;
+  Counts c;
+  const int rings = std::max(1, o.rings), sectors = std::max(1, o.sectors);
+  const bool masked = p.core.r > 0;
+  c.all.resize(static_cast<std::size_t>(v.depth));
+  c.ring_void.assign(static_cast<std::size_t>(v.depth) * rings, 0.0);
+  c.ring_all = c.ring_void;
+  c.sec_void.assign(static_cast<std::size_t>(v.depth) * sectors, 0.0);
+  c.sec_all = c.sec_void;
+#pragma omp parallel for schedule(dynamic)
+  for (int k = first; k <= last; ++k) {
+    std::vector<std::array<double, 2>> traw(static_cast<std::size_t>(dr));
+    for (int r = 0; r < dr; ++r) {
+      for (std::size_t t = 0; t < 2; ++t) {
+        double T = p.thresholds[std::min(t, p.thresholds.size() - 1)];
+        if (!p.drift.slice_gain.empty()) T = (T - p.drift.slice_offset[static_cast<std::size_t>(k)]) / p.drift.slice_gain[static_cast<std::size_t>(k)];
+        if (!p.drift.ring_gain.empty()) T = (T - p.drift.ring_offset[static_cast<std::size_t>(r)]) / p.drift.ring_gain[static_cast<std::size_t>(r)];
+        traw[static_cast<std::size_t>(r)][t] = T;
+      }
+    }
+    const std::size_t base = static_cast<std::size_t>(k) * v.plane(), ks = static_cast<std::size_t>(k);
+    long counts[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < sec.px.size(); ++i) {
+      const std::size_t at = base + sec.px[i];
+      if (outside(p, at)) continue;
+      const double g = v.voxels[at];
+      const auto& t = traw[sec.dring[i]];
+      const int phase = g < t[0] ? 0 : (p.two_phase || g < t[1] ? 1 : 2);
+      ++counts[phase];
+      if (masked) {
+        const std::size_t ri = ks * rings + sec.ring[i], si = ks * sectors + sec.sector[i];
+        c.ring_all[ri] += 1;
+        c.sec_all[si] += 1;
+        if (phase == 0) {
+          c.ring_void[ri] += 1;
+          c.sec_void[si] += 1;
+        }
+      }
+    }
+    SliceResult& r = c.all[ks];
+    r.index = k;
+    r.core_pixels = counts[0] + counts[1] + counts[2];
+    if (r.core_pixels > 0) {
+      r.void_fraction = static_cast<double>(counts[0]) / static_cast<double>(r.core_pixels);
+      r.mortar_fraction = static_cast<double>(counts[1]) / static_cast<double>(r.core_pixels);
+      r.aggregate_fraction = static_cast<double>(counts[2]) / static_cast<double>(r.core_pixels);
+    }
+  }
+  return c;
+}
+
+// The profiles of slices [first, last] from the counts.
+void profiles(VoidProfile& p, const Counts& c, const SegmentOptions& o, int first, int last) {
+  p.first_kept = first;
+  p.last_kept = last;
+  p.slices.assign(c.all.begin() + first, c.all.begin() + last + 1);
+  auto over_kept = [&](const std::vector<double>& num, const std::vector<double>& den, int parts, std::vector<double>& result) {
+    result.clear();
+    for (int i = 0; i < parts; ++i) {
+      double a = 0.0, b = 0.0;
+      for (int k = first; k <= last; ++k) {
+        a += num[static_cast<std::size_t>(k) * parts + i];
+        b += den[static_cast<std::size_t>(k) * parts + i];
+      }
+      result.push_back(b > 0 ? a / b : 0.0);
+    }
+  };
+  if (p.core.r > 0) {
+    over_kept(c.ring_void, c.ring_all, std::max(1, o.rings), p.ring_void);
+    over_kept(c.sec_void, c.sec_all, std::max(1, o.sectors), p.sector_void);
+  }
+  const int n = static_cast<int>(p.slices.size());
+  const int bins = std::clamp(o.bins, 1, n);
+  p.binned_void.assign(static_cast<std::size_t>(bins), 0.0);
+  std::vector<double> bin_pixels(static_cast<std::size_t>(bins), 0.0);
+  double tv = 0, tp = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto b = static_cast<std::size_t>(std::min(bins - 1, i * bins / n));
+    const auto& r = p.slices[static_cast<std::size_t>(i)];
+    p.binned_void[b] += r.void_fraction * r.core_pixels;
+    bin_pixels[b] += r.core_pixels;
+    tv += r.void_fraction * r.core_pixels;
+    tp += r.core_pixels;
+  }
+  for (int b = 0; b < bins; ++b) p.binned_void[b] = bin_pixels[b] > 0 ? p.binned_void[b] / bin_pixels[b] : 0.0;
+  p.total_void = tp > 0 ? tv / tp : 0.0;
+}
+
+void validate(const SegmentOptions& o) {
+  if (o.method == ThresholdMethod::manual &&
+      (o.thresholds.empty() || o.thresholds.size() > 2 || (o.thresholds.size() == 2 && o.thresholds[0] >= o.thresholds[1]))) {
+    throw InputError("manual thresholds: give one (void | solid) or two increasing values (void | mortar | aggregate)");
+  }
+  if (!(o.envelope_radius_px >= 1.0)) throw InputError("envelope radius: at least 1 pixel");
+  if (!(o.min_cover >= 0.0 && o.min_cover <= 1.0)) throw InputError("minimum cover: a share between 0 and 1");
+}
+
+CoreCircle find_core(const Volume& v, const SegmentOptions& o) {
+  if (o.core == CoreMode::none) return {};
+  if (o.core == CoreMode::circle) {
+    if (!(o.circle_r > 0)) throw InputError("core circle: the radius must be positive (pixels)");
+    return {o.circle_cx, o.circle_cy, o.circle_r};
+  }
+  // The solid/background split from sampled slices over their robust grey range (hot pixels clipped).
+  const int every = std::max(1, o.sample_every);
+  std::vector<std::uint64_t> levels(top_grey(v.bits) + 1, 0);
+  for (int k = 0; k < v.depth; k += every) {
+    const auto* p = v.voxels.data() + static_cast<std::size_t>(k) * v.plane();
+    for (std::size_t i = 0; i < v.plane(); ++i) ++levels[p[i]];
+  }
+  const GreyRange r = robust_range(levels);
+  const GreyHistogram h = level_histogram(levels, r);
+  if (h.occupied() < 2) {
+    throw InputError(fmt::format("{}: the sampled slices hold one grey level; there is no specimen to find: give --core none or --core-circle", v.name));
+  }
+  const double t = otsu_thresholds(h, 2)[0];
+  std::vector<double> cx, cy, rr;
+  for (int k = 0; k < v.depth; k += every) {
+    if (const auto c = detect_core_in_slice(denoise(slice_of(v, k), Denoise::median, v.bits), t)) {
+      cx.push_back(c->cx);
+      cy.push_back(c->cy);
+      rr.push_back(c->r);
+    }
+  }
+  if (rr.empty()) {
+    throw InputError(fmt::format("{}: no specimen cross-section found in the sampled slices (split at grey {:.1f} between the background and "
+                                 "the specimen); give --core none (a crop inside the material) or --core circle --core-circle CX CY R (pixels)",
+                                 v.name, t));
+  }
+  return {median(cx), median(cy), median(rr)};
+}
+
+// The masks: a 2D image (one cross-section) or a stack of the volume's size (3D), and the sentinel.
+void read_masks(VoidProfile& p, const Volume& v, const SegmentOptions& o) {
+  const std::size_t n = v.plane() * v.depth;
+  auto mark_outside = [&](std::size_t i) {
+    if (p.outside3d.empty()) p.outside3d.assign(n, 0);
+    p.outside3d[i] = 1;
+  };
+  if (!o.mask_file.empty()) {
+    const std::string name = o.mask_file.string();
+    if (!std::filesystem::exists(o.mask_file)) throw InputError(fmt::format("{}: the mask does not exist", name));
+    std::string ext = o.mask_file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    const bool stack = std::filesystem::is_directory(o.mask_file) || ext == ".mhd" || ext == ".mha" ||
+                       ((ext == ".tif" || ext == ".tiff") && cv::imcount(name) > 1);
+    if (stack) {
+      const SliceStack m = SliceStack::open(o.mask_file);
+      if (m.width() != v.width || m.height() != v.height || m.depth() != v.depth) {
+        throw InputError(fmt::format("{}: the mask stack is {}x{}x{}, the stack is {}x{}x{}; give a mask of the stack's size (the same slices)",
+                                     name, m.width(), m.height(), m.depth(), v.width, v.height, v.depth));
+      }
+      for (int k = 0; k < v.depth; ++k) {
+        const Slice s = m.read(k);
+        for (std::size_t i = 0; i < s.pixels.size(); ++i) {
+          if (!s.pixels[i]) mark_outside(static_cast<std::size_t>(k) * v.plane() + i);
+        }
+      }
+    } else {
+      const cv::Mat img = cv::imread(name, cv::IMREAD_GRAYSCALE);
+      if (img.empty()) throw InputError(fmt::format("{}: the mask cannot be read as an image", name));
+      if (img.cols != v.width || img.rows != v.height) {
+        throw InputError(fmt::format("{}: the mask is {}x{}, the slices are {}x{}; give a mask of the slices' size", name, img.cols, img.rows,
+                                     v.width, v.height));
+      }
+      p.user_mask.resize(v.plane());
+      for (int y = 0; y < v.height; ++y) {
+        for (int x = 0; x < v.width; ++x) p.user_mask[static_cast<std::size_t>(y) * v.width + x] = img.at<std::uint8_t>(y, x) != 0;
+      }
+    }
+  }
+  if (o.sentinel) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (v.voxels[i] == *o.sentinel) mark_outside(i);
+    }
+  }
+}
+
+// Outer air (envelope.h) at a preliminary two-class split, into p.outside3d.
+void remove_outer_air(VoidProfile& p, const Volume& v, const Section& sec, const SegmentOptions& o) {
+  if (o.envelope == EnvelopeMode::off || o.method == ThresholdMethod::binary) return;
+  const std::size_t n = v.plane() * v.depth;
+  if (n * 19 > o.max_bytes) {
+    throw InputError(fmt::format("{}: finding the outer air in 3D needs {:.2f} GiB, above the limit of {:.2f} GiB; crop the stack, raise "
+                                 "--max-memory or give --envelope off",
+                                 v.name, n * 19 / 1073741824.0, o.max_bytes / 1073741824.0));
+  }
+  const std::vector<std::uint64_t> levels = level_counts(v, sec, p, 0, v.depth - 1);
+  const GreyHistogram h = level_histogram(levels, robust_range(levels));
+  if (h.occupied() < 2) return;
+  // Air is the darkest class: the lower split of three classes (two would put mortar with the
+  // air), refined as the segmentation's own; or the manual void threshold.
+  SegmentOptions pre = o;
+  if (o.method != ThresholdMethod::manual) pre.method = h.occupied() >= 3 ? ThresholdMethod::otsu3 : ThresholdMethod::otsu2;
+  pre.void_shift_levels = 0;
+  const double t = thresholds_for(h, pre).thresholds[0];
+  std::vector<std::uint8_t> phase(n, 255);
+  for (int k = 0; k < v.depth; ++k) {
+    const std::size_t base = static_cast<std::size_t>(k) * v.plane();
+    for (const std::uint32_t px : sec.px) {
+      if (!outside(p, base + px)) phase[base + px] = v.voxels[base + px] < t ? 0 : 1;
+    }
+  }
+  EnvelopeOptions eo;
+  eo.radius_px = o.envelope_radius_px;
+  eo.force_open = o.envelope == EnvelopeMode::on;
+  const Envelope e = outer_air(phase, v.width, v.height, v.depth, eo);
+  p.face_void = e.face_void;
+  p.open_faces = e.open;
+  p.outer_air_voxels = e.outside_voxels;
+  if (e.outside.empty()) return;
+  if (p.outside3d.empty()) p.outside3d.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) p.outside3d[i] |= e.outside[i];
+}
+
+// The end slices whose specimen covers less than `min_cover` of the section: [first, last] kept.
+std::pair<int, int> covered_range(VoidProfile& p, const Volume& v, const Section& sec, const SegmentOptions& o) {
+  int first = 0, last = v.depth - 1;
+  if (p.outside3d.empty()) return {first, last};
+  std::vector<double> cover(static_cast<std::size_t>(v.depth));
+  for (int k = 0; k < v.depth; ++k) {
+    const std::size_t base = static_cast<std::size_t>(k) * v.plane();
+    long in = 0;
+    for (const std::uint32_t px : sec.px) in += !p.outside3d[base + px];
+    cover[static_cast<std::size_t>(k)] = static_cast<double>(in);
+  }
+  // Relative to the fullest slice: the specimen's own cross-section.
+  const double full = *std::max_element(cover.begin(), cover.end());
+  while (first <= last && !(cover[static_cast<std::size_t>(first)] >= o.min_cover * full && full > 0)) ++first;
+  while (last >= first && !(cover[static_cast<std::size_t>(last)] >= o.min_cover * full && full > 0)) --last;
+  if (first > last) {
+    throw InputError(fmt::format("{}: no voxel of the specimen is left (outer air, the masks or the sentinel take every one); check the "
+                                 "core, the masks or give --envelope off",
+                                 v.name));
+  }
+  p.slices_low_cover = first + (v.depth - 1 - last);
+  return {first, last};
+}
+
+void add_warnings(VoidProfile& p, const Volume& v) {
+  const auto& r = p.range;
+  const std::uint64_t clipped = r.clipped_low + r.clipped_high;
+  if (clipped > 0) {
+    p.warnings.push_back(fmt::format("{}: {} voxel{} outside the specimen's grey range {}..{} ({} below, {} above: dead or saturated pixels) "
+                                     "clipped to it",
+                                     v.name, clipped, clipped == 1 ? "" : "s", r.lo, r.hi, r.clipped_low, r.clipped_high));
+  }
 }
 
 }  // namespace
 
+int VoidProfile::drift_ring_of(int x, int y) const {
+  const double d = std::hypot(x + 0.5 - drift_cx, y + 0.5 - drift_cy);
+  return std::min(drift_rings - 1, static_cast<int>(d / drift_rmax * drift_rings));
+}
+
 double corrected_grey(const VoidProfile& p, int k, int x, int y, double v) {
-  if (!p.ring_gain.empty()) {
-    const auto n = static_cast<int>(p.ring_gain.size());
-    const double d = std::hypot(x + 0.5 - p.drift_cx, y + 0.5 - p.drift_cy);
-    const auto ring = static_cast<std::size_t>(std::min(n - 1, static_cast<int>(d / p.drift_rmax * n)));
-    v = p.ring_gain[ring] * v + p.ring_offset[ring];
+  if (!p.drift.ring_gain.empty()) {
+    const auto r = static_cast<std::size_t>(p.drift_ring_of(x, y));
+    v = p.drift.ring_gain[r] * v + p.drift.ring_offset[r];
   }
-  if (k >= 0 && !p.slice_gain.empty()) v = p.slice_gain[static_cast<std::size_t>(k)] * v + p.slice_offset[static_cast<std::size_t>(k)];
+  if (k >= 0 && !p.drift.slice_gain.empty()) {
+    v = p.drift.slice_gain[static_cast<std::size_t>(k)] * v + p.drift.slice_offset[static_cast<std::size_t>(k)];
+  }
   return v;
+}
+
+Volume load_volume(const SliceStack& stack, Denoise d, std::uint64_t max_bytes) {
+  if (stack.depth() == 0) throw InputError(fmt::format("{}: the stack is empty", stack.name()));
+  Volume v;
+  v.width = stack.width();
+  v.height = stack.height();
+  v.depth = stack.depth();
+  v.bits = stack.bits();
+  v.denoise = d;
+  v.name = stack.name();
+  const std::uint64_t bytes = v.plane() * v.depth * sizeof(std::uint16_t);
+  if (bytes > max_bytes) {
+    throw InputError(fmt::format("{}: the stack needs {:.2f} GiB in memory ({} x {} x {} voxels), above the limit of {:.2f} GiB; crop it "
+                                 "(--first/--last) or raise --max-memory",
+                                 v.name, bytes / 1073741824.0, v.width, v.height, v.depth, max_bytes / 1073741824.0));
+  }
+  v.voxels.resize(v.plane() * v.depth);
+  std::string error;
+#pragma omp parallel for schedule(dynamic)
+  for (int k = 0; k < v.depth; ++k) {
+    try {
+      const Slice s = denoise(stack.read(k), d, v.bits);
+      std::copy(s.pixels.begin(), s.pixels.end(), v.voxels.begin() + static_cast<long>(k * v.plane()));
+    } catch (const std::exception& e) {
+#pragma omp critical
+      if (error.empty()) error = e.what();
+    }
+  }
+  if (!error.empty()) throw InputError(error);
+  return v;
+}
+
+VoidProfile segment_volume(const Volume& v, const SegmentOptions& o) {
+  validate(o);
+  VoidProfile p;
+  p.inset_px = o.inset_px;
+  p.drift_rings = std::max(1, o.drift_rings);
+  p.core = find_core(v, o);
+  const bool masked = p.core.r > 0;
+  if (masked && p.core.r - o.inset_px <= 1.0) throw InputError(fmt::format("{}: the core radius after the inset is below one pixel", v.name));
+  p.drift_cx = masked ? p.core.cx : 0.5 * v.width;
+  p.drift_cy = masked ? p.core.cy : 0.5 * v.height;
+  p.drift_rmax = masked ? p.core.r - o.inset_px : 0.5 * std::hypot(v.width, v.height);
+  read_masks(p, v, o);
+  const Section sec = section_of(p, v, o);
+  if (sec.px.empty()) throw InputError(fmt::format("{}: no pixel of the slices lies inside the core and the mask", v.name));
+  remove_outer_air(p, v, sec, o);
+  auto [first, last] = covered_range(p, v, sec, o);
+  Counts c = classify(v, sec, p, o, first, last);
+  if (o.trim_ends) {
+    // Trim empty or partial end slices (their solid below half of the median), then find the
+    // thresholds again on the kept slices alone.
+    std::vector<double> solid;
+    for (int k = first; k <= last; ++k) solid.push_back(1.0 - c.all[static_cast<std::size_t>(k)].void_fraction);
+    const double med = median(solid);
+    int f = first, l = last;
+    while (f < l && 1.0 - c.all[static_cast<std::size_t>(f)].void_fraction < 0.5 * med) ++f;
+    while (l > f && 1.0 - c.all[static_cast<std::size_t>(l)].void_fraction < 0.5 * med) --l;
+    p.slices_trimmed = (f - first) + (last - l);
+    if (f != first || l != last) {
+      first = f;
+      last = l;
+      c = classify(v, sec, p, o, first, last);
+    }
+  }
+  profiles(p, c, o, first, last);
+  add_warnings(p, v);
+  p.memory_bytes = v.voxels.size() * sizeof(std::uint16_t) + p.outside3d.size();
+  return p;
+}
+
+VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
+  validate(o);
+  return segment_volume(load_volume(stack, o.denoise, o.max_bytes), o);
+}
+
+VoidProfile resegment(const Volume& v, const SegmentOptions& o, const VoidProfile& ref) {
+  validate(o);
+  VoidProfile p;
+  p.core = ref.core;
+  p.inset_px = o.inset_px;
+  if (p.core.r > 0 && p.core.r - o.inset_px <= 1.0) throw InputError(fmt::format("{}: the core radius after the inset is below one pixel", v.name));
+  p.drift_rings = ref.drift_rings;
+  p.drift_cx = ref.drift_cx;
+  p.drift_cy = ref.drift_cy;
+  p.drift_rmax = ref.drift_rmax;
+  p.user_mask = ref.user_mask;
+  p.outside3d = ref.outside3d;
+  p.outer_air_voxels = ref.outer_air_voxels;
+  p.face_void = ref.face_void;
+  p.open_faces = ref.open_faces;
+  p.slices_low_cover = ref.slices_low_cover;
+  p.slices_trimmed = ref.slices_trimmed;
+  const Section sec = section_of(p, v, o);
+  if (sec.px.empty()) throw InputError(fmt::format("{}: no pixel of the slices lies inside the core and the mask", v.name));
+  const Counts c = classify(v, sec, p, o, ref.first_kept, ref.last_kept);
+  profiles(p, c, o, ref.first_kept, ref.last_kept);
+  add_warnings(p, v);
+  return p;
 }
 
 std::optional<CoreCircle> detect_core_in_slice(const Slice& s, double solid_threshold) {
@@ -125,321 +645,48 @@ std::optional<CoreCircle> detect_core_in_slice(const Slice& s, double solid_thre
   return CoreCircle{c.x, c.y, r};
 }
 
-VoidProfile segment_stack(const SliceStack& stack, const SegmentOptions& o) {
-  if (stack.depth() == 0) throw InputError(fmt::format("{}: the stack is empty", stack.name()));
-  VoidProfile out;
-  const int w = stack.width(), h = stack.height();
-  const std::uint32_t top = stack.bits() == 8 ? 255u : 65535u;
-  // Pass 1a: the core.
-  if (o.core == CoreMode::circle) {
-    if (!(o.circle_r > 0)) throw InputError("core circle: the radius must be positive (pixels)");
-    out.core = {o.circle_cx, o.circle_cy, o.circle_r};
-  } else if (o.core == CoreMode::cylinder) {
-    // The solid/background split from a histogram of sampled slices.
-    Histogram hs = make_histogram(0, top, stack.bits() == 8 ? 256 : 1024);
-    for (int k = 0; k < stack.depth(); k += std::max(1, o.sample_every)) {
-      for (auto v : stack.read(k).pixels) add_to_histogram(hs, v);
-    }
-    const double t = otsu_threshold(hs);
-    std::vector<double> cx, cy, r;
-    for (int k = 0; k < stack.depth(); k += std::max(1, o.sample_every)) {
-      if (const auto c = detect_core_in_slice(denoise(stack.read(k), Denoise::median, stack.bits()), t)) {
-        cx.push_back(c->cx);
-        cy.push_back(c->cy);
-        r.push_back(c->r);
-      }
-    }
-    if (r.empty()) {
-      throw InputError(fmt::format("{}: no specimen cross-section found in the sampled slices; give --core none (a crop inside "
-                                   "the material) or --core-circle CX CY R (pixels)",
-                                   stack.name()));
-    }
-    out.core = {median(cx), median(cy), median(r)};
-  }
-  const bool masked = o.core != CoreMode::none;
-  const double rin = masked ? out.core.r - o.inset_px : 0.0;
-  if (masked && rin <= 1.0) throw InputError(fmt::format("{}: the core radius after the inset is below one pixel", stack.name()));
-  if (!o.mask_file.empty()) {
-    const cv::Mat m = cv::imread(o.mask_file.string(), cv::IMREAD_GRAYSCALE);
-    if (m.empty()) throw InputError(fmt::format("{}: the mask cannot be read as an image", o.mask_file.string()));
-    if (m.cols != w || m.rows != h) {
-      throw InputError(fmt::format("{}: the mask is {}x{}, the slices are {}x{}; give a mask of the slices' size", o.mask_file.string(),
-                                   m.cols, m.rows, w, h));
-    }
-    out.user_mask.resize(static_cast<std::size_t>(w) * h);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) out.user_mask[static_cast<std::size_t>(y) * w + x] = m.at<std::uint8_t>(y, x) != 0;
+namespace {
+
+// Phases of a slice already read (and denoised): see phase_slice().
+std::vector<std::uint8_t> phases_of(const Slice& s, int k, const VoidProfile& p) {
+  std::vector<std::uint8_t> out(s.pixels.size(), kOutsideCore);
+  const std::size_t base = static_cast<std::size_t>(k) * s.pixels.size();
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      const std::size_t px = static_cast<std::size_t>(y) * s.width + x;
+      if (!in_section(p, x, y, s.width) || outside(p, base + px)) continue;
+      const double v = corrected_grey(p, k, x, y, s.pixels[px]);
+      out[px] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
     }
   }
-  auto inside = [&](int x, int y) { return in_specimen(out, o.inset_px, x, y, w); };
-  const bool has_sentinel = o.sentinel.has_value();
-  const double sentinel = o.sentinel.value_or(-1.0);
-  // The core's pixels, with their ring and sector, found once.
-  const int rings = masked ? std::max(1, o.rings) : 0;
-  const int sectors = masked ? std::max(1, o.sectors) : 0;
-  std::vector<std::uint32_t> core_pixels;
-  std::vector<std::uint16_t> ring_of_px, sector_of_px;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (!inside(x, y)) continue;
-      core_pixels.push_back(static_cast<std::uint32_t>(y * w + x));
-      if (!masked) continue;
-      const double dx = x + 0.5 - out.core.cx, dy = y + 0.5 - out.core.cy;
-      ring_of_px.push_back(static_cast<std::uint16_t>(std::min(rings - 1, static_cast<int>(std::sqrt(dx * dx + dy * dy) / rin * rings))));
-      double ang = std::atan2(-dy, dx);  // image y runs down
-      if (ang < 0) ang += 2 * std::numbers::pi;
-      sector_of_px.push_back(static_cast<std::uint16_t>(std::min(sectors - 1, static_cast<int>(ang / (2 * std::numbers::pi) * sectors))));
-    }
-  }
-  // Drift maps live in `out`; grey() applies them (identity without them).
-  out.drift_cx = masked ? out.core.cx : 0.5 * w;
-  out.drift_cy = masked ? out.core.cy : 0.5 * h;
-  out.drift_rmax = masked ? rin : 0.5 * std::hypot(w, h);
-  const int grey_bins = stack.bits() == 8 ? 256 : 1024;
-  const int drift_rings = 10;
-  auto ring_of = [&](int x, int y) {
-    const double d = std::hypot(x + 0.5 - out.drift_cx, y + 0.5 - out.drift_cy);
-    return std::min(drift_rings - 1, static_cast<int>(d / out.drift_rmax * drift_rings));
-  };
-  // Pass 1b: the histogram of the whole volume inside the core (and per ring for radial drift).
-  Histogram hist = make_histogram(0, top, grey_bins);
-  std::vector<Histogram> ring_hist(o.correct_radial_drift ? drift_rings : 0, make_histogram(0, top, grey_bins));
-  for (int k = 0; k < stack.depth(); ++k) {
-    const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-    for (const std::uint32_t px : core_pixels) {
-      if (has_sentinel && s.pixels[px] == sentinel) continue;
-      add_to_histogram(hist, s.pixels[px]);
-      if (o.correct_radial_drift) {
-        add_to_histogram(ring_hist[static_cast<std::size_t>(ring_of(static_cast<int>(px % w), static_cast<int>(px / w)))], s.pixels[px]);
-      }
-    }
-  }
-  if (hist.total() == 0) throw InputError(fmt::format("{}: no voxels inside the core; check the core circle or inset", stack.name()));
-  if (o.method != ThresholdMethod::manual) {
-    // An automatic threshold splits what is there: a specimen of fewer grey levels than classes has
-    // no phases to separate, and any split would be invented.
-    const auto levels = std::count_if(hist.counts.begin(), hist.counts.end(), [](std::uint64_t c) { return c > 0; });
-    const long classes = o.method == ThresholdMethod::otsu2 ? 2 : 3;
-    if (levels < classes) {
-      throw InputError(fmt::format("{}: the specimen holds {} grey level{} in every slice, too few for {} classes: there are no phases to "
-                                   "separate (an empty or saturated scan, or a core or mask outside the specimen); give manual thresholds "
-                                   "if the phase is known",
-                                   stack.name(), levels, levels == 1 ? "" : "s", classes));
-    }
-  }
-  auto find_thresholds = [&](const Histogram& hg) {
-    switch (o.method) {
-      case ThresholdMethod::otsu2:
-        out.thresholds = {static_cast<double>(otsu_threshold(hg))};
-        out.method = "Otsu, 2 classes (void | solid), whole-volume histogram";
-        break;
-      case ThresholdMethod::otsu3: {
-        const auto t = multi_otsu_3(hg);
-        out.thresholds = {static_cast<double>(t[0]), static_cast<double>(t[1])};
-        out.method = "multi-level Otsu, 3 classes (void | mortar | aggregate), whole-volume histogram";
-        break;
-      }
-      case ThresholdMethod::manual:
-        if (o.thresholds.empty() || o.thresholds.size() > 2 || (o.thresholds.size() == 2 && o.thresholds[0] >= o.thresholds[1])) {
-          throw InputError("manual thresholds: give one (void | solid) or two increasing values (void | mortar | aggregate)");
-        }
-        out.thresholds = o.thresholds;
-        out.method = "manual thresholds";
-        break;
-    }
-    const auto peaks = class_peaks(hg, out.thresholds);
-    out.phase_peaks.clear();
-    for (const auto& p : peaks) out.phase_peaks.push_back(p.grey);
-    if (o.method != ThresholdMethod::manual) {
-      out.otsu_thresholds = out.thresholds;
-      if (o.midpoint) {
-        out.thresholds = midpoint_thresholds(hg, peaks, out.thresholds);
-        out.method += "; each threshold moved half-way between its phases' peak grey levels where the histogram dips between them";
-      }
-    }
-  };
-  const auto t_search = std::chrono::steady_clock::now();
-  find_thresholds(hist);
-  out.threshold_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
-  if (o.correct_radial_drift || o.correct_vertical_drift) {
-    // The void and densest phase's peaks of a sub-histogram, in the classes found so far.
-    // A peak at its class's edge is the flank of a neighbour, not a phase: NaN (no estimate there).
-    const std::vector<double> classes = out.thresholds;
-    auto peaks_of = [&](const Histogram& hg) {
-      const auto p = class_peaks(hg, classes);
-      const double margin = 2.0 * hg.bin_width();
-      const bool void_ok = p.front().bin >= 0 && p.front().grey < classes.front() - margin;
-      const bool solid_ok = p.back().bin >= 0 && p.back().grey > classes.back() + margin;
-      return std::pair<double, double>{void_ok ? p.front().grey : NAN, solid_ok ? p.back().grey : NAN};
-    };
-    const auto [ref_void, ref_solid] = peaks_of(hist);
-    // Moving medians (NaN: no voxels of the class there) and the linear maps onto the references.
-    auto smooth = [&](const std::vector<double>& v) {
-      std::vector<double> outv(v.size());
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        std::vector<double> win;
-        const std::size_t half = static_cast<std::size_t>(std::max(0, o.drift_window / 2));
-        for (std::size_t j = i >= half ? i - half : 0; j <= std::min(v.size() - 1, i + half); ++j) {
-          if (std::isfinite(v[j])) win.push_back(v[j]);
-        }
-        outv[i] = win.empty() ? NAN : median(win);
-      }
-      return outv;
-    };
-    auto maps = [&](const std::vector<double>& pv, const std::vector<double>& ps, std::vector<double>& gain, std::vector<double>& off) {
-      gain.assign(pv.size(), 1.0);
-      off.assign(pv.size(), 0.0);
-      for (std::size_t i = 0; i < pv.size(); ++i) {
-        if (!std::isfinite(pv[i]) || !std::isfinite(ps[i]) || !std::isfinite(ref_void) || !std::isfinite(ref_solid) ||
-            ps[i] - pv[i] <= 0.0) {
-          continue;  // no phase peaks to align: left as it is
-        }
-        gain[i] = (ref_solid - ref_void) / (ps[i] - pv[i]);
-        off[i] = ref_void - gain[i] * pv[i];
-      }
-    };
-    // Peaks of each sub-histogram (ring or slice), kept in `vp`, `sp`, and the maps that align them.
-    auto align = [&](const std::vector<Histogram>& parts, std::vector<double>& vp, std::vector<double>& sp, std::vector<double>& gain,
-                     std::vector<double>& offset) {
-      vp.clear();
-      sp.clear();
-      for (const auto& part : parts) {
-        const auto [a, b] = peaks_of(part);
-        vp.push_back(a);
-        sp.push_back(b);
-      }
-      maps(smooth(vp), smooth(sp), gain, offset);
-    };
-    if (o.correct_radial_drift) align(ring_hist, out.ring_void_peak, out.ring_solid_peak, out.ring_gain, out.ring_offset);
-    // Adds slice k's greys inside the core to `hg`, through the maps (k_map < 0: radial only).
-    auto add_slice = [&](Histogram& hg, int k, int k_map) {
-      const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-      for (const std::uint32_t px : core_pixels) {
-        if (has_sentinel && s.pixels[px] == sentinel) continue;
-        const int x = static_cast<int>(px % w), y = static_cast<int>(px / w);
-        add_to_histogram(hg, clamp_grey(corrected_grey(out, k_map, x, y, s.pixels[px]), top));
-      }
-    };
-    if (o.correct_vertical_drift) {
-      std::vector<Histogram> slice_hist(static_cast<std::size_t>(stack.depth()), make_histogram(0, top, grey_bins));
-      for (int k = 0; k < stack.depth(); ++k) add_slice(slice_hist[static_cast<std::size_t>(k)], k, -1);
-      align(slice_hist, out.slice_void_peak, out.slice_solid_peak, out.slice_gain, out.slice_offset);
-    }
-    // The thresholds again, on the corrected volume.
-    Histogram corrected = make_histogram(0, top, grey_bins);
-    for (int k = 0; k < stack.depth(); ++k) add_slice(corrected, k, k);
-    find_thresholds(corrected);
-    out.method += fmt::format("; {} drift corrected before the thresholds",
-                              o.correct_radial_drift && o.correct_vertical_drift ? "radial and vertical"
-                              : o.correct_radial_drift                           ? "radial"
-                                                                                 : "vertical");
-  }
-  out.two_phase = out.thresholds.size() == 1;
-  // Pass 2: classify and count, per slice and, per slice, per ring and sector (summed over the
-  // kept slices after trimming).
-  const bool drift = !out.ring_gain.empty() || !out.slice_gain.empty();
-  const std::size_t ns = static_cast<std::size_t>(stack.depth());
-  std::vector<double> ring_void(ns * rings, 0.0), ring_all(ns * rings, 0.0), sec_void(ns * sectors, 0.0), sec_all(ns * sectors, 0.0);
-  std::vector<SliceResult> all;
-  for (int k = 0; k < stack.depth(); ++k) {
-    const Slice s = denoise(stack.read(k), o.denoise, stack.bits());
-    SliceResult r;
-    r.index = k;
-    long n_void = 0, n_mortar = 0, n_agg = 0;
-    const std::size_t ks = static_cast<std::size_t>(k);
-    for (std::size_t i = 0; i < core_pixels.size(); ++i) {
-      const std::uint32_t px = core_pixels[i];
-      if (has_sentinel && s.pixels[px] == sentinel) continue;
-      double v = s.pixels[px];
-      if (drift) v = corrected_grey(out, k, static_cast<int>(px % w), static_cast<int>(px / w), v);
-      const int phase = v < out.thresholds[0] ? 0 : (out.two_phase || v < out.thresholds[1] ? 1 : 2);
-      (phase == 0 ? n_void : phase == 1 ? n_mortar : n_agg) += 1;
-      if (masked) {
-        const std::size_t ri = ks * rings + ring_of_px[i], si = ks * sectors + sector_of_px[i];
-        ring_all[ri] += 1;
-        sec_all[si] += 1;
-        if (phase == 0) {
-          ring_void[ri] += 1;
-          sec_void[si] += 1;
-        }
-      }
-    }
-    r.core_pixels = n_void + n_mortar + n_agg;
-    if (r.core_pixels > 0) {
-      r.void_fraction = static_cast<double>(n_void) / static_cast<double>(r.core_pixels);
-      r.mortar_fraction = static_cast<double>(n_mortar) / static_cast<double>(r.core_pixels);
-      r.aggregate_fraction = static_cast<double>(n_agg) / static_cast<double>(r.core_pixels);
-    }
-    all.push_back(r);
-  }
-  // Trim empty or partial end slices (their solid below half of the median).
-  int first = 0, last = stack.depth() - 1;
-  if (o.trim_ends) {
-    std::vector<double> solid;
-    for (const auto& r : all) solid.push_back(1.0 - r.void_fraction);
-    const double med = median(solid);
-    while (first < last && 1.0 - all[static_cast<std::size_t>(first)].void_fraction < 0.5 * med) ++first;
-    while (last > first && 1.0 - all[static_cast<std::size_t>(last)].void_fraction < 0.5 * med) --last;
-  }
-  out.first_kept = first;
-  out.last_kept = last;
-  out.slices.assign(all.begin() + first, all.begin() + last + 1);
-  // Rings and sectors over the kept slices.
-  auto over_kept = [&](const std::vector<double>& num, const std::vector<double>& den, int parts, std::vector<double>& result) {
-    for (int i = 0; i < parts; ++i) {
-      double a = 0.0, b = 0.0;
-      for (int k = first; k <= last; ++k) {
-        a += num[static_cast<std::size_t>(k) * parts + i];
-        b += den[static_cast<std::size_t>(k) * parts + i];
-      }
-      result.push_back(b > 0 ? a / b : 0.0);
-    }
-  };
-  if (masked) {
-    over_kept(ring_void, ring_all, rings, out.ring_void);
-    over_kept(sec_void, sec_all, sectors, out.sector_void);
-  }
-  // Binned profile and total, voxel-weighted.
-  const int n = static_cast<int>(out.slices.size());
-  const int bins = std::clamp(o.bins, 1, n);
-  out.binned_void.assign(static_cast<std::size_t>(bins), 0.0);
-  std::vector<double> bin_pixels(static_cast<std::size_t>(bins), 0.0);
-  double tv = 0, tp = 0;
-  for (int i = 0; i < n; ++i) {
-    const auto b = static_cast<std::size_t>(std::min(bins - 1, i * bins / n));
-    const auto& r = out.slices[static_cast<std::size_t>(i)];
-    out.binned_void[b] += r.void_fraction * r.core_pixels;
-    bin_pixels[b] += r.core_pixels;
-    tv += r.void_fraction * r.core_pixels;
-    tp += r.core_pixels;
-  }
-  for (int b = 0; b < bins; ++b) out.binned_void[b] = bin_pixels[b] > 0 ? out.binned_void[b] / bin_pixels[b] : 0.0;
-  out.total_void = tp > 0 ? tv / tp : 0.0;
   return out;
 }
 
+}  // namespace
+
 std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o) {
-  return phases_of(denoise(stack.read(k), o.denoise, stack.bits()), k, p, o);
+  return phases_of(denoise(stack.read(k), o.denoise, stack.bits()), k, p);
 }
 
-void write_overlay_png(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o,
-                       const std::filesystem::path& file) {
+void write_overlay_png(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o, const std::filesystem::path& file) {
   const Slice s = stack.read(k);
-  const auto phase = phases_of(denoise(s, o.denoise, stack.bits()), k, p, o);
+  const auto phase = phases_of(denoise(s, o.denoise, stack.bits()), k, p);
   cv::Mat img(s.height, s.width, CV_8UC3);
-  const double scale = stack.bits() == 8 ? 1.0 : 1.0 / 257.0;
+  // The grey shown: the specimen's range stretched to 0-255.
+  const double lo = p.range.hi > p.range.lo ? p.range.lo : 0.0, span = p.range.hi > p.range.lo ? p.range.hi - p.range.lo : top_grey(stack.bits());
   for (int y = 0; y < s.height; ++y) {
     for (int x = 0; x < s.width; ++x) {
-      const auto g = static_cast<std::uint8_t>(std::clamp(s.at(x, y) * scale, 0.0, 255.0));
+      const auto g = static_cast<std::uint8_t>(std::clamp((s.at(x, y) - lo) / span * 255.0, 0.0, 255.0));
       const std::uint8_t ph = phase[static_cast<std::size_t>(y) * s.width + x];
-      cv::Vec3b c(g, g, g);                                // aggregate and outside: the scan's grey
-      if (ph == 0) c = cv::Vec3b(40, 40, 220);              // void: red (BGR)
+      cv::Vec3b c(g, g, g);                                     // aggregate and outside: the scan's grey
+      if (ph == 0) c = cv::Vec3b(40, 40, 220);                  // void: red (BGR)
       if (ph == 1 && !p.two_phase) c = cv::Vec3b(0, 140, 255);  // mortar: orange
+      if (ph == kOutsideCore && !p.outside3d.empty() && in_section(p, x, y, s.width)) c = cv::Vec3b(g / 2, g / 2, 120);  // outer air or masked out
       img.at<cv::Vec3b>(y, x) = c;
     }
   }
   if (p.core.r > 0) {
-    cv::circle(img, cv::Point(static_cast<int>(p.core.cx), static_cast<int>(p.core.cy)), static_cast<int>(p.core.r - o.inset_px),
+    cv::circle(img, cv::Point(static_cast<int>(p.core.cx), static_cast<int>(p.core.cy)), static_cast<int>(p.core.r - p.inset_px),
                cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
   }
   std::filesystem::create_directories(file.parent_path());

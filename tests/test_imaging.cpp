@@ -4,6 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <catch2/catch.hpp>
 
@@ -15,6 +19,7 @@
 #include "imaging/phantom.h"
 #include "imaging/slice_stack.h"
 #include "imaging/thresholds.h"
+#include "imaging/uncertainty.h"
 #include "imaging/void_profile.h"
 
 using namespace pavetwin;
@@ -129,36 +134,101 @@ TEST_CASE("imaging: the core is found inside a container ring, and outside air i
 
 TEST_CASE("imaging: multi-level Otsu splits three grey populations at their valleys, on 8 and 16 bits", "[imaging]") {
   for (const int bits : {8, 16}) {
-    const double scale = bits == 8 ? 1.0 : 257.0;
-    Histogram h = make_histogram(0, bits == 8 ? 255 : 65535, bits == 8 ? 256 : 1024);
+    const double scale = bits == 8 ? 1.0 : 16.0;  // 16 bit: a 12-bit scan, one grey a bin
+    std::vector<std::uint64_t> levels(bits == 8 ? 256 : 65536, 0);
     std::mt19937_64 rng(1);
     for (const auto& [mean, n] : std::vector<std::pair<double, int>>{{40, 30000}, {120, 50000}, {200, 20000}}) {
       std::normal_distribution<double> g(mean * scale, 6 * scale);
-      for (int i = 0; i < n; ++i) add_to_histogram(h, static_cast<std::uint16_t>(std::clamp(g(rng), 0.0, 255.0 * scale)));
+      for (int i = 0; i < n; ++i) ++levels[static_cast<std::size_t>(std::lround(std::clamp(g(rng), 0.0, 255.0 * scale)))];
     }
-    const auto t = multi_otsu_3(h);
+    const GreyRange r = robust_range(levels);
+    CHECK(level_bin_width(r) == 1.0);
+    const GreyHistogram h = level_histogram(levels, r);
+    const auto t = otsu_thresholds(h, 3);
     // Each threshold lies in its valley, three standard deviations clear of both populations,
     // and the classes' peaks are the populations' means.
     CHECK(t[0] / scale > 40 + 3 * 6);
     CHECK(t[0] / scale < 120 - 3 * 6);
     CHECK(t[1] / scale > 120 + 3 * 6);
     CHECK(t[1] / scale < 200 - 3 * 6);
-    const auto peaks = class_peaks(h, {double(t[0]), double(t[1])});
+    const auto peaks = class_peaks(h, t);
     CHECK(peaks[0].grey / scale == Approx(40).margin(2));
     CHECK(peaks[1].grey / scale == Approx(120).margin(2));
     CHECK(peaks[2].grey / scale == Approx(200).margin(2));
-    const auto mid = midpoint_thresholds(h, peaks, {double(t[0]), double(t[1])});
+    std::vector<std::string> rules;
+    const auto mid = midpoint_thresholds(h, peaks, t, &rules);
     CHECK(mid[0] / scale == Approx(80).margin(2));
+    CHECK_THAT(rules[0], Contains("midpoint"));
     // A class without a peak of its own (a ramp) keeps Otsu's threshold.
-    Histogram ramp = make_histogram(0, bits == 8 ? 255 : 65535, bits == 8 ? 256 : 1024);
-    for (int v = 0; v < 200; ++v) {
-      for (int k = 0; k < (v < 60 ? 50 : v < 140 ? v : 2000); ++k) add_to_histogram(ramp, static_cast<std::uint16_t>(v * scale));
-    }
-    const auto rp = class_peaks(ramp, {60 * scale, 140 * scale});
-    CHECK(midpoint_thresholds(ramp, rp, {60 * scale, 140 * scale})[0] == Approx(60 * scale));
-    CHECK(otsu_threshold(h) / scale > 40);
+    GreyHistogram ramp = make_histogram(0, 256 * scale, 1.0);
+    for (int v = 0; v < 200; ++v) ramp.add(v * scale, v < 60 ? 50 : v < 140 ? v : 2000);
+    const std::vector<double> rt{60 * scale - 0.5, 140 * scale - 0.5};
+    CHECK(midpoint_thresholds(ramp, class_peaks(ramp, rt), rt)[0] == Approx(rt[0]));
+    CHECK(otsu_thresholds(h, 2)[0] / scale > 40);
   }
-  CHECK_THROWS_WITH(otsu_threshold(make_histogram(0, 255, 256)), Contains("empty"));
+  CHECK_THROWS_WITH(otsu_thresholds(make_histogram(0, 256, 1), 2), Contains("empty"));
+}
+
+TEST_CASE("imaging: thresholds on quantised greys lie in the gaps, where scikit-image's classes put them", "[imaging]") {
+  // Three populations stored in steps of 6 greys (a scan rescaled to 8 bits): every occupied level
+  // is a multiple of 6, the bins between are empty.
+  std::vector<std::uint64_t> levels(256, 0);
+  std::mt19937_64 rng(3);
+  for (const auto& [mean, n] : std::vector<std::pair<double, int>>{{60, 40000}, {130, 30000}, {190, 30000}}) {
+    std::normal_distribution<double> g(mean, 14);
+    for (int i = 0; i < n; ++i) ++levels[static_cast<std::size_t>(6 * std::lround(std::clamp(g(rng), 0.0, 252.0) / 6))];
+  }
+  const GreyRange r = robust_range(levels);
+  CHECK(r.grey_step == 6.0);
+  const GreyHistogram h = level_histogram(levels, r);
+  // Brute force over the occupied levels: the largest between-class variance (scikit-image's rule).
+  std::vector<double> g, c;
+  for (int v = 0; v < 256; ++v) {
+    if (levels[v]) g.push_back(v), c.push_back(static_cast<double>(levels[v]));
+  }
+  double best = -1, n = 0, m = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) n += c[i], m += c[i] * g[i];
+  std::size_t at0 = 0, at1 = 0;
+  for (std::size_t a = 0; a + 2 < g.size(); ++a) {
+    for (std::size_t b = a + 1; b + 1 < g.size(); ++b) {
+      double w[3] = {0, 0, 0}, s[3] = {0, 0, 0};
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const int k = i <= a ? 0 : i <= b ? 1 : 2;
+        w[k] += c[i];
+        s[k] += c[i] * g[i];
+      }
+      const double v = s[0] * s[0] / w[0] + s[1] * s[1] / w[1] + s[2] * s[2] / w[2];
+      if (v > best + 1e-9 * best) best = v, at0 = a, at1 = b;
+    }
+  }
+  const auto t = otsu_thresholds(h, 3);
+  CHECK(t[0] == Approx(0.5 * (g[at0] + 1 + g[at0 + 1])));  // the middle of the gap after the last void level
+  CHECK(t[1] == Approx(0.5 * (g[at1] + 1 + g[at1 + 1])));
+  // The refinement reads no dip in the empty bins between levels: the density per grey is smooth.
+  std::vector<std::string> rules;
+  const auto mid = midpoint_thresholds(h, class_peaks(h, t), t, &rules);
+  for (std::size_t i = 0; i < mid.size(); ++i) {
+    // Wherever it lands, a threshold sits in a gap, never on an occupied level.
+    CHECK(levels[static_cast<std::size_t>(std::floor(mid[i]))] == 0);
+    CHECK(std::fmod(mid[i], 6.0) == Approx(3.5).margin(1e-9));
+  }
+  // A shift by one level moves to the neighbouring gap: 6 greys.
+  CHECK(shift_by_levels(h, t[0], 1) - t[0] == Approx(6.0));
+  CHECK(shift_by_levels(h, t[0], -1) - t[0] == Approx(-6.0));
+}
+
+TEST_CASE("imaging: the robust grey range clips hot and dead pixels and keeps a 12-bit scan's own levels", "[imaging]") {
+  std::vector<std::uint64_t> levels(65536, 0);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(1800, 400);
+  for (int i = 0; i < 200000; ++i) ++levels[static_cast<std::size_t>(std::clamp(std::lround(g(rng)), 0L, 4095L))];
+  levels[65535] = 10;  // saturated
+  levels[0] += 7;      // dead
+  const GreyRange r = robust_range(levels);
+  CHECK(r.clipped_high == 10);
+  CHECK(r.hi < 5000);
+  CHECK(level_bin_width(r) == 1.0);
+  CHECK(r.levels > 2000);
 }
 
 TEST_CASE("imaging: stacks sort naturally, read MetaImage and raw, and refuse bad input by name", "[imaging]") {
@@ -272,6 +342,7 @@ TEST_CASE("grains: touching grains are split, counts within 5 %, volumes within 
   const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
   SegmentOptions so = known_core();
   so.method = ThresholdMethod::otsu2;
+  so.envelope = EnvelopeMode::off;  // grains in air: the air is the specimen's void here
   const VoidProfile p = segment_stack(stack, so);
   const GrainLabels g = label_grains(stack, p, so);
   CHECK(std::abs(static_cast<double>(g.grains.size()) - static_cast<double>(spheres.size())) <= 0.05 * spheres.size());
@@ -322,9 +393,9 @@ TEST_CASE("imaging: vertical and radial intensity drift are found and corrected 
   CHECK(worst(fixed) < 0.01);
   CHECK(std::abs(fixed.total_void - truth.total_void) < 0.005);
   // The drift found: the solid peak rises along the height by about the imposed 30 %.
-  REQUIRE(fixed.slice_solid_peak.size() == 40);
-  CHECK(fixed.slice_solid_peak.back() / fixed.slice_solid_peak.front() == Approx(1.15 / 0.85).epsilon(0.06));
-  CHECK(fixed.ring_solid_peak.back() > fixed.ring_solid_peak.front());
+  REQUIRE(fixed.drift.slice_solid_fit.size() == 40);
+  CHECK(fixed.drift.slice_solid_fit.back() / fixed.drift.slice_solid_fit.front() == Approx(1.15 / 0.85).epsilon(0.06));
+  CHECK(fixed.drift.ring_solid_fit.back() > fixed.drift.ring_solid_fit.front());
 }
 
 TEST_CASE("imaging: voids in 3D split into a percolating channel and an isolated pore", "[imaging][grains]") {
@@ -407,4 +478,203 @@ TEST_CASE("imaging: a single-slice stack segments, and a stack of one grey is re
   write_phantom({}, o, flat);
   CHECK_THROWS_WITH(segment_stack(SliceStack::open(flat, {.glob = "*.tif", .voxel_m = {}}), known_core()),
                     Contains("imaging_one_grey") && Contains("1 grey level") && Contains("no phases"));
+}
+
+namespace {
+
+// The small phantom with `change` applied, written and segmented with `so`: the worst per-slice
+// error against the truth over the kept slices, and the profile.
+struct PhantomRun {
+  VoidProfile profile;
+  PhantomTruth truth;
+  double worst = 0.0, mean_error = 0.0;
+};
+
+template <class Change>
+PhantomRun run_phantom(const std::string& name, Change&& change, const SegmentOptions& so, std::uint64_t seed = 11) {
+  const auto dir = fresh_dir(name);
+  PhantomOptions o = small_phantom();
+  change(o);
+  const double c = 0.5 * o.width * o.voxel_m;
+  PhantomRun r;
+  r.truth = write_phantom(random_spheres(300, seed, c, c, o.core_radius_m, o.depth * o.voxel_m), o, dir);
+  r.profile = segment_stack(SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}}), so);
+  double tv = 0, tn = 0;
+  for (const auto& s : r.profile.slices) {
+    r.worst = std::max(r.worst, std::abs(s.void_fraction - r.truth.void_fraction[static_cast<std::size_t>(s.index)]));
+    tv += r.truth.void_fraction[static_cast<std::size_t>(s.index)] * s.core_pixels;
+    tn += s.core_pixels;
+  }
+  r.mean_error = std::abs(r.profile.total_void - tv / tn);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("imaging: greys quantised in steps of 6 are segmented within 1 point per slice, the refinement no worse than Otsu", "[imaging]") {
+  auto six = [](PhantomOptions& o) { o.grey_step = 6; };
+  SegmentOptions so = known_core();
+  const PhantomRun refined = run_phantom("imaging_q6", six, so);
+  so.midpoint = false;
+  const PhantomRun otsu = run_phantom("imaging_q6", six, so);
+  CHECK(refined.worst < 0.01);
+  CHECK(refined.mean_error < 0.005);
+  CHECK(refined.mean_error <= otsu.mean_error + 1e-4);
+  CHECK(refined.profile.range.grey_step == 6.0);
+  for (const double t : refined.profile.thresholds) CHECK(std::fmod(t, 6.0) == Approx(3.5));  // in the gaps
+}
+
+TEST_CASE("imaging: a 12-bit scan in 16-bit files with ten hot pixels a slice: the core is found, the hot pixels clipped, the voids right",
+          "[imaging]") {
+  auto twelve = [](PhantomOptions& o) {
+    o.bits = 16;
+    o.full_scale = 4095;
+    o.hot_pixels = 10;
+  };
+  SegmentOptions found;  // the core found from the data
+  found.trim_ends = false;
+  const PhantomRun f = run_phantom("imaging_12bit_hot", twelve, found);
+  CHECK(f.profile.core.cx == Approx(60.0).margin(1.5));
+  CHECK(f.profile.core.r == Approx(54.0).margin(2.5));
+  // The voids against the truth over the whole specimen: its circle given.
+  const PhantomRun r = run_phantom("imaging_12bit_hot", twelve, known_core());
+  CHECK(r.profile.range.clipped_high > 0);
+  CHECK(r.profile.range.clipped_high >= 200);  // 10 a slice, 40 slices, 64 % of them inside the specimen
+  CHECK(r.profile.range.hi < 65535);
+  REQUIRE_FALSE(r.profile.warnings.empty());
+  CHECK_THAT(r.profile.warnings.front(), Contains("clipped") && Contains("saturated"));
+  CHECK(r.worst < 0.01);
+  CHECK(r.mean_error < 0.005);
+  // The thresholds sit on the scan's own grey resolution (one grey a bin), between the phases.
+  CHECK(r.profile.thresholds[0] > 40 * 4095 / 255.0);
+  CHECK(r.profile.thresholds[0] < 120 * 4095 / 255.0);
+}
+
+TEST_CASE("imaging: a vertical drift of 15 % on greys quantised in steps of 6 is corrected to within 1 point per slice", "[imaging][drift]") {
+  auto drifting = [](PhantomOptions& o) {
+    o.vertical_drift = 0.3;  // x 0.85 at the bottom to x 1.15 at the top
+    o.grey_step = 6;
+  };
+  SegmentOptions so = known_core();
+  const PhantomRun raw = run_phantom("imaging_drift_q6", drifting, so);
+  CHECK(raw.worst > 0.02);
+  so.correct_vertical_drift = true;
+  const PhantomRun fixed = run_phantom("imaging_drift_q6", drifting, so);
+  CHECK(fixed.worst < 0.01);
+  CHECK(fixed.mean_error < 0.005);
+  // The maps are smooth: no steps between neighbouring slices.
+  const auto& g = fixed.profile.drift.slice_gain;
+  for (std::size_t k = 1; k < g.size(); ++k) CHECK(std::abs(g[k] - g[k - 1]) < 0.02);
+  CHECK(g.front() / g.back() == Approx(1.15 / 0.85).epsilon(0.04));
+}
+
+TEST_CASE("imaging: the air above a free surface is not void: it is found in 3D and the slices above are left out", "[imaging][envelope]") {
+  auto surface = [](PhantomOptions& o) {
+    o.depth = 48;
+    o.surface_m = 30 * o.voxel_m;
+    o.surface_amplitude_m = 3 * o.voxel_m;
+  };
+  SegmentOptions so = known_core();
+  const PhantomRun r = run_phantom("imaging_surface", surface, so);
+  CHECK(r.profile.open_faces[1]);   // the top is air
+  CHECK_FALSE(r.profile.open_faces[0]);
+  CHECK(r.profile.outer_air_voxels > 0);
+  CHECK(r.profile.slices_low_cover >= 15);  // the 15 air slices above the surface's crests
+  CHECK(r.worst < 0.01);
+  CHECK(r.mean_error < 0.005);
+  // Without the envelope the air above reads as void.
+  so.envelope = EnvelopeMode::off;
+  const PhantomRun off = run_phantom("imaging_surface", surface, so);
+  CHECK(off.profile.total_void > r.profile.total_void + 0.1);
+}
+
+TEST_CASE("imaging: a core inside air: the found core leaves the air out; with no core the envelope finds the air around it", "[imaging][envelope]") {
+  SegmentOptions found;  // the default: the core found from the data
+  found.trim_ends = false;
+  const PhantomRun r = run_phantom("imaging_core_in_air", [](PhantomOptions&) {}, found);
+  CHECK(r.profile.core.r == Approx(54.0).margin(2.5));
+  // No air is counted: the void inside the found circle equals the void inside the true centre's
+  // circle of the same radius (the phantom's truth is over the whole cylinder, whose rim holds more
+  // void: the wall effect of a random packing).
+  SegmentOptions same = known_core();
+  same.circle_r = r.profile.core.r;
+  same.inset_px = found.inset_px;
+  const PhantomRun s = run_phantom("imaging_core_in_air", [](PhantomOptions&) {}, same);
+  CHECK(std::abs(r.profile.total_void - s.profile.total_void) < 0.005);
+  for (std::size_t k = 0; k < s.profile.slices.size(); ++k) {
+    CHECK(std::abs(r.profile.slices[k].void_fraction - s.profile.slices[k].void_fraction) < 0.01);
+  }
+  SegmentOptions none;
+  none.core = CoreMode::none;
+  none.trim_ends = false;
+  const PhantomRun n = run_phantom("imaging_core_in_air", [](PhantomOptions&) {}, none);
+  CHECK(n.profile.open_faces[2]);
+  // The air outside the specimen's 54 px circle in a 120 px frame: 5 239 px a slice.
+  const double air = (120.0 * 120.0 - M_PI * 54.0 * 54.0) * 40;
+  CHECK(static_cast<double>(n.profile.outer_air_voxels) > 0.98 * air);
+  // The rolling ball also takes the pores open to the lateral surface (measured: 3-5 points on this
+  // small phantom, whose rim is 4 % of its section): the documented cost of --core none here.
+  CHECK(n.worst < 0.06);
+}
+
+TEST_CASE("imaging: the uncertainty band holds every variant it names, none twice, all on the reported profile's voxels", "[imaging]") {
+  const auto dir = fresh_dir("imaging_band");
+  PhantomOptions o = small_phantom();
+  o.depth = 12;
+  o.grey_step = 6;
+  const double c = 0.5 * o.width * o.voxel_m;
+  write_phantom(random_spheres(120, 2, c, c, o.core_radius_m, o.depth * o.voxel_m), o, dir);
+  const auto stack = SliceStack::open(dir, {.glob = "*.tif", .voxel_m = {}});
+  SegmentOptions so = known_core();
+  so.trim_ends = true;
+  const VoidProfile p = segment_stack(stack, so);
+  const ProfileBand b = uncertainty_band(stack, so, p);
+  CHECK(b.variants.size() >= 10);
+  CHECK(b.contains(p.binned_void));
+  std::set<std::string> keys;
+  for (const auto& v : b.variants) {
+    CHECK(b.contains(v.binned));
+    keys.insert(fmt::format("{}|{}|{}", v.denoise, v.inset_px, fmt::join(v.thresholds, ",")));
+  }
+  CHECK(keys.size() == b.variants.size());
+  // The shifted variants move by at least one grey step (6).
+  for (const auto& v : b.variants) {
+    if (v.shift_levels == 0) continue;
+    const auto same = std::find_if(b.variants.begin(), b.variants.end(), [&](const auto& u) {
+      return u.shift_levels == 0 && u.method == v.method && u.denoise == v.denoise && u.inset_px == v.inset_px;
+    });
+    if (same != b.variants.end()) CHECK(std::abs(v.thresholds[0] - same->thresholds[0]) >= 6.0 - 1e-9);
+  }
+}
+
+TEST_CASE("imaging: a 3D mask stack keeps only its nonzero voxels in the specimen", "[imaging]") {
+  const auto dir = fresh_dir("imaging_mask3d");
+  const int n = 20, depth = 4;
+  std::string raw, mask;
+  for (int z = 0; z < depth; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        raw.push_back(static_cast<char>(y % 2 ? 40 : 160));
+        // The mask keeps the lower half of the first two slices and all of the last two.
+        mask.push_back(static_cast<char>(z >= 2 || y < 10 ? 1 : 0));
+      }
+  write_file_atomically(dir / "v.raw", raw);
+  write_file_atomically(dir / "v.mhd", "NDims = 3\nDimSize = 20 20 4\nElementType = MET_UCHAR\nElementDataFile = v.raw\n");
+  write_file_atomically(dir / "m.raw", mask);
+  write_file_atomically(dir / "m.mhd", "NDims = 3\nDimSize = 20 20 4\nElementType = MET_UCHAR\nElementDataFile = m.raw\n");
+  SegmentOptions so;
+  so.core = CoreMode::none;
+  so.trim_ends = false;
+  so.min_cover = 0.0;
+  so.method = ThresholdMethod::manual;
+  so.thresholds = {100.0};
+  so.mask_file = dir / "m.mhd";
+  const VoidProfile p = segment_stack(SliceStack::open(dir / "v.mhd"), so);
+  CHECK(p.slices[0].core_pixels == 200);
+  CHECK(p.slices[3].core_pixels == 400);
+  CHECK(p.total_void == Approx(0.5));
+  write_file_atomically(dir / "s.raw", mask.substr(0, 1200));
+  write_file_atomically(dir / "s.mhd", "NDims = 3\nDimSize = 20 20 3\nElementType = MET_UCHAR\nElementDataFile = s.raw\n");
+  so.mask_file = dir / "s.mhd";
+  CHECK_THROWS_WITH(segment_stack(SliceStack::open(dir / "v.mhd"), so), Contains("s.mhd") && Contains("20x20x3"));
 }
