@@ -130,6 +130,12 @@ void write_segmentation(const SegmentArgs& a, const imaging::SliceStack& stack, 
   j["method"] = p.method;
   j["thresholds"] = p.thresholds;
   j["threshold_rules"] = p.threshold_rules;
+  if (const auto r = stack.rescale()) {
+    std::vector<double> physical;
+    for (const double t : p.thresholds) physical.push_back(r->slope * t + r->intercept);
+    j["rescale"] = {{"slope", r->slope}, {"intercept", r->intercept}, {"unit", r->unit}};
+    j["thresholds_" + r->unit] = physical;
+  }
   j["otsu_thresholds"] = p.otsu_thresholds;
   j["phase_peaks"] = p.phase_peaks;
   j["grey_range"] = {{"lo", p.range.lo}, {"hi", p.range.hi}, {"quantile_0.1%", p.range.q_lo}, {"quantile_99.9%", p.range.q_hi},
@@ -333,7 +339,7 @@ int run_phantom(const PhantomArgs& a) {
 namespace {
 
 void add_stack_options(CLI::App* sub, SegmentArgs& a) {
-  sub->add_option("stack", a.stack, "folder of slices, multi-page TIFF, .mhd/.mha or .raw")->required();
+  sub->add_option("stack", a.stack, "folder of slices, DICOM series (folder or file), multi-page TIFF, .mhd/.mha or .raw")->required();
   sub->add_option("--out", a.out, "output folder");
   sub->add_option("--voxel", a.voxel, "voxel size with its unit, e.g. \"0.1 mm\" (default: the stack's metadata)");
   sub->add_option("--glob", a.glob, "file-name pattern in a folder, e.g. \"*.tif\"");

@@ -10,8 +10,10 @@ foreach(module core imgproc imgcodecs photo)
   list(APPEND OPENCV_MODULE_LIBS ${OPENCV_${module}_LIBRARY})
 endforeach()
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(GDCM REQUIRED)  # Debian's libgdcm-dev: DICOM series
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 add_library(twin_imaging
+  dicom_series.cpp
   drift.cpp
   envelope.cpp
   grains.cpp
@@ -23,5 +25,5 @@ add_library(twin_imaging
   void_profile.cpp
 )
 pavetwin_target(twin_imaging)
-target_link_libraries(twin_imaging PUBLIC twin_common PRIVATE ${OPENCV_MODULE_LIBS} OpenMP::OpenMP_CXX fmt::fmt Eigen3::Eigen ${VTK_LIBRARIES})
+target_link_libraries(twin_imaging PUBLIC twin_common PRIVATE ${OPENCV_MODULE_LIBS} OpenMP::OpenMP_CXX gdcmMSFF fmt::fmt Eigen3::Eigen ${VTK_LIBRARIES})
 target_include_directories(twin_imaging SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/errors.h"
+#include "imaging/dicom_series.h"
 
 namespace pavetwin::imaging {
 namespace {
@@ -123,7 +124,29 @@ SliceStack SliceStack::open(const std::filesystem::path& source, const StackOpti
   std::string ext = source.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   std::size_t total = 0;
+  auto open_dicom = [&](const std::vector<std::filesystem::path>& files) {
+    s.kind_ = Kind::dicom;
+    auto series = std::make_shared<DicomSeries>(open_dicom_series(source, files));
+    s.width_ = series->width;
+    s.height_ = series->height;
+    s.bits_ = 16;
+    total = series->frames > 1 ? static_cast<std::size_t>(series->frames) : series->files.size();
+    if (!o.voxel_m) s.voxel_m_ = series->voxel_m;
+    s.rescale_ = series->rescale;
+    s.dicom_ = std::move(series);
+  };
+  std::vector<std::filesystem::path> dicom_files;
   if (std::filesystem::is_directory(source)) {
+    for (const auto& e : std::filesystem::directory_iterator(source)) {
+      if (!e.is_regular_file() || (!o.glob.empty() && !glob_match(o.glob, e.path().filename().string()))) continue;
+      std::string x = e.path().extension().string();
+      std::transform(x.begin(), x.end(), x.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (x == ".dcm" || (!is_image_extension(x) && is_dicom_file(e.path()))) dicom_files.push_back(e.path());
+    }
+  }
+  if (!dicom_files.empty()) {
+    open_dicom(dicom_files);
+  } else if (std::filesystem::is_directory(source)) {
     s.kind_ = Kind::files;
     std::vector<std::string> names;
     std::vector<std::string> skipped;
@@ -151,6 +174,8 @@ SliceStack SliceStack::open(const std::filesystem::path& source, const StackOpti
     s.width_ = f.width;
     s.height_ = f.height;
     s.bits_ = bits_of(first);
+  } else if (ext == ".dcm" || is_dicom_file(source)) {
+    open_dicom({source});
   } else if (ext == ".mhd" || ext == ".mha" || ext == ".raw") {
     s.kind_ = Kind::raw;
     int bits = o.raw_bits;
@@ -232,7 +257,7 @@ SliceStack SliceStack::open(const std::filesystem::path& source, const StackOpti
     }
     total = s.pages_->size();
   } else {
-    throw InputError(fmt::format("{}: not a folder of slices, a multi-page TIFF, a .mhd/.mha or a .raw", source.string()));
+    throw InputError(fmt::format("{}: not a folder of slices, a multi-page TIFF, a DICOM series, a .mhd/.mha or a .raw", source.string()));
   }
   const int last = o.last < 0 ? static_cast<int>(total) - 1 : o.last;
   if (o.first < 0 || o.first > last || last >= static_cast<int>(total)) {
@@ -246,48 +271,63 @@ SliceStack SliceStack::open(const std::filesystem::path& source, const StackOpti
 
 std::string SliceStack::slice_name(int k) const {
   if (kind_ == Kind::files) return files_[static_cast<std::size_t>(first_ + k)].string();
+  if (kind_ == Kind::dicom && dicom_->frames == 1) return dicom_->files[static_cast<std::size_t>(first_ + k)].string();
   return fmt::format("{} slice {}", source_.string(), first_ + k);
 }
 
 Slice SliceStack::read(int k) const {
+  Slice s;
+  s.width = width_;
+  s.height = height_;
+  s.pixels.resize(static_cast<std::size_t>(width_) * height_);
+  read_into(k, s.pixels.data());
+  return s;
+}
+
+void SliceStack::read_into(int k, std::uint16_t* out) const {
   if (k < 0 || k >= depth()) throw InputError(fmt::format("{}: slice {} is outside 0..{}", name(), k, depth() - 1));
-  const std::size_t idx = static_cast<std::size_t>(first_ + k);
-  if (kind_ == Kind::pages) return (*pages_)[idx];
+  const std::size_t idx = static_cast<std::size_t>(first_ + k), n = static_cast<std::size_t>(width_) * height_;
+  auto copy = [&](const Slice& s) { std::copy(s.pixels.begin(), s.pixels.end(), out); };
+  if (kind_ == Kind::pages) return copy((*pages_)[idx]);
+  if (kind_ == Kind::dicom) return copy(read_dicom_slice(*dicom_, static_cast<int>(idx)));
   if (kind_ == Kind::files) {
     const auto& f = files_[idx];
     if (!std::filesystem::exists(f)) throw InputError(fmt::format("{}: slice is missing (deleted after the stack was opened)", f.string()));
     const cv::Mat m = cv::imread(f.string(), cv::IMREAD_UNCHANGED);
-    Slice s = to_slice(m, f.string());
-    if (s.width != width_ || s.height != height_) {
+    if (m.empty() || m.channels() != 1 || (m.depth() != CV_8U && m.depth() != CV_16U)) to_slice(m, f.string());  // throws the reason
+    if (m.cols != width_ || m.rows != height_) {
       throw InputError(fmt::format("{}: is {}x{}, the stack's first slice is {}x{}; a stack needs one size (crop or remove it)",
-                                   f.string(), s.width, s.height, width_, height_));
+                                   f.string(), m.cols, m.rows, width_, height_));
     }
     if (bits_of(m) != bits_) {
       throw InputError(fmt::format("{}: is {}-bit, the first slice is {}-bit; convert the stack to one bit depth", f.string(),
                                    bits_of(m), bits_));
     }
-    return s;
+    for (int y = 0; y < m.rows; ++y) {
+      std::uint16_t* row = out + static_cast<std::size_t>(y) * width_;
+      if (m.depth() == CV_8U) {
+        std::copy_n(m.ptr<std::uint8_t>(y), width_, row);
+      } else {
+        std::copy_n(m.ptr<std::uint16_t>(y), width_, row);
+      }
+    }
+    return;
   }
   std::ifstream in(raw_file_, std::ios::binary);
-  const std::size_t bytes = static_cast<std::size_t>(width_) * height_ * (bits_ / 8);
+  const std::size_t bytes = n * (bits_ / 8);
   in.seekg(static_cast<std::streamoff>(raw_offset_ + idx * bytes));
   std::vector<unsigned char> buf(bytes);
   if (!in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(bytes))) {
     throw InputError(fmt::format("{}: cannot read slice {} (file too short?)", raw_file_.string(), idx));
   }
-  Slice s;
-  s.width = width_;
-  s.height = height_;
-  s.pixels.resize(static_cast<std::size_t>(width_) * height_);
-  for (std::size_t i = 0; i < s.pixels.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     if (bits_ == 8) {
-      s.pixels[i] = buf[i];
+      out[i] = buf[i];
     } else {
       const unsigned a = buf[2 * i], b = buf[2 * i + 1];
-      s.pixels[i] = static_cast<std::uint16_t>(raw_big_endian_ ? (a << 8) | b : (b << 8) | a);
+      out[i] = static_cast<std::uint16_t>(raw_big_endian_ ? (a << 8) | b : (b << 8) | a);
     }
   }
-  return s;
 }
 
 double SliceStack::require_voxel_m(const std::string& what) const {

@@ -128,14 +128,18 @@ PartHistograms part_histograms(const Volume& v, const Section& sec, const VoidPr
   h.rings = rings;
   h.grid = level_histogram({}, r);
   h.counts.assign(static_cast<std::size_t>(v.depth) * rings * h.bins(), 0);
+  std::vector<std::uint32_t> bin_of(top_grey(v.bits) + 1);  // grey -> bin, clipped into the end bins
+  for (std::size_t g = 0; g < bin_of.size(); ++g) bin_of[g] = static_cast<std::uint32_t>(h.grid.bin_of(static_cast<double>(g)));
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < v.depth; ++k) {
     const std::size_t base = static_cast<std::size_t>(k) * v.plane();
+    std::uint32_t* slice = h.counts.data() + static_cast<std::size_t>(k) * rings * h.bins();
+    const bool any_out = !p.outside3d.empty();
     for (std::size_t i = 0; i < sec.px.size(); ++i) {
       const std::size_t at = base + sec.px[i];
-      if (outside(p, at)) continue;
-      const int ring = rings > 1 ? sec.dring[i] : 0;
-      ++h.counts[(static_cast<std::size_t>(k) * rings + ring) * h.bins() + h.grid.bin_of(v.voxels[at])];
+      if (any_out && p.outside3d[at]) continue;
+      const std::size_t ring = rings > 1 ? sec.dring[i] : 0;
+      ++slice[ring * h.bins() + bin_of[v.voxels[at]]];
     }
   }
   return h;
@@ -533,8 +537,13 @@ Volume load_volume(const SliceStack& stack, Denoise d, std::uint64_t max_bytes) 
 #pragma omp parallel for schedule(dynamic)
   for (int k = 0; k < v.depth; ++k) {
     try {
-      const Slice s = denoise(stack.read(k), d, v.bits);
-      std::copy(s.pixels.begin(), s.pixels.end(), v.voxels.begin() + static_cast<long>(k * v.plane()));
+      std::uint16_t* out = v.voxels.data() + static_cast<std::size_t>(k) * v.plane();
+      if (d == Denoise::none) {
+        stack.read_into(k, out);
+      } else {
+        const Slice s = denoise(stack.read(k), d, v.bits);
+        std::copy(s.pixels.begin(), s.pixels.end(), out);
+      }
     } catch (const std::exception& e) {
 #pragma omp critical
       if (error.empty()) error = e.what();

@@ -25,6 +25,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -115,12 +116,29 @@ struct VoidProfile {
 // A voxel's grey after the drift maps of `p` (slice k < 0: the radial map only).
 double corrected_grey(const VoidProfile& p, int k, int x, int y, double v);
 
+// An allocator that leaves new elements uninitialised (a volume is written in full right after).
+template <class T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 // The stack in memory, denoised: each slice read once (in parallel).
 struct Volume {
   int width = 0, height = 0, depth = 0, bits = 8;
   Denoise denoise = Denoise::none;
   std::string name;
-  std::vector<std::uint16_t> voxels;  // x fastest, then y, then the slice
+  std::vector<std::uint16_t, UninitialisedAllocator<std::uint16_t>> voxels;  // x fastest, then y, then the slice
   std::size_t plane() const { return static_cast<std::size_t>(width) * height; }
 };
 Volume load_volume(const SliceStack& stack, Denoise denoise, std::uint64_t max_bytes);

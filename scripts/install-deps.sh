@@ -10,7 +10,7 @@ packages=(
   # libraries (Debian's own; nothing vendored)
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-photo-dev
   libvtk9-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
-  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libgdcm-dev
   # tests
   catch2
 )

@@ -15,6 +15,7 @@
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
+#include "imaging/dicom_series.h"
 #include "imaging/grains.h"
 #include "imaging/phantom.h"
 #include "imaging/slice_stack.h"
@@ -677,4 +678,48 @@ TEST_CASE("imaging: a 3D mask stack keeps only its nonzero voxels in the specime
   write_file_atomically(dir / "s.mhd", "NDims = 3\nDimSize = 20 20 3\nElementType = MET_UCHAR\nElementDataFile = s.raw\n");
   so.mask_file = dir / "s.mhd";
   CHECK_THROWS_WITH(segment_stack(SliceStack::open(dir / "v.mhd"), so), Contains("s.mhd") && Contains("20x20x3"));
+}
+
+TEST_CASE("imaging: a DICOM series is read in position order with its spacing and rescale to HU", "[imaging][dicom]") {
+  const auto dir = fresh_dir("imaging_dicom");
+  const int w = 24, h = 20, n = 6;
+  // Signed CT numbers: air -1000 HU, a solid 1500 HU disc; stored = (HU - intercept) / slope.
+  const double slope = 0.5, intercept = -1024.0;
+  std::vector<std::vector<std::int16_t>> slices;
+  for (int k = 0; k < n; ++k) {
+    std::vector<std::int16_t> s(static_cast<std::size_t>(w * h));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double hu = (x - 12) * (x - 12) + (y - 10) * (y - 10) < 36 + 4 * k ? 1500.0 : -1000.0;
+        s[static_cast<std::size_t>(y * w + x)] = static_cast<std::int16_t>(std::lround((hu - intercept) / slope));
+      }
+    slices.push_back(s);
+  }
+  // File names in the reverse order of the positions: the positions must decide.
+  write_dicom_series(dir, slices, w, h, 0.2, slope, intercept, true);
+  const auto stack = SliceStack::open(dir);
+  REQUIRE(stack.depth() == n);
+  CHECK(stack.width() == w);
+  CHECK(stack.bits() == 16);
+  CHECK(stack.voxel_m().value() == Approx(0.2e-3));
+  REQUIRE(stack.rescale().has_value());
+  const Rescale r = *stack.rescale();
+  CHECK(r.unit == "HU");
+  auto hu = [&](int k, int x, int y) { return r.slope * stack.read(k).at(x, y) + r.intercept; };
+  CHECK(hu(0, 0, 0) == Approx(-1000.0));
+  CHECK(hu(0, 12, 10) == Approx(1500.0));
+  // The disc grows with the position: slice 5 is the last written, named IM0000.dcm.
+  long solid0 = 0, solid5 = 0;
+  for (const auto v : stack.read(0).pixels) solid0 += r.slope * v + r.intercept > 0;
+  for (const auto v : stack.read(5).pixels) solid5 += r.slope * v + r.intercept > 0;
+  CHECK(solid5 > solid0);
+  CHECK_THAT(stack.slice_name(5), Contains("IM0000.dcm"));
+  // A file of another series' size is refused by name.
+  write_dicom_series(dir / "other", {std::vector<std::int16_t>(static_cast<std::size_t>(10 * 10), 0)}, 10, 10, 0.2, 1.0, 0.0);
+  std::filesystem::copy_file(dir / "other" / "IM0000.dcm", dir / "odd.dcm");
+  CHECK_THAT(open_error(dir), Contains("odd.dcm") && (Contains("series") || Contains("size")));
+  std::filesystem::remove(dir / "odd.dcm");
+  // Corrupt slices are named.
+  write_file_atomically(dir / "bad.dcm", std::string(200, 'x'));
+  CHECK_THAT(open_error(dir), Contains("bad.dcm"));
 }
