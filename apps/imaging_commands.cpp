@@ -222,69 +222,92 @@ int run_grains(const SegmentArgs& a) {
   const auto stack = open_stack(a);
   const imaging::SegmentOptions o = segment_options(a);
   const imaging::VoidProfile p = imaging::segment_stack(stack, o);
+  for (const auto& w : p.warnings) spdlog::warn("{}", w);
   imaging::GrainOptions go;
   go.max_bytes = static_cast<std::uint64_t>(a.max_memory_gib * 1073741824.0);
+  go.h_voxels = a.seed_depth;
+  go.split = !a.components;
+  if (!(go.h_voxels > 0)) throw InputError("--seed-depth: the h-maxima depth must be positive (voxels of distance)");
   const imaging::GrainLabels g = imaging::label_grains(stack, p, o, go);
   spdlog::info("labelled grains of {} x {} x {} voxels in {:.2f} GiB", g.nx, g.ny, g.nz, g.bytes_needed / 1073741824.0);
-  const double h = stack.require_voxel_m("grain sizes in mm (and the gradation against Table 3)");
+  // Lengths in mm where the voxel size is known; voxel counts and pixels otherwise (no size is invented).
+  const auto voxel = stack.voxel_m();
   const std::filesystem::path out = a.out;
-  std::string csv = "grain,voxels,volume [mm^3],equivalent_diameter [mm],x [mm],y [mm],z [mm],long_axis [mm],"
-                    "intermediate_axis [mm],short_axis [mm],sieve_size [mm],cut_by_edge\n";
-  const double mm = h * 1e3;
+  const std::string labelling = go.split ? fmt::format("watershed on the 3D distance transform, h-maxima markers (seed depth h = {:g} voxels), 6-connected", go.h_voxels)
+                                         : "3D connected components (6-connected), no watershed split";
+  std::string csv = fmt::format("# grains: {}; phases: {}\n", labelling, p.method);
+  if (voxel) {
+    csv += "grain,voxels,volume [mm^3],equivalent_diameter [mm],x [mm],y [mm],z [mm],long_axis [mm],intermediate_axis [mm],short_axis [mm],"
+           "sieve_size [mm],cut_by_edge\n";
+  } else {
+    csv += "grain,voxels,equivalent_diameter_px,x_px,y_px,z_px,long_axis_px,intermediate_axis_px,short_axis_px,sieve_size_px,cut_by_edge\n";
+  }
+  const double mm = voxel ? *voxel * 1e3 : 1.0;
   for (const auto& gr : g.grains) {
-    csv += fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{}\n", gr.label, gr.voxels,
-                       gr.voxels * mm * mm * mm, gr.equivalent_diameter_px * mm, gr.centroid_px[0] * mm, gr.centroid_px[1] * mm,
-                       (gr.centroid_px[2] + g.first_slice) * mm, gr.axis_lengths_px[0] * mm, gr.axis_lengths_px[1] * mm,
+    if (voxel) csv += fmt::format("{},{},{:.4f},", gr.label, gr.voxels, gr.voxels * mm * mm * mm);
+    else csv += fmt::format("{},{},", gr.label, gr.voxels);
+    csv += fmt::format("{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{}\n", gr.equivalent_diameter_px * mm, gr.centroid_px[0] * mm,
+                       gr.centroid_px[1] * mm, (gr.centroid_px[2] + g.first_slice) * mm, gr.axis_lengths_px[0] * mm, gr.axis_lengths_px[1] * mm,
                        gr.axis_lengths_px[2] * mm, gr.sieve_px * mm, gr.touches_edge ? 1 : 0);
   }
   write_file_atomically(out / "grains.csv", csv);
-  // Gradation by volume (one density) of the grains not cut by an edge, per Table 3 coarse band.
-  const auto tables = paper::load_tables(paper::data_dir() / "paper");
-  std::string grad = "upper [mm],lower [mm],ct_share_of_coarse [%],table3_share_of_coarse [%],ct_grains\n";
-  double coarse_table = 0.0, coarse_ct = 0.0;
-  for (const auto& r : tables.aggregate_gradation) {
-    if (r.fraction == "coarse") coarse_table += r.retained;
-  }
-  for (const auto& gr : g.grains) {
-    if (!gr.touches_edge && gr.sieve_px * h >= 2e-3) coarse_ct += gr.voxels;
-  }
-  for (const auto& r : tables.aggregate_gradation) {
-    if (r.fraction != "coarse") continue;
-    double v = 0.0;
-    long count = 0;
-    for (const auto& gr : g.grains) {
-      const double sieve = gr.sieve_px * h;
-      if (gr.touches_edge || sieve < *r.lower_m || sieve >= *r.upper_m) continue;
-      v += gr.voxels;
-      ++count;
+  if (voxel) {
+    // Gradation by volume (one density) of the grains not cut by an edge, per Table 3 coarse band.
+    const double h = *voxel;
+    const auto tables = paper::load_tables(paper::data_dir() / "paper");
+    std::string grad = "upper [mm],lower [mm],ct_share_of_coarse [%],table3_share_of_coarse [%],ct_grains\n";
+    double coarse_table = 0.0, coarse_ct = 0.0;
+    for (const auto& r : tables.aggregate_gradation) {
+      if (r.fraction == "coarse") coarse_table += r.retained;
     }
-    grad += fmt::format("{:.1f},{:.1f},{:.3f},{:.3f},{}\n", *r.upper_m * 1e3, *r.lower_m * 1e3, coarse_ct > 0 ? 100 * v / coarse_ct : 0.0,
-                        100 * r.retained / coarse_table, count);
+    for (const auto& gr : g.grains) {
+      if (!gr.touches_edge && gr.sieve_px * h >= 2e-3) coarse_ct += gr.voxels;
+    }
+    for (const auto& r : tables.aggregate_gradation) {
+      if (r.fraction != "coarse") continue;
+      double v = 0.0;
+      long count = 0;
+      for (const auto& gr : g.grains) {
+        const double sieve = gr.sieve_px * h;
+        if (gr.touches_edge || sieve < *r.lower_m || sieve >= *r.upper_m) continue;
+        v += gr.voxels;
+        ++count;
+      }
+      grad += fmt::format("{:.1f},{:.1f},{:.3f},{:.3f},{}\n", *r.upper_m * 1e3, *r.lower_m * 1e3, coarse_ct > 0 ? 100 * v / coarse_ct : 0.0,
+                          100 * r.retained / coarse_table, count);
+    }
+    write_file_atomically(out / "gradation.csv", grad);
+  } else {
+    spdlog::warn("{}: the voxel size is not known: grains.csv holds voxel counts and pixels, and no gradation is written (give --voxel for mm)",
+                 stack.name());
   }
-  write_file_atomically(out / "gradation.csv", grad);
   // The voids in 3D: percolating against isolated, and the size of each cluster.
   const imaging::VoidConnectivity vc = imaging::void_connectivity(stack, p, o, go.max_bytes);
-  std::string voids = "cluster,voxels,volume [mm^3],equivalent_diameter [mm],percolates,touches_end\n";
+  std::string voids = voxel ? "cluster,voxels,volume [mm^3],equivalent_diameter [mm],percolates,touches_end\n"
+                            : "cluster,voxels,equivalent_diameter_px,percolates,touches_end\n";
   for (std::size_t i = 0; i < vc.clusters.size(); ++i) {
     const auto& c = vc.clusters[i];
-    voids += fmt::format("{},{},{:.4f},{:.4f},{},{}\n", i + 1, c.voxels, c.voxels * mm * mm * mm, c.equivalent_diameter_px * mm,
-                         c.percolates ? 1 : 0, c.touches_end ? 1 : 0);
+    if (voxel) voids += fmt::format("{},{},{:.4f},", i + 1, c.voxels, c.voxels * mm * mm * mm);
+    else voids += fmt::format("{},{},", i + 1, c.voxels);
+    voids += fmt::format("{:.4f},{},{}\n", c.equivalent_diameter_px * mm, c.percolates ? 1 : 0, c.touches_end ? 1 : 0);
   }
   write_file_atomically(out / "void_clusters.csv", voids);
-  imaging::write_labels_vti(g, h, out / "labels.vti");
+  imaging::write_labels_vti(g, voxel.value_or(1.0), out / "labels.vti");
   nlohmann::json j;
   j["stack"] = stack.name();
+  j["voxel_m"] = voxel ? nlohmann::json(*voxel) : nlohmann::json(nullptr);
   j["grains"] = g.grains.size();
   j["grains_cut_by_edge"] = std::count_if(g.grains.begin(), g.grains.end(), [](const auto& gr) { return gr.touches_edge; });
   j["memory_bytes"] = g.bytes_needed;
-  j["method"] = p.method + "; grains: watershed on the 3D distance transform, h-maxima markers (h = 1 voxel), 6-connected";
+  j["method"] = p.method + "; grains: " + labelling;
+  j["labelling"] = {{"watershed", go.split}, {"seed_depth_voxels", go.h_voxels}, {"min_voxels", go.min_voxels}};
   j["sieve_size"] = "intermediate principal axis of the equivalent ellipsoid";
   j["void_clusters"] = vc.clusters.size();
   j["void_percolating_fraction"] = vc.void_voxels > 0 ? double(vc.percolating_voxels) / vc.void_voxels : 0.0;
   j["void_isolated_fraction"] = vc.void_voxels > 0 ? double(vc.isolated_voxels) / vc.void_voxels : 0.0;
   write_file_atomically(out / "grains.json", j.dump(2) + "\n");
-  fmt::print("{}: {} grains ({} cut by an edge); grains.csv, gradation.csv, labels.vti in {}\n", stack.name(), g.grains.size(),
-             j["grains_cut_by_edge"].get<long>(), out.string());
+  fmt::print("{}: {} grains ({} cut by an edge); grains.csv, {}labels.vti in {}\n", stack.name(), g.grains.size(),
+             j["grains_cut_by_edge"].get<long>(), voxel ? "gradation.csv, " : "", out.string());
   return 0;
 }
 
@@ -388,6 +411,8 @@ void add_imaging_commands(CLI::App& app, Outcome& outcome) {
   gs->method = "otsu3";
   CLI::App* gr = app.add_subcommand("grains", "label the aggregate grains of a CT stack in 3D: sizes, axes, gradation, labels.vti");
   add_stack_options(gr, *gs);
+  gr->add_option("--seed-depth", gs->seed_depth, "h-maxima depth of the watershed's markers [voxels of distance]: deeper merges more");
+  gr->add_flag("--components", gs->components, "label plain 3D connected components (no watershed split): fast, touching grains merge");
   gr->callback([gs, &outcome] { outcome.exit_code = run_grains(*gs); });
 
   auto p = std::make_shared<PhantomArgs>();

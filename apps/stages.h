@@ -22,6 +22,8 @@ struct SegmentArgs {
   double inset = 2.0, envelope_radius = 8.0, min_cover = 0.99;
   bool no_trim = false, otsu_only = false, uncertainty = false, binary = false;
   double max_memory_gib = 8.0;
+  double seed_depth = 1.0;  // grains: the h-maxima depth [voxels]
+  bool components = false;  // grains: connected components only
 };
 int run_segment(const SegmentArgs& a);
 // The segmentation's outputs (profiles, summary.json, the band when asked, overlays) of a profile

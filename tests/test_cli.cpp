@@ -233,3 +233,45 @@ TEST_CASE("cli: a report of the scan alone lists the profile per method, the ban
   CHECK(half.code == 1);
   CHECK_THAT(half.output, Contains("--sim and --compare together"));
 }
+
+TEST_CASE("cli: grains without a voxel size counts voxels, states its seed depth, and labels components or a binary mask", "[cli][imaging]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pavetwin_cli_grains";
+  fs::remove_all(dir);
+  const auto ph = run("-q phantom --size 60 60 20 --voxel \"0.5 mm\" --count 25 --min-diameter 3 --max-diameter 5 --out " + (dir / "ph").string());
+  REQUIRE(ph.code == 0);
+  auto grains = [&](const std::string& extra, const std::string& out) {
+    const auto r = run("-q grains " + (dir / "ph").string() + " --glob \"slice_*.tif\" --core circle --core-circle 30 30 27 --envelope off " + extra +
+                       " --out " + (dir / out).string());
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    std::ifstream f(dir / out / "grains.csv");
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  };
+  const std::string plain = grains("--seed-depth 2", "g");
+  CHECK_THAT(plain, Contains("seed depth h = 2 voxels") && Contains("equivalent_diameter_px"));
+  CHECK_FALSE(fs::exists(dir / "g" / "gradation.csv"));
+  const std::string mm = grains("--voxel \"0.5 mm\"", "gmm");
+  CHECK_THAT(mm, Contains("volume [mm^3]") && Contains("h = 1 voxels"));
+  CHECK(fs::exists(dir / "gmm" / "gradation.csv"));
+  const std::string comp = grains("--components", "gc");
+  CHECK_THAT(comp, Contains("connected components"));
+  // A binary mask in (the aggregate cores of the phantom's spheres, written by the segmentation of
+  // the same stack would be circular: here a mask of two cubes), nonzero = aggregate.
+  std::string raw(static_cast<std::size_t>(20 * 20 * 10), '\0');
+  for (int z = 2; z < 8; ++z)
+    for (int y = 2; y < 8; ++y)
+      for (int x = 2; x < 8; ++x) {
+        raw[static_cast<std::size_t>((z * 20 + y) * 20 + x)] = 1;
+        raw[static_cast<std::size_t>((z * 20 + y + 10) * 20 + x + 10)] = 1;
+      }
+  fs::create_directories(dir / "mask");
+  std::ofstream(dir / "mask" / "m.raw", std::ios::binary) << raw;
+  std::ofstream(dir / "mask" / "m.mhd") << "NDims = 3\nDimSize = 20 20 10\nElementType = MET_UCHAR\nElementDataFile = m.raw\n";
+  const auto b = run("-q grains " + (dir / "mask" / "m.mhd").string() + " --binary --core none --no-trim --out " + (dir / "gb").string());
+  INFO(b.output);
+  REQUIRE(b.code == 0);
+  std::ifstream f(dir / "gb" / "grains.json");
+  const std::string js((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  CHECK_THAT(js, Contains("\"grains\": 2") && Contains("binary mask"));
+}
