@@ -1,6 +1,7 @@
 // `pavetwin segment` (CT stack -> phases and air-void profiles) and `pavetwin phantom` (a synthetic CT
 // stack of a random coated-sphere packing with its exact voids). Thin over imaging/.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -221,14 +222,19 @@ int run_segment(const SegmentArgs& a) {
 int run_grains(const SegmentArgs& a) {
   const auto stack = open_stack(a);
   const imaging::SegmentOptions o = segment_options(a);
-  const imaging::VoidProfile p = imaging::segment_stack(stack, o);
+  // The stack read once: segmented and labelled from memory.
+  const imaging::Volume volume = imaging::load_volume(stack, o.denoise, o.max_bytes);
+  const imaging::VoidProfile p = imaging::segment_volume(volume, o);
+  const auto phases = imaging::phase_volume(volume, p);
   for (const auto& w : p.warnings) spdlog::warn("{}", w);
   imaging::GrainOptions go;
   go.max_bytes = static_cast<std::uint64_t>(a.max_memory_gib * 1073741824.0);
   go.h_voxels = a.seed_depth;
   go.split = !a.components;
   if (!(go.h_voxels > 0)) throw InputError("--seed-depth: the h-maxima depth must be positive (voxels of distance)");
-  const imaging::GrainLabels g = imaging::label_grains(stack, p, o, go);
+  const auto t_label = std::chrono::steady_clock::now();
+  const imaging::GrainLabels g = imaging::label_grains(phases.data(), p, stack.width(), stack.height(), stack.name(), go);
+  const double label_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_label).count();
   spdlog::info("labelled grains of {} x {} x {} voxels in {:.2f} GiB", g.nx, g.ny, g.nz, g.bytes_needed / 1073741824.0);
   // Lengths in mm where the voxel size is known; voxel counts and pixels otherwise (no size is invented).
   const auto voxel = stack.voxel_m();
@@ -282,7 +288,10 @@ int run_grains(const SegmentArgs& a) {
                  stack.name());
   }
   // The voids in 3D: percolating against isolated, and the size of each cluster.
-  const imaging::VoidConnectivity vc = imaging::void_connectivity(stack, p, o, go.max_bytes);
+  const auto t_voids = std::chrono::steady_clock::now();
+  const imaging::VoidConnectivity vc =
+      imaging::void_connectivity(phases.data(), stack.width(), stack.height(), p.last_kept - p.first_kept + 1, stack.name(), go.max_bytes);
+  const double voids_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_voids).count();
   std::string voids = voxel ? "cluster,voxels,volume [mm^3],equivalent_diameter [mm],percolates,touches_end\n"
                             : "cluster,voxels,equivalent_diameter_px,percolates,touches_end\n";
   for (std::size_t i = 0; i < vc.clusters.size(); ++i) {
@@ -302,6 +311,7 @@ int run_grains(const SegmentArgs& a) {
   j["method"] = p.method + "; grains: " + labelling;
   j["labelling"] = {{"watershed", go.split}, {"seed_depth_voxels", go.h_voxels}, {"min_voxels", go.min_voxels}};
   j["sieve_size"] = "intermediate principal axis of the equivalent ellipsoid";
+  j["seconds"] = {{"labelling", label_s}, {"void_connectivity", voids_s}};
   j["void_clusters"] = vc.clusters.size();
   j["void_percolating_fraction"] = vc.void_voxels > 0 ? double(vc.percolating_voxels) / vc.void_voxels : 0.0;
   j["void_isolated_fraction"] = vc.void_voxels > 0 ? double(vc.isolated_voxels) / vc.void_voxels : 0.0;

@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "common/errors.h"
+#include "imaging/big_buffer.h"
 
 namespace pavetwin::imaging {
 namespace {
@@ -44,13 +44,44 @@ void dt_1d(const double* f, double* d, int n, int* v, double* z) {
 
 constexpr int kNeighbours[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
+// A bucket queue over distances quantised to 1/16 voxel, highest first, first in first out within
+// a bucket: O(1) a push and a pop where a binary heap pays O(log n). An item pushed above the
+// level being drained joins that level (a heap would pop it next as well).
+class BucketQueue {
+ public:
+  explicit BucketQueue(float top) : buckets_(static_cast<std::size_t>(std::max(0.0f, top) * kPerVoxel) + 2) {}
+  static constexpr float kPerVoxel = 16.0f;
+  std::size_t level(float v) const { return std::min(buckets_.size() - 1, static_cast<std::size_t>(std::max(0.0f, v) * kPerVoxel)); }
+  void push(float v, std::uint32_t i) { buckets_[std::min(level(v), current_)].push_back(i); }
+  // The next item, or false when every bucket is drained.
+  bool pop(std::uint32_t& i) {
+    while (true) {
+      auto& b = buckets_[current_];
+      if (head_ < b.size()) {
+        i = b[head_++];
+        return true;
+      }
+      std::vector<std::uint32_t>().swap(b);
+      head_ = 0;
+      if (current_ == 0) return false;
+      --current_;
+    }
+  }
+  std::size_t current() const { return current_; }
+
+ private:
+  std::vector<std::vector<std::uint32_t>> buckets_;
+  std::size_t current_ = buckets_.size() - 1, head_ = 0;
+};
+
 }  // namespace
 
 std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz) {
   // "No background yet" is a value above any squared distance in the volume.
   const double big = 4.0 * (double(nx) * nx + double(ny) * ny + double(nz) * nz) + 1.0;
-  std::vector<double> d(mask.size());
-  for (std::size_t i = 0; i < mask.size(); ++i) d[i] = mask[i] ? big : 0.0;
+  // Squared distances are integers: exact in a float up to 2^24 (volumes up to 2400 voxels across).
+  BigVector<float> d(mask.size());
+  for (std::size_t i = 0; i < mask.size(); ++i) d[i] = mask[i] ? static_cast<float>(big) : 0.0f;
   const int n = std::max({nx, ny, nz});
   std::vector<double> line(static_cast<std::size_t>(n)), out(static_cast<std::size_t>(n)), z(static_cast<std::size_t>(n) + 1);
   std::vector<int> v(static_cast<std::size_t>(n));
@@ -60,7 +91,7 @@ std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, in
   auto pass = [&](int len, auto&& at) {
     for (int i = 0; i < len; ++i) line[static_cast<std::size_t>(i)] = d[at(i)];
     dt_1d(line.data(), out.data(), len, v.data(), z.data());
-    for (int i = 0; i < len; ++i) d[at(i)] = out[static_cast<std::size_t>(i)];
+    for (int i = 0; i < len; ++i) d[at(i)] = static_cast<float>(out[static_cast<std::size_t>(i)]);
   };
   for (int zz = 0; zz < nz; ++zz)
     for (int y = 0; y < ny; ++y) pass(nx, [&](int i) { return idx(i, y, zz); });
@@ -68,52 +99,92 @@ std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, in
     for (int x = 0; x < nx; ++x) pass(ny, [&](int i) { return idx(x, i, zz); });
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) pass(nz, [&](int i) { return idx(x, y, i); });
-  std::vector<float> result(d.size());
-  for (std::size_t i = 0; i < d.size(); ++i) result[i] = static_cast<float>(std::min(d[i], big));
+  std::vector<float> result(d.begin(), d.end());
   return result;
 }
 
 std::int32_t connected_components(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz, std::vector<std::int32_t>& labels) {
-  const std::size_t n = mask.size();
+  // Two passes with union-find (the classical raster algorithm): provisional labels from the three
+  // neighbours already seen (x-1, y-1, z-1), unions where they meet; then every label replaced by
+  // its root, numbered in the order each component's first voxel is met (as a flood fill would).
+  const std::size_t n = mask.size(), row = static_cast<std::size_t>(nx), plane = row * ny;
   labels.assign(n, 0);
-  auto idx = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * ny + y) * nx + x; };
-  std::int32_t next = 0;
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!mask[i] || labels[i]) continue;
-    labels[i] = ++next;
-    todo.push_back(i);
-    while (!todo.empty()) {
-      const std::size_t p = todo.back();
-      todo.pop_back();
-      const int x = static_cast<int>(p % nx), y = static_cast<int>((p / nx) % ny), z = static_cast<int>(p / (static_cast<std::size_t>(nx) * ny));
-      for (const auto& d : kNeighbours) {
-        const int xx = x + d[0], yy = y + d[1], zz = z + d[2];
-        if (xx < 0 || yy < 0 || zz < 0 || xx >= nx || yy >= ny || zz >= nz) continue;
-        const std::size_t q = idx(xx, yy, zz);
-        if (mask[q] && !labels[q]) {
-          labels[q] = next;
-          todo.push_back(q);
+  std::vector<std::int32_t> parent{0};
+  auto find = [&](std::int32_t a) {
+    while (parent[static_cast<std::size_t>(a)] != a) {
+      parent[static_cast<std::size_t>(a)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
+      a = parent[static_cast<std::size_t>(a)];
+    }
+    return a;
+  };
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t start = z * plane + y * row;
+      for (int x = 0; x < nx; ++x) {
+        const std::size_t i = start + static_cast<std::size_t>(x);
+        if (!mask[i]) continue;
+        std::int32_t l = 0;
+        auto meet = [&](std::size_t j) {
+          if (!labels[j]) return;
+          const std::int32_t r = find(labels[j]);
+          if (!l) {
+            l = r;
+          } else if (r != l) {
+            const std::int32_t lo = std::min(r, l), hi = std::max(r, l);
+            parent[static_cast<std::size_t>(hi)] = lo;
+            l = lo;
+          }
+        };
+        if (x > 0) meet(i - 1);
+        if (y > 0) meet(i - row);
+        if (z > 0) meet(i - plane);
+        if (!l) {
+          l = static_cast<std::int32_t>(parent.size());
+          parent.push_back(l);
         }
+        labels[i] = l;
       }
     }
+  }
+  std::vector<std::int32_t> final(parent.size(), 0);
+  std::int32_t next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!labels[i]) continue;
+    const auto r = static_cast<std::size_t>(find(labels[i]));
+    if (!final[r]) final[r] = ++next;
+    labels[i] = final[r];
   }
   return next;
 }
 
+namespace {
+
+// The phases of the kept slices read slice by slice from the stack.
+std::vector<std::uint8_t> kept_phases(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment) {
+  std::vector<std::uint8_t> out;
+  for (int k = phases.first_kept; k <= phases.last_kept; ++k) {
+    const auto ph = phase_slice(stack, k, phases, segment);
+    out.insert(out.end(), ph.begin(), ph.end());
+  }
+  return out;
+}
+
+}  // namespace
+
 VoidConnectivity void_connectivity(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment,
                                    std::uint64_t max_bytes) {
-  const int nx = stack.width(), ny = stack.height(), nz = phases.last_kept - phases.first_kept + 1;
+  return void_connectivity(kept_phases(stack, phases, segment).data(), stack.width(), stack.height(), phases.last_kept - phases.first_kept + 1,
+                           stack.name(), max_bytes);
+}
+
+VoidConnectivity void_connectivity(const std::uint8_t* phase, int nx, int ny, int nz, const std::string& name, std::uint64_t max_bytes) {
   const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
   if (n * 5 > max_bytes) {
     throw InputError(fmt::format("{}: void connectivity in 3D needs {:.2f} GiB, above the limit of {:.2f} GiB; crop the stack",
-                                 stack.name(), n * 5 / 1073741824.0, max_bytes / 1073741824.0));
+                                 name, n * 5 / 1073741824.0, max_bytes / 1073741824.0));
   }
-  std::vector<std::uint8_t> mask(n, 0);
-  for (int z = 0; z < nz; ++z) {
-    const auto ph = phase_slice(stack, phases.first_kept + z, phases, segment);
-    for (std::size_t i = 0; i < ph.size(); ++i) mask[static_cast<std::size_t>(z) * ph.size() + i] = ph[i] == 0;
-  }
+  std::vector<std::uint8_t> mask(n);
+  for (std::size_t i = 0; i < n; ++i) mask[i] = phase[i] == 0;
   std::vector<std::int32_t> labels;
   const std::int32_t count = connected_components(mask, nx, ny, nz, labels);
   std::vector<long> voxels(static_cast<std::size_t>(count) + 1, 0);
@@ -143,9 +214,13 @@ VoidConnectivity void_connectivity(const SliceStack& stack, const VoidProfile& p
 }
 
 GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment, const GrainOptions& o) {
+  return label_grains(kept_phases(stack, phases, segment).data(), phases, stack.width(), stack.height(), stack.name(), o);
+}
+
+GrainLabels label_grains(const std::uint8_t* phase, const VoidProfile& phases, int nx, int ny, const std::string& name, const GrainOptions& o) {
   GrainLabels g;
-  g.nx = stack.width();
-  g.ny = stack.height();
+  g.nx = nx;
+  g.ny = ny;
   g.nz = phases.last_kept - phases.first_kept + 1;
   g.first_slice = phases.first_kept;
   const std::size_t n = static_cast<std::size_t>(g.nx) * g.ny * g.nz;
@@ -157,7 +232,7 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
     if (bytes > o.max_bytes) {
       throw InputError(fmt::format("{}: labelling grains in 3D needs {:.2f} GiB for {} x {} x {} voxels, above the limit of {:.2f} GiB; "
                                    "crop the stack (--first/--last) or raise --max-memory",
-                                   stack.name(), bytes / 1073741824.0, g.nx, g.ny, g.nz, o.max_bytes / 1073741824.0));
+                                   name, bytes / 1073741824.0, g.nx, g.ny, g.nz, o.max_bytes / 1073741824.0));
     }
   };
   refuse_above(n * 14);
@@ -168,7 +243,7 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
   // stack (grains there are cut).
   std::size_t grain_voxels = 0;
   for (int z = 0; z < g.nz; ++z) {
-    const auto ph = phase_slice(stack, phases.first_kept + z, phases, segment);
+    const std::uint8_t* ph = phase + static_cast<std::size_t>(z) * g.nx * g.ny;
     for (int y = 0; y < g.ny; ++y) {
       for (int x = 0; x < g.nx; ++x) {
         const std::size_t px = static_cast<std::size_t>(y) * g.nx + x;
@@ -192,15 +267,24 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
     std::vector<float> f = squared_distance_3d(mask, g.nx, g.ny, g.nz);
     for (auto& v : f) v = std::sqrt(v);
     // h-maxima: reconstruction by dilation of f - h under f; the domes f - R that reach h mark grains.
+    if (n >= (std::size_t{1} << 32)) throw InputError(fmt::format("{}: more than 2^32 voxels to label; crop the stack", name));
+    const float top = *std::max_element(f.begin(), f.end());
     std::vector<float> r(n, 0.0f);
-    using Item = std::pair<float, std::size_t>;
-    std::priority_queue<Item> pq;
+    BucketQueue pq(top);
     for (std::size_t i = 0; i < n; ++i) {
       if (!mask[i]) continue;
       r[i] = std::max(0.0f, f[i] - static_cast<float>(o.h_voxels));
-      pq.push({r[i], i});
+      pq.push(r[i], static_cast<std::uint32_t>(i));
     }
+    // A voxel off the frame's and the stack's faces (edge 0) has all six neighbours inside: offsets
+    // suffice; the others check their bounds.
+    const std::ptrdiff_t row = g.nx, plane = static_cast<std::ptrdiff_t>(g.nx) * g.ny;
+    const std::ptrdiff_t offsets[6] = {1, -1, row, -row, plane, -plane};
     auto visit = [&](std::size_t p, auto&& fn) {
+      if (!edge[p]) {
+        for (const std::ptrdiff_t d : offsets) fn(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + d));
+        return;
+      }
       const int x = static_cast<int>(p % g.nx), y = static_cast<int>((p / g.nx) % g.ny), z = static_cast<int>(p / (static_cast<std::size_t>(g.nx) * g.ny));
       for (const auto& d : kNeighbours) {
         const int xx = x + d[0], yy = y + d[1], zz = z + d[2];
@@ -208,20 +292,18 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
         fn(idx(xx, yy, zz));
       }
     };
-    while (!pq.empty()) {
-      const auto [val, p] = pq.top();
-      pq.pop();
-      if (val < r[p]) continue;
+    // The reconstruction is the same whatever the order of the updates (a fixed point); the queue
+    // only keeps the work near linear.
+    for (std::uint32_t p = 0; pq.pop(p);) {
       visit(p, [&](std::size_t q) {
         if (!mask[q]) return;
         const float cand = std::min(r[p], f[q]);
         if (cand > r[q]) {
           r[q] = cand;
-          pq.push({cand, q});
+          pq.push(cand, static_cast<std::uint32_t>(q));
         }
       });
     }
-    std::priority_queue<Item>().swap(pq);  // its storage is not needed by the flood below
     // Markers: connected domes of height h.
     const float tol = 1e-3f;
     std::vector<std::size_t> work;
@@ -241,20 +323,16 @@ GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, con
       }
     }
     std::vector<float>().swap(r);
-    // Seeded watershed on -f: flood the highest distances first; ties in arrival order.
-    using Flood = std::tuple<float, std::int64_t, std::size_t>;
-    std::priority_queue<Flood> flood;
-    std::int64_t order = 0;
+    // Seeded watershed on -f: flood the highest distances first (to 1/16 voxel); ties in arrival order.
+    BucketQueue flood(top);
     for (std::size_t i = 0; i < n; ++i) {
-      if (g.labels[i]) flood.push({f[i], -order++, i});
+      if (g.labels[i]) flood.push(f[i], static_cast<std::uint32_t>(i));
     }
-    while (!flood.empty()) {
-      const auto [fv, ord, p] = flood.top();
-      flood.pop();
+    for (std::uint32_t p = 0; flood.pop(p);) {
       visit(p, [&](std::size_t q) {
         if (mask[q] && !g.labels[q]) {
           g.labels[q] = g.labels[p];
-          flood.push({f[q], -order++, q});
+          flood.push(f[q], static_cast<std::uint32_t>(q));
         }
       });
     }

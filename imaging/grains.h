@@ -15,6 +15,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "imaging/slice_stack.h"
@@ -51,6 +52,9 @@ struct GrainLabels {
 
 GrainLabels label_grains(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment,
                          const GrainOptions& options = {});
+// The same from the phases of the kept slices (phase_volume()); `name` for messages.
+GrainLabels label_grains(const std::uint8_t* phase, const VoidProfile& profile, int nx, int ny, const std::string& name,
+                         const GrainOptions& options = {});
 
 // The squared exact Euclidean distance to the nearest background voxel (Felzenszwalb-Huttenlocher),
 // for a mask of nx*ny*nz bytes (nonzero = foreground). Exposed for tests.
@@ -74,6 +78,8 @@ struct VoidConnectivity {
   std::vector<VoidCluster> clusters;  // largest first
 };
 VoidConnectivity void_connectivity(const SliceStack& stack, const VoidProfile& phases, const SegmentOptions& segment,
+                                   std::uint64_t max_bytes = 8ull << 30);
+VoidConnectivity void_connectivity(const std::uint8_t* phase, int nx, int ny, int nz, const std::string& name,
                                    std::uint64_t max_bytes = 8ull << 30);
 
 // Labels as a ParaView image (.vti), with the voxel size as spacing (1 when unknown).

@@ -259,10 +259,19 @@ Counts classify(const Volume& v, const Section& sec, VoidProfile& p, const Segme
   c.ring_all = c.ring_void;
   c.sec_void.assign(static_cast<std::size_t>(v.depth) * sectors, 0.0);
   c.sec_all = c.sec_void;
+  // Without drift a grey's phase is the same everywhere: a lookup table; with drift, thresholds in
+  // raw greys per slice and drift ring.
+  const bool mapped = !p.drift.slice_gain.empty() || !p.drift.ring_gain.empty();
+  std::vector<std::uint8_t> phase_of(mapped ? 0 : top_grey(v.bits) + 1);
+  for (std::size_t g = 0; g < phase_of.size(); ++g) {
+    const double x = static_cast<double>(g);
+    phase_of[g] = static_cast<std::uint8_t>(x < p.thresholds[0] ? 0 : (p.two_phase || x < p.thresholds[1] ? 1 : 2));
+  }
+  const bool any_out = !p.outside3d.empty();
 #pragma omp parallel for schedule(dynamic)
   for (int k = first; k <= last; ++k) {
-    std::vector<std::array<double, 2>> traw(static_cast<std::size_t>(dr));
-    for (int r = 0; r < dr; ++r) {
+    std::vector<std::array<double, 2>> traw(mapped ? static_cast<std::size_t>(dr) : 0);
+    for (int r = 0; r < static_cast<int>(traw.size()); ++r) {
       for (std::size_t t = 0; t < 2; ++t) {
         double T = p.thresholds[std::min(t, p.thresholds.size() - 1)];
         if (!p.drift.slice_gain.empty()) T = (T - p.drift.slice_offset[static_cast<std::size_t>(k)]) / p.drift.slice_gain[static_cast<std::size_t>(k)];
@@ -271,23 +280,39 @@ Counts classify(const Volume& v, const Section& sec, VoidProfile& p, const Segme
       }
     }
     const std::size_t base = static_cast<std::size_t>(k) * v.plane(), ks = static_cast<std::size_t>(k);
+    const std::uint16_t* vox = v.voxels.data() + base;
+    const std::uint8_t* out3d = any_out ? p.outside3d.data() + base : nullptr;
     long counts[3] = {0, 0, 0};
-    for (std::size_t i = 0; i < sec.px.size(); ++i) {
-      const std::size_t at = base + sec.px[i];
-      if (outside(p, at)) continue;
-      const double g = v.voxels[at];
-      const auto& t = traw[sec.dring[i]];
-      const int phase = g < t[0] ? 0 : (p.two_phase || g < t[1] ? 1 : 2);
+    std::vector<long> ring_void(masked ? rings : 0, 0), ring_all(ring_void), sec_void(masked ? sectors : 0, 0), sec_all(sec_void);
+    const std::size_t n = sec.px.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t px = sec.px[i];
+      if (any_out && out3d[px]) continue;
+      const std::uint16_t g = vox[px];
+      int phase;
+      if (mapped) {
+        const auto& t = traw[sec.dring[i]];
+        phase = g < t[0] ? 0 : (p.two_phase || g < t[1] ? 1 : 2);
+      } else {
+        phase = phase_of[g];
+      }
       ++counts[phase];
       if (masked) {
-        const std::size_t ri = ks * rings + sec.ring[i], si = ks * sectors + sec.sector[i];
-        c.ring_all[ri] += 1;
-        c.sec_all[si] += 1;
+        ++ring_all[sec.ring[i]];
+        ++sec_all[sec.sector[i]];
         if (phase == 0) {
-          c.ring_void[ri] += 1;
-          c.sec_void[si] += 1;
+          ++ring_void[sec.ring[i]];
+          ++sec_void[sec.sector[i]];
         }
       }
+    }
+    for (int r = 0; masked && r < rings; ++r) {
+      c.ring_void[ks * rings + r] = static_cast<double>(ring_void[r]);
+      c.ring_all[ks * rings + r] = static_cast<double>(ring_all[r]);
+    }
+    for (int r = 0; masked && r < sectors; ++r) {
+      c.sec_void[ks * sectors + r] = static_cast<double>(sec_void[r]);
+      c.sec_all[ks * sectors + r] = static_cast<double>(sec_all[r]);
     }
     SliceResult& r = c.all[ks];
     r.index = k;
@@ -672,6 +697,38 @@ std::vector<std::uint8_t> phases_of(const Slice& s, int k, const VoidProfile& p)
 }
 
 }  // namespace
+
+BigVector<std::uint8_t> phase_volume(const Volume& v, const VoidProfile& p) {
+  const int nz = p.last_kept - p.first_kept + 1;
+  BigVector<std::uint8_t> out(v.plane() * static_cast<std::size_t>(nz));
+  const bool mapped = !p.drift.slice_gain.empty() || !p.drift.ring_gain.empty();
+  std::vector<std::uint8_t> phase_of(mapped ? 0 : top_grey(v.bits) + 1);
+  for (std::size_t g = 0; g < phase_of.size(); ++g) {
+    const double x = static_cast<double>(g);
+    phase_of[g] = static_cast<std::uint8_t>(x < p.thresholds[0] ? 0 : (p.two_phase || x < p.thresholds[1] ? 1 : 2));
+  }
+  std::vector<std::uint8_t> section(v.plane());
+  for (int y = 0; y < v.height; ++y) {
+    for (int x = 0; x < v.width; ++x) section[static_cast<std::size_t>(y) * v.width + x] = in_section(p, x, y, v.width);
+  }
+#pragma omp parallel for schedule(static)
+  for (int z = 0; z < nz; ++z) {
+    const int k = p.first_kept + z;
+    const std::size_t base = static_cast<std::size_t>(k) * v.plane();
+    std::uint8_t* o = out.data() + static_cast<std::size_t>(z) * v.plane();
+    for (std::size_t i = 0; i < v.plane(); ++i) {
+      if (!section[i] || outside(p, base + i)) {
+        o[i] = kOutsideCore;
+      } else if (!mapped) {
+        o[i] = phase_of[v.voxels[base + i]];
+      } else {
+        const double g = corrected_grey(p, k, static_cast<int>(i % v.width), static_cast<int>(i / v.width), v.voxels[base + i]);
+        o[i] = static_cast<std::uint8_t>(g < p.thresholds[0] ? 0 : (p.two_phase || g < p.thresholds[1] ? 1 : 2));
+      }
+    }
+  }
+  return out;
+}
 
 std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const VoidProfile& p, const SegmentOptions& o) {
   return phases_of(denoise(stack.read(k), o.denoise, stack.bits()), k, p);

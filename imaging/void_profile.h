@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "imaging/big_buffer.h"
 #include "imaging/drift.h"
 #include "imaging/slice_stack.h"
 #include "imaging/thresholds.h"
@@ -116,29 +117,12 @@ struct VoidProfile {
 // A voxel's grey after the drift maps of `p` (slice k < 0: the radial map only).
 double corrected_grey(const VoidProfile& p, int k, int x, int y, double v);
 
-// An allocator that leaves new elements uninitialised (a volume is written in full right after).
-template <class T>
-struct UninitialisedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitialisedAllocator<U>;
-  };
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-
 // The stack in memory, denoised: each slice read once (in parallel).
 struct Volume {
   int width = 0, height = 0, depth = 0, bits = 8;
   Denoise denoise = Denoise::none;
   std::string name;
-  std::vector<std::uint16_t, UninitialisedAllocator<std::uint16_t>> voxels;  // x fastest, then y, then the slice
+  BigVector<std::uint16_t> voxels;  // x fastest, then y, then the slice
   std::size_t plane() const { return static_cast<std::size_t>(width) * height; }
 };
 Volume load_volume(const SliceStack& stack, Denoise denoise, std::uint64_t max_bytes);
@@ -155,6 +139,10 @@ VoidProfile resegment(const Volume& volume, const SegmentOptions& options, const
 // two-phase segmentation), 2 aggregate, 255 outside the specimen. Row-major, width x height.
 std::vector<std::uint8_t> phase_slice(const SliceStack& stack, int k, const VoidProfile& profile, const SegmentOptions& options);
 inline constexpr std::uint8_t kOutsideCore = 255;
+
+// Phases of the kept slices [first_kept, last_kept] of a volume, as phase_slice() gives them,
+// computed in parallel from memory: nx * ny * (kept slices), x fastest.
+BigVector<std::uint8_t> phase_volume(const Volume& volume, const VoidProfile& profile);
 
 // The core of one slice (cylinder mode's per-slice step), for tests and overlays.
 std::optional<CoreCircle> detect_core_in_slice(const Slice& s, double solid_threshold);

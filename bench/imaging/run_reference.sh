@@ -7,7 +7,9 @@
 #      threshold_otsu, the largest per-slice difference and the means;
 #   B. speed and peak memory of read + threshold + profile on volumes made here by NumPy (not by
 #      pavetwin's phantom): 512^3 voxels, 16-bit files holding 12-bit values and 8-bit, three grey
-#      populations with noise; best of N runs, alternating; wall time of the whole process.
+#      populations with noise; best of N runs, alternating; wall time of the whole process;
+#   C. grains: distance transform + h-maxima markers + watershed, and connected components alone, on
+#      the first half of the 16-bit volume (size/2 slices) against bench/imaging/skimage_grains.py.
 # Writes bench/results/imaging_reference.md. Usage: bash bench/imaging/run_reference.sh [runs, default 3] [size, default 512]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -64,9 +66,27 @@ for i in $(seq 1 "$runs"); do
   done
 done
 
-"$py" - "$work" "$csv" "$runs" "$size" "$(nproc)" > "$out" <<'PY'
+# C. grains on the first size/2 slices of the 16-bit volume
+half=$((size / 2))
+mkdir -p "$work/half"
+for k in $(seq 0 $((half - 1))); do ln -s "$work/vol16/$(printf 'slice_%04d.tif' "$k")" "$work/half/"; done
+gcsv=$work/grains.csv
+echo "tool,run,what,seconds,whole_s,peak_MiB,grains" > "$gcsv"
+for i in $(seq 1 "$runs"); do
+  for what in watershed components; do
+    flag=""; [[ $what == components ]] && flag="--components"
+    /usr/bin/time -f "%e %M" -o "$work/t" "$exe" -q grains "$work/half" --core none --no-trim --envelope off --method otsu2 $flag --out "$work/g" > /dev/null 2>&1
+    read -r sec kb < "$work/t"
+    "$py" -c "import json,sys; j=json.load(open(sys.argv[1])); print(f\"pavetwin,$i,$what,{j['seconds']['labelling']:.3f},$sec,$((kb / 1024)),{j['grains']}\")" "$work/g/grains.json" >> "$gcsv"
+  done
+  /usr/bin/time -f "%e %M" -o "$work/t" "$py" bench/imaging/skimage_grains.py "$work/half" > "$work/skg.json"
+  read -r sec kb < "$work/t"
+  "$py" -c "import json,sys; j=json.load(open(sys.argv[1])); s=j['seconds']; print(f\"scikit-image,$i,watershed,{j['distance_markers_watershed']:.3f},$sec,$((kb / 1024)),{j['grains']}\"); print(f\"scikit-image,$i,components,{s['components']:.3f},$sec,$((kb / 1024)),{j['components']}\")" "$work/skg.json" >> "$gcsv"
+done
+
+"$py" - "$work" "$csv" "$runs" "$size" "$(nproc)" "$gcsv" > "$out" <<'PY'
 import csv, json, sys
-work, speed, runs, size, cores = sys.argv[1:6]
+work, speed, runs, size, cores, grains = sys.argv[1:7]
 def per_slice(path, col):
     return [float(r[col]) for r in csv.DictReader(open(path))]
 print("# Imaging against scikit-image: agreement on real CT, speed and memory\n")
@@ -100,5 +120,20 @@ for bits in ("16", "8"):
     label = "16-bit files, 12-bit values" if bits == "16" else "8-bit"
     print(f"| {label} | {float(a['seconds']):.2f} | {float(b['seconds']):.2f} | {float(b['seconds']) / float(a['seconds']):.2f}x | "
           f"{a['peak_MiB']} | {b['peak_MiB']} | {100 * float(a['void']):.3f} / {100 * float(b['void']):.3f} |")
+g = list(csv.DictReader(open(grains)))
+print(f"\n## Grains: labelling of {int(size) // 2} x {size}^2 voxels (the 16-bit volume's first half), best of {runs}\n")
+print("pavetwin: `grains --method otsu2` (the solid), its labelling time from grains.json (mask, distance transform, h-maxima, "
+      "watershed, statistics); scikit-image: distance_transform_edt + h_maxima (6-connected) + label + watershed, and label alone. "
+      "The whole command (pavetwin: read, segment, label, void clusters, labels.vti) beside it.\n")
+print("| step | pavetwin [s] | scikit-image [s] | speed-up | pavetwin whole command [s] | scikit-image whole script [s] | peak MiB pavetwin / scikit-image | grains pavetwin / scikit-image |")
+print("|---|---|---|---|---|---|---|---|")
+for what, label in (("watershed", "distance transform + markers + watershed"), ("components", "3D connected components only")):
+    def best(tool):
+        return min((r for r in g if r["tool"] == tool and r["what"] == what), key=lambda r: float(r["seconds"]))
+    a, b = best("pavetwin"), best("scikit-image")
+    print(f"| {label} | {float(a['seconds']):.2f} | {float(b['seconds']):.2f} | {float(b['seconds']) / float(a['seconds']):.1f}x | "
+          f"{float(a['whole_s']):.2f} | {float(b['whole_s']):.2f} | {a['peak_MiB']} / {b['peak_MiB']} | {a['grains']} / {b['grains']} |")
+print("\nGrain counts differ where the methods do: pavetwin drops grains under 8 voxels and floods ties in arrival order "
+      "on distances quantised to 1/16 voxel; the components agree where both label every component.")
 PY
 cat "$out"
