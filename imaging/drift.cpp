@@ -135,6 +135,7 @@ GreyHistogram corrected_histogram(const PartHistograms& parts, const DriftMaps& 
     }
   }
   GreyHistogram h = make_histogram(std::floor(lo), std::ceil(hi) + g.width, g.width);
+  h.grey_step = g.grey_step;
   for (int k = first; k <= last; ++k) {
     for (int r = 0; r < parts.rings; ++r) {
       const std::uint32_t* c = parts.part(k, r);

@@ -85,6 +85,7 @@ double level_bin_width(const GreyRange& r) { return std::max(1.0, std::ceil((r.h
 GreyHistogram level_histogram(const std::vector<std::uint64_t>& level_counts, const GreyRange& r) {
   GreyHistogram h = make_histogram(r.lo, r.hi + 1.0, level_bin_width(r));
   h.centre_at = (h.width - 1.0) / (2.0 * h.width);
+  h.grey_step = r.grey_step;
   for (std::size_t g = 0; g < level_counts.size(); ++g) {
     if (level_counts[g]) h.add(static_cast<double>(g), level_counts[g]);  // clipped: into the end bins
   }
@@ -142,32 +143,36 @@ std::size_t gap_below(const Levels& l, double t) {
   return std::clamp<std::size_t>(above == 0 ? 0 : above - 1, 0, l.size() >= 2 ? l.size() - 2 : 0);
 }
 
-// Smoothed density per grey at each occupied level: a level's count over the grey span it stands
-// for (half-way to its neighbours), averaged over the levels within a window of
-// +-max(1 grey step, range / 256, the levels that hold 10 000 voxels on average / 2).
-std::vector<double> smoothed_density(const GreyHistogram& h, const Levels& l) {
+// Smoothed density per grey at each occupied level: the counts of the levels within a window over
+// the grey span they stand for (each level's span reaches half-way to its neighbours), so a
+// quantisation gap is no dip and a comb of drift-corrected levels reads like the raw data. The
+// window is +-max(1 grey step, range / 256, the steps that hold 10 000 voxels on average / 2)
+// (`narrow`: half of that, at least half a step: for locating a peak inside the wide one).
+std::vector<double> smoothed_density(const GreyHistogram& h, const Levels& l, bool narrow = false) {
   const std::size_t n = l.size();
-  std::vector<double> d(n, 0.0), s(n, 0.0);
+  std::vector<double> span(n, h.width), s(n, 0.0);
   if (n == 0) return s;
   if (n == 1) return {l.count[0] / h.width};
   std::vector<double> steps;
   for (std::size_t i = 0; i < n; ++i) {
     const double lo = i == 0 ? l.grey[0] - 0.5 * (l.grey[1] - l.grey[0]) : 0.5 * (l.grey[i - 1] + l.grey[i]);
     const double hi = i + 1 == n ? l.grey[i] + 0.5 * (l.grey[i] - l.grey[i - 1]) : 0.5 * (l.grey[i] + l.grey[i + 1]);
-    d[i] = l.count[i] / std::max(hi - lo, h.width);
+    span[i] = std::max(hi - lo, h.width);
     if (i > 0) steps.push_back(l.grey[i] - l.grey[i - 1]);
   }
   std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
-  const double step = steps[steps.size() / 2];
-  // Wide enough that a window holds some 10 000 voxels on average (counting noise of about 1 %).
-  const double per_level = l.w[n] / static_cast<double>(n);
-  const double half = std::max({step, (l.grey.back() - l.grey.front()) / 256.0, 0.5 * std::ceil(1e4 / per_level) * step});
+  const double step = std::max(steps[steps.size() / 2], h.grey_step);
+  // Counting noise of about 1 %: the count per grey step of the range (a comb is not finer data).
+  const double range = std::max(l.grey.back() - l.grey.front(), step);
+  const double noise = 0.5 * std::ceil(1e4 / (l.w[n] / (range / step))) * step;
+  const double wide = std::max({step, range / 256.0, noise});
+  const double half = narrow ? std::max(0.5 * step, 0.5 * wide) : wide;
   std::size_t a = 0, b = 0;
-  double sum = 0.0;
+  double count = 0.0, width = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    while (b < n && l.grey[b] <= l.grey[i] + half) sum += d[b++];
-    while (l.grey[a] < l.grey[i] - half) sum -= d[a++];
-    s[i] = sum / static_cast<double>(b - a);
+    while (b < n && l.grey[b] <= l.grey[i] + half) count += l.count[b], width += span[b], ++b;
+    while (l.grey[a] < l.grey[i] - half) count -= l.count[a], width -= span[a], ++a;
+    s[i] = count / width;
   }
   return s;
 }
@@ -211,11 +216,26 @@ std::vector<double> otsu_thresholds(const GreyHistogram& h, int classes) {
 
 std::vector<ClassPeak> class_peaks(const GreyHistogram& h, const std::vector<double>& thresholds) {
   const Levels l = levels_of(h);
-  const std::vector<double> s = smoothed_density(h, l);
+  const std::vector<double> s = smoothed_density(h, l), fine = smoothed_density(h, l, true);
   std::vector<ClassPeak> peaks(thresholds.size() + 1);
+  auto class_of = [&](std::size_t i) {
+    return static_cast<std::size_t>(std::upper_bound(thresholds.begin(), thresholds.end(), l.grey[i]) - thresholds.begin());
+  };
   for (std::size_t i = 0; i < l.size(); ++i) {
-    const auto c = static_cast<std::size_t>(std::upper_bound(thresholds.begin(), thresholds.end(), l.grey[i]) - thresholds.begin());
+    const auto c = class_of(i);
     if (s[i] > peaks[c].density) peaks[c] = {l.grey[i], s[i], static_cast<long>(i)};
+  }
+  // The peak's grey from the narrower smoothing, near the wide peak and in its class: a wide window
+  // pulls the mode of a skewed peak (the partial-volume flank) towards its heavy side.
+  for (std::size_t c = 0; c < peaks.size(); ++c) {
+    if (peaks[c].level < 0) continue;
+    const double around = peaks[c].grey;
+    double best = -1.0;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      if (class_of(i) != c || std::abs(l.grey[i] - around) > 2.0 * h.grey_step + 2.0 * h.width || fine[i] <= best) continue;
+      best = fine[i];
+      peaks[c].grey = l.grey[i];
+    }
   }
   return peaks;
 }
@@ -250,8 +270,18 @@ std::vector<double> midpoint_thresholds(const GreyHistogram& h, const std::vecto
 
 double shift_by_levels(const GreyHistogram& h, double t, int steps) {
   const Levels l = levels_of(h);
-  if (l.size() < 2) return t;
-  const long j = std::clamp<long>(static_cast<long>(gap_below(l, t)) + steps, 0, static_cast<long>(l.size()) - 2);
+  if (l.size() < 2 || steps == 0) return t;
+  // One level is one grey step at least: on a comb of drift-corrected levels, as many gaps as that takes.
+  const double step = std::max(h.grey_step, h.width);
+  const long from = static_cast<long>(gap_below(l, t)), dir = steps > 0 ? 1 : -1, last = static_cast<long>(l.size()) - 2;
+  long j = from;
+  for (int moved = 0; moved < std::abs(steps); ++moved) {
+    const double start = gap_middle(h, l, static_cast<std::size_t>(j));
+    do {
+      j += dir;
+    } while (j > 0 && j < last && std::abs(gap_middle(h, l, static_cast<std::size_t>(j)) - start) < 0.999 * step);
+    j = std::clamp<long>(j, 0, last);
+  }
   return gap_middle(h, l, static_cast<std::size_t>(j));
 }
 

@@ -31,6 +31,10 @@ struct GreyHistogram {
   // Where a bin's values lie on average, in bin widths from its lower edge: 0.5 for continuous
   // greys, (w - 1) / 2w for integer greys (a bin of one grey holds exactly its lower edge).
   double centre_at = 0.5;
+  // The grey resolution of the data counted (0: the spacing of the occupied bins). A histogram of
+  // drift-corrected greys keeps the raw data's step: its mapped levels make a dense comb whose
+  // spacing is no resolution, and the peak density is smoothed over at least this step.
+  double grey_step = 0.0;
   std::vector<std::uint64_t> counts;
   double edge(std::size_t b) const { return lo + static_cast<double>(b) * width; }
   double centre(std::size_t b) const { return lo + (static_cast<double>(b) + centre_at) * width; }
@@ -71,7 +75,8 @@ std::vector<ClassPeak> class_peaks(const GreyHistogram& h, const std::vector<dou
 std::vector<double> midpoint_thresholds(const GreyHistogram& h, const std::vector<ClassPeak>& peaks,
                                         const std::vector<double>& otsu, std::vector<std::string>* rules = nullptr);
 
-// The threshold `t` moved by `steps` occupied levels (negative: down), to the middle of that gap.
+// The threshold `t` moved by `steps` occupied levels (negative: down), to the middle of that gap;
+// a level is one grey step at least (grey_step), so a comb of corrected levels moves as far as raw data.
 double shift_by_levels(const GreyHistogram& h, double t, int steps);
 
 }  // namespace pavetwin::imaging

@@ -232,7 +232,11 @@ Counts classify(const Volume& v, const Section& sec, VoidProfile& p, const Segme
   if (o.method == ThresholdMethod::binary) p.range = GreyRange{0, top_grey(v.bits), 0, 0, 0, top_grey(v.bits), 0, 1.0};
   const bool drift = o.correct_vertical_drift || o.correct_radial_drift;
   const PartHistograms parts = part_histograms(v, sec, p, p.range, o.correct_radial_drift ? p.drift_rings : 1);
-  auto find = [&](const GreyHistogram& h) { return thresholds_for(h, o).thresholds; };
+  // The drift's anchors are found under the method's own thresholds (an uncertainty variant's
+  // shift moves only the final split).
+  SegmentOptions unshifted = o;
+  unshifted.void_shift_levels = 0;
+  auto find = [&](const GreyHistogram& h) { return thresholds_for(h, unshifted).thresholds; };
   p.drift = drift ? estimate_drift(parts, o.correct_vertical_drift, o.correct_radial_drift, first, last, find) : DriftMaps{};
   const GreyHistogram h = drift ? corrected_histogram(parts, p.drift, first, last) : pooled(parts, first, last);
   const Found f = thresholds_for(h, o);

@@ -27,8 +27,15 @@ print("| variant | thresholds [grey] | mean air void [%] |")
 print("|---|---|---|")
 for r in csv.DictReader(open(f"{seg}/variants.csv")):
     print(f"| {r['variant']} | {r['thresholds']} | {float(r['mean_void [%]']):.2f} |")
+print(f"\nThe band holds every variant in every bin: {u['band_holds_every_variant']}; duplicates left out: {u['duplicates_left_out']}.")
 d = s.get("drift_found", {})
-print("\nDrift found: " + ("; ".join(f"{k}: {v}" for k, v in d.items()) if d else "nothing") +
-      " (null: no solid peak could be followed: the soil's grey levels show no separated phase peaks, so the maps stay the identity).")
+print("\nDrift found (fitted class medians, drift.csv): " + ("; ".join(f"{k}: {v}" for k, v in d.items()) if d else "nothing") + ".")
+rows = [r for r in csv.DictReader(open(f"{seg}/drift.csv")) if r["where"] == "slice"]
+if rows:
+    print("\n| slice | void median, measured / fitted [grey] | densest class median, measured / fitted [grey] | gain | offset [grey] |")
+    print("|---|---|---|---|---|")
+    for r in rows[:: max(1, len(rows) // 10)] + [rows[-1]]:
+        print(f"| {r['index']} | {float(r['void_anchor_grey']):.1f} / {float(r['void_fit_grey']):.1f} | "
+              f"{float(r['solid_anchor_grey']):.1f} / {float(r['solid_fit_grey']):.1f} | {float(r['gain']):.4f} | {float(r['offset_grey']):.2f} |")
 PY
 cat bench/results/real_stack.md
