@@ -8,6 +8,7 @@ scan:
   # stack: ../ct/soil_xct_10        # a real stack instead (then: voxel: 0.1 mm, core: none)
   core: circle                      # the phantom's known specimen circle (a real stack: cylinder)
   method: otsu3
+  # envelope: auto                  # a real stack: leave out air connected to the outside (a phantom: off)
 reconstruct:                        # the scan's grains as sphere clusters (a template library)
   spheres: 20
   method: greedy
