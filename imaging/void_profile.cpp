@@ -372,8 +372,12 @@ void validate(const SegmentOptions& o) {
       (o.thresholds.empty() || o.thresholds.size() > 2 || (o.thresholds.size() == 2 && o.thresholds[0] >= o.thresholds[1]))) {
     throw InputError("manual thresholds: give one (void | solid) or two increasing values (void | mortar | aggregate)");
   }
-  if (!(o.envelope_radius_px >= 1.0)) throw InputError("envelope radius: at least 1 pixel");
-  if (!(o.min_cover >= 0.0 && o.min_cover <= 1.0)) throw InputError("minimum cover: a share between 0 and 1");
+  if (!(o.envelope_radius_px >= 1.0)) {
+    throw InputError(fmt::format("--envelope-radius {}: the rolling ball's radius must be at least 1 pixel (default 8)", o.envelope_radius_px));
+  }
+  if (!(o.min_cover >= 0.0 && o.min_cover <= 1.0)) {
+    throw InputError(fmt::format("--min-cover {}: a share of the fullest slice's specimen between 0 and 1 (default 0.99)", o.min_cover));
+  }
 }
 
 CoreCircle find_core(const Volume& v, const SegmentOptions& o) {
@@ -392,7 +396,9 @@ CoreCircle find_core(const Volume& v, const SegmentOptions& o) {
   const GreyRange r = robust_range(levels);
   const GreyHistogram h = level_histogram(levels, r);
   if (h.occupied() < 2) {
-    throw InputError(fmt::format("{}: the sampled slices hold one grey level; there is no specimen to find: give --core none or --core-circle", v.name));
+    throw InputError(fmt::format("{}: the sampled slices hold one grey level (besides {} clipped outliers); there is no specimen to find: give "
+                                 "--core none or --core-circle",
+                                 v.name, r.clipped_low + r.clipped_high));
   }
   const double t = otsu_thresholds(h, 2)[0];
   std::vector<double> cx, cy, rr;
