@@ -271,11 +271,33 @@ int run_scan_report(const ReportArgs& a) {
                             labsum["drift_correction"].get<std::string>()));
   }
   r.heading("Thresholds, core and overlays");
-  r.table({"setting", "value"}, {{"thresholds", labsum["thresholds"].dump()},
-                                 {"Otsu's own thresholds", labsum["otsu_thresholds"].dump()},
-                                 {"phase peaks", labsum["phase_peaks"].dump()},
-                                 {"core", labsum["core"].dump()},
-                                 {"denoising", labsum["denoise"].get<std::string>()}});
+  std::vector<std::vector<std::string>> settings{{"thresholds", labsum["thresholds"].dump()},
+                                                 {"Otsu's own thresholds", labsum["otsu_thresholds"].dump()},
+                                                 {"phase peaks", labsum["phase_peaks"].dump()},
+                                                 {"core", labsum["core"].dump()},
+                                                 {"denoising", labsum["denoise"].get<std::string>()}};
+  if (labsum.contains("threshold_rules")) {
+    std::vector<std::string> rules;
+    for (const auto& rule : labsum["threshold_rules"]) rules.push_back(rule.get<std::string>());
+    settings.push_back({"what chose each threshold", fmt::format("{}", fmt::join(rules, "; "))});
+  }
+  if (labsum.contains("thresholds_HU")) settings.push_back({"thresholds [HU]", labsum["thresholds_HU"].dump()});
+  if (labsum.contains("grey_range")) {
+    const auto& g = labsum["grey_range"];
+    settings.push_back({"the specimen's grey range", fmt::format("{} to {} ({} levels, step {}); clipped: {} below, {} above", g["lo"].get<long>(), g["hi"].get<long>(),
+                                                               g["levels"].get<long>(), g["grey_step"].get<double>(), g["clipped_low"].get<long>(),
+                                                               g["clipped_high"].get<long>())});
+  }
+  if (labsum.contains("envelope")) {
+    const auto& e = labsum["envelope"];
+    settings.push_back({"outer air (envelope " + e["mode"].get<std::string>() + ")",
+                        fmt::format("{} voxels left out; faces open: bottom {}, top {}, lateral {}; slices left out: {} (low cover), {} (trimmed)",
+                                    e["outer_air_voxels"].get<long>(), e["open_faces"]["bottom"].get<bool>(), e["open_faces"]["top"].get<bool>(),
+                                    e["open_faces"]["lateral"].get<bool>(), labsum["slices_left_out"]["low_cover"].get<long>(),
+                                    labsum["slices_left_out"]["trimmed"].get<long>())});
+  }
+  for (const auto& w : labsum.value("warnings", nlohmann::json::array())) settings.push_back({"warning", w.get<std::string>()});
+  r.table({"setting", "value"}, settings);
   std::vector<std::pair<std::filesystem::path, std::string>> pics;
   for (const auto& png : pngs_in(lab)) pics.push_back({png, png.filename().string() + ": void red, mortar orange, core green"});
   r.pictures(pics);

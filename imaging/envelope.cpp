@@ -72,10 +72,10 @@ Envelope outer_air(const std::vector<std::uint8_t>& phase, int nx, int ny, int n
   const float r2 = static_cast<float>(o.radius_px * o.radius_px);
   std::vector<std::uint8_t> centre(N);
   {
-    const std::vector<float> d = squared_distance_3d(air, NX, NY, NZ);
+    const BigVector<float> d = squared_distance_3d(air, NX, NY, NZ);
     for (std::size_t i = 0; i < N; ++i) centre[i] = air[i] && d[i] > r2;
   }
-  std::vector<std::int32_t> labels;
+  BigVector<std::int32_t> labels(N);
   const std::int32_t count = connected_components(centre, NX, NY, NZ, labels);
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(count) + 1, 0);
   for (std::size_t i = 0; i < N; ++i) {
@@ -83,8 +83,8 @@ Envelope outer_air(const std::vector<std::uint8_t>& phase, int nx, int ny, int n
   }
   std::vector<std::uint8_t> not_kept(N);
   for (std::size_t i = 0; i < N; ++i) not_kept[i] = !(labels[i] && keep[static_cast<std::size_t>(labels[i])]);
-  std::vector<std::int32_t>().swap(labels);
-  const std::vector<float> d = squared_distance_3d(not_kept, NX, NY, NZ);
+  BigVector<std::int32_t>().swap(labels);
+  const BigVector<float> d = squared_distance_3d(not_kept, NX, NY, NZ);
   e.outside.assign(n, 0);
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {

@@ -76,7 +76,7 @@ class BucketQueue {
 
 }  // namespace
 
-std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz) {
+BigVector<float> squared_distance_3d(std::span<const std::uint8_t> mask, int nx, int ny, int nz) {
   // "No background yet" is a value above any squared distance in the volume.
   const double big = 4.0 * (double(nx) * nx + double(ny) * ny + double(nz) * nz) + 1.0;
   // Squared distances are integers: exact in a float up to 2^24 (volumes up to 2400 voxels across).
@@ -99,16 +99,14 @@ std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, in
     for (int x = 0; x < nx; ++x) pass(ny, [&](int i) { return idx(x, i, zz); });
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) pass(nz, [&](int i) { return idx(x, y, i); });
-  std::vector<float> result(d.begin(), d.end());
-  return result;
+  return d;
 }
 
-std::int32_t connected_components(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz, std::vector<std::int32_t>& labels) {
+std::int32_t connected_components(std::span<const std::uint8_t> mask, int nx, int ny, int nz, std::span<std::int32_t> labels) {
   // Two passes with union-find (the classical raster algorithm): provisional labels from the three
   // neighbours already seen (x-1, y-1, z-1), unions where they meet; then every label replaced by
   // its root, numbered in the order each component's first voxel is met (as a flood fill would).
   const std::size_t n = mask.size(), row = static_cast<std::size_t>(nx), plane = row * ny;
-  labels.assign(n, 0);
   std::vector<std::int32_t> parent{0};
   auto find = [&](std::int32_t a) {
     while (parent[static_cast<std::size_t>(a)] != a) {
@@ -122,7 +120,10 @@ std::int32_t connected_components(const std::vector<std::uint8_t>& mask, int nx,
       const std::size_t start = z * plane + y * row;
       for (int x = 0; x < nx; ++x) {
         const std::size_t i = start + static_cast<std::size_t>(x);
-        if (!mask[i]) continue;
+        if (!mask[i]) {
+          labels[i] = 0;
+          continue;
+        }
         std::int32_t l = 0;
         auto meet = [&](std::size_t j) {
           if (!labels[j]) return;
@@ -183,9 +184,9 @@ VoidConnectivity void_connectivity(const std::uint8_t* phase, int nx, int ny, in
     throw InputError(fmt::format("{}: void connectivity in 3D needs {:.2f} GiB, above the limit of {:.2f} GiB; crop the stack",
                                  name, n * 5 / 1073741824.0, max_bytes / 1073741824.0));
   }
-  std::vector<std::uint8_t> mask(n);
+  BigVector<std::uint8_t> mask(n);
   for (std::size_t i = 0; i < n; ++i) mask[i] = phase[i] == 0;
-  std::vector<std::int32_t> labels;
+  BigVector<std::int32_t> labels(n);
   const std::int32_t count = connected_components(mask, nx, ny, nz, labels);
   std::vector<long> voxels(static_cast<std::size_t>(count) + 1, 0);
   std::vector<std::uint8_t> bottom(voxels.size(), 0), top(voxels.size(), 0);
@@ -237,7 +238,7 @@ GrainLabels label_grains(const std::uint8_t* phase, const VoidProfile& phases, i
   };
   refuse_above(n * 14);
   const std::uint8_t solid_phase = phases.two_phase ? 1 : 2;
-  std::vector<std::uint8_t> mask(n, 0), edge(n, 0);
+  BigVector<std::uint8_t> mask(n), edge(n);  // every voxel written below
   auto idx = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * g.ny + y) * g.nx + x; };
   // One read per slice: the grain mask, and the voxels whose neighbour is outside the core or the
   // stack (grains there are cut).
@@ -259,17 +260,19 @@ GrainLabels label_grains(const std::uint8_t* phase, const VoidProfile& phases, i
     }
   }
   if (o.split) refuse_above(n * 14 + grain_voxels * 24);
-  g.labels.assign(n, 0);
+  g.labels.resize(n);
   std::int32_t next = 0;
   if (!o.split) {
     next = connected_components(mask, g.nx, g.ny, g.nz, g.labels);
   } else {
-    std::vector<float> f = squared_distance_3d(mask, g.nx, g.ny, g.nz);
+    std::fill(g.labels.begin(), g.labels.end(), 0);
+    BigVector<float> f = squared_distance_3d(mask, g.nx, g.ny, g.nz);
     for (auto& v : f) v = std::sqrt(v);
     // h-maxima: reconstruction by dilation of f - h under f; the domes f - R that reach h mark grains.
     if (n >= (std::size_t{1} << 32)) throw InputError(fmt::format("{}: more than 2^32 voxels to label; crop the stack", name));
     const float top = *std::max_element(f.begin(), f.end());
-    std::vector<float> r(n, 0.0f);
+    BigVector<float> r(n);
+    std::fill(r.begin(), r.end(), 0.0f);
     BucketQueue pq(top);
     for (std::size_t i = 0; i < n; ++i) {
       if (!mask[i]) continue;
@@ -322,7 +325,7 @@ GrainLabels label_grains(const std::uint8_t* phase, const VoidProfile& phases, i
         });
       }
     }
-    std::vector<float>().swap(r);
+    BigVector<float>().swap(r);
     // Seeded watershed on -f: flood the highest distances first (to 1/16 voxel); ties in arrival order.
     BucketQueue flood(top);
     for (std::size_t i = 0; i < n; ++i) {

@@ -15,9 +15,11 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "imaging/big_buffer.h"
 #include "imaging/slice_stack.h"
 #include "imaging/void_profile.h"
 
@@ -44,7 +46,7 @@ struct Grain {
 struct GrainLabels {
   int nx = 0, ny = 0, nz = 0;
   int first_slice = 0;                     // stack index of z = 0
-  std::vector<std::int32_t> labels;        // 0: not a grain; x fastest
+  BigVector<std::int32_t> labels;          // 0: not a grain; x fastest
   std::vector<Grain> grains;
   std::uint64_t bytes_needed = 0;
   std::int32_t at(int x, int y, int z) const { return labels[(static_cast<std::size_t>(z) * ny + y) * nx + x]; }
@@ -58,11 +60,11 @@ GrainLabels label_grains(const std::uint8_t* phase, const VoidProfile& profile, 
 
 // The squared exact Euclidean distance to the nearest background voxel (Felzenszwalb-Huttenlocher),
 // for a mask of nx*ny*nz bytes (nonzero = foreground). Exposed for tests.
-std::vector<float> squared_distance_3d(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz);
+BigVector<float> squared_distance_3d(std::span<const std::uint8_t> mask, int nx, int ny, int nz);
 
 // 6-connected components of a mask of nx*ny*nz bytes (nonzero = foreground) into `labels` (1..N,
-// 0 = background); returns N.
-std::int32_t connected_components(const std::vector<std::uint8_t>& mask, int nx, int ny, int nz, std::vector<std::int32_t>& labels);
+// 0 = background; as many as the mask, every one written); returns N.
+std::int32_t connected_components(std::span<const std::uint8_t> mask, int nx, int ny, int nz, std::span<std::int32_t> labels);
 
 // Air voids in 3D: the void phase in the core over the kept slices, 6-connected. A cluster that
 // reaches both the bottom and the top slice percolates (a drainage path through the sample); one

@@ -27,8 +27,9 @@ constexpr double kInscribedMargin = 1e-3;  // [voxels]
 
 // The grain's distance to the background [voxels], per voxel.
 std::vector<float> distance_of(const VoxelGrain& g) {
-  std::vector<float> d = imaging::squared_distance_3d(g.mask, g.nx, g.ny, g.nz);
-  for (auto& v : d) v = std::sqrt(v);
+  const auto squared = imaging::squared_distance_3d(g.mask, g.nx, g.ny, g.nz);
+  std::vector<float> d(squared.size());
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = std::sqrt(squared[i]);
   return d;
 }
 

@@ -229,6 +229,8 @@ TEST_CASE("cli: a report of the scan alone lists the profile per method, the ban
   const std::string html((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   CHECK_THAT(html, Contains("Air-void profile for each method") && Contains("otsu2_inset") && Contains("otsu3_inset") &&
                        Contains("Intensity drift found") && Contains("The band (shaded) spans"));
+  CHECK_THAT(html, Contains("what chose each threshold") && Contains("outer air (envelope auto)") && Contains("in every bin (checked)") &&
+                       Contains("Class medians per slice"));
   const auto half = run("report --lab " + (dir / "seg").string() + " --sim somewhere");
   CHECK(half.code == 1);
   CHECK_THAT(half.output, Contains("--sim and --compare together"));
