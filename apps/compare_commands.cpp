@@ -237,21 +237,23 @@ int run_scan_report(const ReportArgs& a) {
   r.heading("Intensity drift found");
   if (std::filesystem::exists(lab / "drift.csv")) {
     const CsvTable d = CsvTable::load(lab / "drift.csv");
-    std::vector<double> k, solid, vpk, solid_fit, void_fit;
-    for (std::size_t i = 0; i < d.rows(); ++i) {
-      if (d.text(i, "where") != "slice") continue;
-      // A peak that could not be followed in a slice is written as nan: left out of the chart.
-      const double sp = std::strtod(d.text(i, "solid_anchor_grey").c_str(), nullptr), vq = std::strtod(d.text(i, "void_anchor_grey").c_str(), nullptr);
-      const double sf = std::strtod(d.text(i, "solid_fit_grey").c_str(), nullptr), vf = std::strtod(d.text(i, "void_fit_grey").c_str(), nullptr);
-      if (!std::isfinite(sp) || !std::isfinite(vq) || !std::isfinite(sf) || !std::isfinite(vf)) continue;
-      k.push_back(d.number(i, "index", dims::none));
-      solid.push_back(sp);
-      vpk.push_back(vq);
-      solid_fit.push_back(sf);
-      void_fit.push_back(vf);
-    }
-    if (!k.empty()) {
-      r.chart(compare::Chart{"Class medians per slice and their smooth fit (the drift the correction aligns)", "slice", "grey level",
+    // The class medians as measured and as fitted, per slice and per ring (an anchor with too few
+    // voxels of its class is written as nan: left out of the chart).
+    for (const auto& [where, axis] : {std::pair<std::string, std::string>{"slice", "slice"}, {"ring", "ring (inner to outer)"}}) {
+      std::vector<double> k, solid, vpk, solid_fit, void_fit;
+      for (std::size_t i = 0; i < d.rows(); ++i) {
+        if (d.text(i, "where") != where) continue;
+        const double sp = std::strtod(d.text(i, "solid_anchor_grey").c_str(), nullptr), vq = std::strtod(d.text(i, "void_anchor_grey").c_str(), nullptr);
+        const double sf = std::strtod(d.text(i, "solid_fit_grey").c_str(), nullptr), vf = std::strtod(d.text(i, "void_fit_grey").c_str(), nullptr);
+        if (!std::isfinite(sp) || !std::isfinite(vq) || !std::isfinite(sf) || !std::isfinite(vf)) continue;
+        k.push_back(d.number(i, "index", dims::none));
+        solid.push_back(sp);
+        vpk.push_back(vq);
+        solid_fit.push_back(sf);
+        void_fit.push_back(vf);
+      }
+      if (k.empty()) continue;
+      r.chart(compare::Chart{fmt::format("Class medians per {} and their smooth fit (the drift the correction aligns)", where), axis, "grey level",
                              {{"densest class", k, solid, "#1f77b4"}, {"densest class, fitted", k, solid_fit, "#1f77b4", true},
                               {"void class", k, vpk, "#d62728"}, {"void class, fitted", k, void_fit, "#d62728", true}}});
     }
