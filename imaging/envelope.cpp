@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "common/errors.h"
 #include "imaging/grains.h"
 
 namespace pavetwin::imaging {
@@ -50,6 +53,12 @@ Envelope outer_air(const std::vector<std::uint8_t>& phase, int nx, int ny, int n
   const int px0 = e.open[2] ? pad : 0, pz0 = e.open[0] ? pad : 0;
   const int NX = nx + 2 * px0, NY = ny + 2 * px0, NZ = nz + pz0 + (e.open[1] ? pad : 0);
   const std::size_t N = static_cast<std::size_t>(NX) * NY * NZ;
+  // air, beyond, centre, not_kept (1 byte each), labels (4), a distance transform (4): 12 a voxel.
+  if (N * 12 > o.max_bytes) {
+    throw InputError(fmt::format("{}: finding the outer air in 3D needs {:.2f} GiB, above the limit of {:.2f} GiB; crop the stack, raise "
+                                 "--max-memory or give --envelope off",
+                                 o.name, N * 12 / 1073741824.0, o.max_bytes / 1073741824.0));
+  }
   auto padded = [&](int x, int y, int z) { return (static_cast<std::size_t>(z + pz0) * NY + (y + px0)) * NX + (x + px0); };
   // beyond: outside the volume or the section, where air is taken to go on; a slice whose rim is
   // closed has none at its sides (its lateral padding is a wall).

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pavetwin::imaging {
@@ -21,6 +22,8 @@ struct EnvelopeOptions {
   double radius_px = 8.0;
   double open_fraction = 0.8;
   bool force_open = false;  // every face open (the user says the specimen is in air)
+  std::uint64_t max_bytes = 8ull << 30;  // the distance transforms' memory, checked once a face is open
+  std::string name;                      // the stack, for messages
 };
 
 struct Envelope {

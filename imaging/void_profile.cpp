@@ -467,11 +467,6 @@ void read_masks(VoidProfile& p, const Volume& v, const SegmentOptions& o) {
 void remove_outer_air(VoidProfile& p, const Volume& v, const Section& sec, const SegmentOptions& o) {
   if (o.envelope == EnvelopeMode::off || o.method == ThresholdMethod::binary) return;
   const std::size_t n = v.plane() * v.depth;
-  if (n * 19 > o.max_bytes) {
-    throw InputError(fmt::format("{}: finding the outer air in 3D needs {:.2f} GiB, above the limit of {:.2f} GiB; crop the stack, raise "
-                                 "--max-memory or give --envelope off",
-                                 v.name, n * 19 / 1073741824.0, o.max_bytes / 1073741824.0));
-  }
   const std::vector<std::uint64_t> levels = level_counts(v, sec, p, 0, v.depth - 1);
   const GreyHistogram h = level_histogram(levels, robust_range(levels));
   if (h.occupied() < 2) return;
@@ -491,6 +486,8 @@ void remove_outer_air(VoidProfile& p, const Volume& v, const Section& sec, const
   EnvelopeOptions eo;
   eo.radius_px = o.envelope_radius_px;
   eo.force_open = o.envelope == EnvelopeMode::on;
+  eo.max_bytes = o.max_bytes > v.voxels.size() * 3 ? o.max_bytes - v.voxels.size() * 3 : 0;  // less the volume and the phases
+  eo.name = v.name;
   const Envelope e = outer_air(phase, v.width, v.height, v.depth, eo);
   p.face_void = e.face_void;
   p.open_faces = e.open;

@@ -583,6 +583,12 @@ TEST_CASE("imaging: the air above a free surface is not void: it is found in 3D 
   CHECK(r.profile.slices_low_cover >= 15);  // the 15 air slices above the surface's crests
   CHECK(r.worst < 0.01);
   CHECK(r.mean_error < 0.005);
+  // The distance transforms' memory is asked for only once a face is open: a stack without open
+  // faces segments under a limit that the free surface's envelope is refused under, by name.
+  SegmentOptions tight = so;
+  tight.max_bytes = 4u << 20;
+  CHECK_NOTHROW(run_phantom("imaging_tight", [](PhantomOptions& o) { o.depth = 48; }, tight));
+  CHECK_THROWS_WITH(run_phantom("imaging_surface", surface, tight), Contains("outer air") && Contains("--envelope off"));
   // Without the envelope the air above reads as void.
   so.envelope = EnvelopeMode::off;
   const PhantomRun off = run_phantom("imaging_surface", surface, so);
