@@ -73,14 +73,16 @@ int run_fit(const FitOptions& opt) {
                          {"rms_log10_G", f.rms_log_modulus},
                          {"points", f.points}});
   }
-  std::string shifts = "temperature [C],log10_aT\n";
-  for (const auto& s : r.shifts) shifts += fmt::format("{:.6g},{:.6g}\n", s.temperature_K - 273.15, s.log10_aT);
+  std::string shifts = "temperature [C],log10_aT,at_search_bound\n";
+  for (const auto& s : r.shifts) shifts += fmt::format("{:.6g},{:.6g},{}\n", s.temperature_K - 273.15, s.log10_aT, s.at_search_bound ? 1 : 0);
   fmt::print("master curve at {:.1f} C, shift model {}: ", r.reference_K - 273.15, opt.shift);
   for (const auto& s : r.shifts) fmt::print("log aT({:.0f} C) = {:.3f}  ", s.temperature_K - 273.15, s.log10_aT);
   fmt::print("\n");
   j["poisson_ratio"] = opt.poisson;
   j["reference_temperature_C"] = r.reference_K - 273.15;
   j["shift_model"] = opt.shift;
+  j["warnings"] = r.warnings;
+  for (const auto& w : r.warnings) spdlog::warn("{}", w);
   j["shift_model_parameters"] = r.model_params;
   const std::filesystem::path out = opt.out;
   write_file_atomically(out / "burgers_constants.csv", csv);

@@ -106,6 +106,8 @@ CurveFit fit_curve(const std::vector<DsrPoint>& pts) {
   return best;
 }
 
+constexpr double kShiftBound = 8.0;  // decades
+
 // Shift log10(a_T) that lays a curve onto the reference model: golden-section search on [-8, 8].
 double best_shift(const std::vector<DsrPoint>& pts, const ShearBurgers& ref) {
   auto cost = [&](double s) {
@@ -116,7 +118,7 @@ double best_shift(const std::vector<DsrPoint>& pts, const ShearBurgers& ref) {
     }
     return c;
   };
-  double lo = -8.0, hi = 8.0;
+  double lo = -kShiftBound, hi = kShiftBound;
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   for (int i = 0; i < 200; ++i) {
     const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
@@ -150,6 +152,17 @@ DsrFitResult fit_dsr(const std::vector<DsrPoint>& points, double poisson, ShiftM
                                    "or more over 2 decades of frequency)",
                                    pts.size(), T - 273.15));
     }
+    // Repeated frequencies add no information on the curve's shape: count distinct ones.
+    std::vector<double> omegas;
+    for (const auto& q : pts) omegas.push_back(q.omega_rad_s);
+    std::sort(omegas.begin(), omegas.end());
+    std::size_t distinct = omegas.empty() ? 0 : 1;
+    for (std::size_t i = 1; i < omegas.size(); ++i) distinct += omegas[i] > omegas[i - 1] * (1.0 + 1e-9);
+    if (distinct < 5) {
+      throw InputError(fmt::format("fit-burgers: {} points at {:.2f} C but {} distinct frequenc{}; the four constants need at least 5 "
+                                   "distinct frequencies (better 10 or more over 2 decades): a frequency sweep, not repeats",
+                                   pts.size(), T - 273.15, distinct, distinct == 1 ? "y" : "ies"));
+    }
     const CurveFit cf = fit_curve(pts);
     const ShearBurgers b = from_log(cf.p);
     shear[T] = b;
@@ -175,7 +188,17 @@ DsrFitResult fit_dsr(const std::vector<DsrPoint>& points, double poisson, ShiftM
   }
   // Master curve: each temperature's curve laid onto the reference temperature's model.
   const ShearBurgers& ref = shear.at(out.reference_K);
-  for (const auto& [T, pts] : by_t) out.shifts.push_back({T, T == out.reference_K ? 0.0 : best_shift(pts, ref)});
+  for (const auto& [T, pts] : by_t) {
+    const double shift = T == out.reference_K ? 0.0 : best_shift(pts, ref);
+    const bool bound = std::abs(shift) > kShiftBound - 1e-3;
+    out.shifts.push_back({T, shift, bound});
+    if (bound) {
+      out.warnings.push_back(fmt::format("fit-burgers: the master-curve shift at {:.2f} C ends at the search bound (log10 aT = {:+.3f}): "
+                                         "the curve does not overlap the reference's; measure overlapping frequency ranges or give "
+                                         "--shift wlf|arrhenius",
+                                         T - 273.15, shift));
+    }
+  }
   if (model == ShiftModel::arrhenius) {
     // log10 aT = Ea / (R ln 10) (1/T - 1/T_ref): least squares through the origin.
     double sxy = 0.0, sxx = 0.0;

@@ -50,6 +50,7 @@ struct BurgersFit {
 struct ShiftFactor {
   double temperature_K;
   double log10_aT;
+  bool at_search_bound = false;       // the free shift's search ended at +-8 decades: not found
 };
 
 struct DsrFitResult {
@@ -58,6 +59,7 @@ struct DsrFitResult {
   double reference_K;
   ShiftModel model;
   std::vector<double> model_params;   // WLF: C1, C2 [K]; Arrhenius: Ea [J/mol]; free: none
+  std::vector<std::string> warnings;  // said to the user (a shift at its search bound, ...)
 };
 
 // Fits every temperature of `points` (at least 5 points each). `reference_K` <= 0 picks the

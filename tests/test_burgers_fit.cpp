@@ -1,5 +1,6 @@
 // Burgers constants from DSR curves: synthetic curves made from Table 2 give Table 2 back; noise
 // gives honest uncertainties; bad or too few points are refused.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -71,6 +72,21 @@ TEST_CASE("fit-burgers: bad and too few points are refused", "[burgers_fit]") {
   auto data = synthetic_dsr(table2(), 0.35, 1.0, 10.0, 1);
   CHECK_THROWS_WITH(fit_dsr(data, 0.35, ShiftModel::free, 0.0), Contains("at least 5"));
   CHECK_THROWS_WITH(fit_dsr({}, 0.35, ShiftModel::free, 0.0), Contains("no DSR points"));
+  // One frequency repeated six times is one point of the curve, not six.
+  auto repeated = synthetic_dsr(table2(), 0.35, 1.0, 10.0, 6);
+  for (auto& q : repeated) q.omega_rad_s = 2.0 * M_PI * 1.0;
+  CHECK_THROWS_WITH(fit_dsr(repeated, 0.35, ShiftModel::free, 0.0), Contains("1 distinct frequency") && Contains("at least 5 distinct"));
+  // A curve stiffer than the reference model's glassy modulus at every frequency lies on no shift
+  // of it: the search ends at its bound, and the result says so.
+  auto stiff = synthetic_dsr(table2(), 0.35, 0.1, 100.0, 4);
+  const double hottest = std::max_element(stiff.begin(), stiff.end(), [](const auto& a, const auto& b) { return a.temperature_K < b.temperature_K; })->temperature_K;
+  for (auto& q : stiff) {
+    if (q.temperature_K != hottest) q.G_star_Pa *= 1e6;
+  }
+  const auto fit = fit_dsr(stiff, 0.35, ShiftModel::free, 0.0);
+  REQUIRE_FALSE(fit.warnings.empty());
+  CHECK_THAT(fit.warnings.front(), Contains("search bound"));
+  CHECK(std::any_of(fit.shifts.begin(), fit.shifts.end(), [](const auto& sh) { return sh.at_search_bound; }));
   CHECK_THROWS_WITH(fit_dsr(synthetic_dsr(table2(), 0.35, 0.1, 100.0, 3), 0.35, ShiftModel::free, 300.0),
                     Contains("reference temperature"));
   const auto dir = std::filesystem::temp_directory_path() / "pavetwin_dsr";
