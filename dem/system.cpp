@@ -537,11 +537,14 @@ void System::step() {
 
 void System::report_deep_overlap() const {
   const Particles& p = particles_;
-  const std::string why = step_ == 0 ? std::string("at the start: the initial positions overlap by more than a radius; "
-                                                   "place the spheres apart (or outside the walls)")
-                                     : fmt::format("at step {}: the run blew up; reduce the time step below the critical "
-                                                   "one (or the stiffness)",
-                                                   step_);
+  // The constructor's forces are those of the given positions; a step's come after it moved them
+  // (force_time_s_ is then a step ahead), so an overlap there is a blow-up, even in the first step.
+  const bool initial = force_time_s_ == time_s_;
+  const std::string why = initial ? std::string("at the start: the initial positions overlap by more than a radius; "
+                                                "place the spheres apart (or outside the walls)")
+                                  : fmt::format("at step {}: the run blew up; reduce the time step ({:.3g} s) below the critical "
+                                                "one (or the stiffness)",
+                                                step_ + 1, options_.dt_s);
   const auto& first = neighbors_.first();
   const auto& second = neighbors_.second();
   for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {

@@ -70,6 +70,16 @@ TEST_CASE("stability: time steps from 1e-3 to 1 of the critical one stay bounded
     CHECK(im.rebound_speed == Approx(v).epsilon(f <= 0.1 ? 1e-3 : 0.02));
     CHECK(im.peak_overlap == Approx(th.peak_overlap).epsilon(f <= 0.1 ? 0.01 : 0.1));
   }
+  // A step so large that the first one drives the spheres a radius into each other is a blow-up in
+  // step 1, not an overlap of the initial positions (which were apart).
+  CHECK_THROWS_WITH(test::run_impact(false, v, test::elastic_frictionless(), 0.015), Contains("blew up") && Contains("at step 1") &&
+                                                                                       !Contains("initial positions"));
+  // Spheres placed a radius deep into each other are the initial positions' fault.
+  Particles deep;
+  deep.add(Vec3(0, 0, 0), kRadius, m.density_kg_m3, 0, Vec3::Zero());
+  deep.add(Vec3(0.5 * kRadius, 0, 0), kRadius, m.density_kg_m3, 0, Vec3::Zero());
+  CHECK_THROWS_WITH(System(test::model_with(test::elastic_frictionless(), m), std::move(deep), {}, test::options(0.1 * crit)),
+                    Contains("initial positions"));
   const CriticalStep c{crit, "the test's spheres"};
   CHECK(check_time_step(0.5 * crit, c, false) == Approx(0.5));
   CHECK_THROWS_WITH(check_time_step(1.5 * crit, c, false), Contains("critical"));
