@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+PAVETWIN_TARGET=pavetwin bash scripts/build.sh  # the command alone: the main job needs no test suite
 pt=./build/apps/pavetwin
 $pt tables --out out/paper
 $pt run
