@@ -75,6 +75,20 @@ bool in_section(const VoidProfile& p, int x, int y, int width) {
 
 bool outside(const VoidProfile& p, std::size_t voxel) { return !p.outside3d.empty() && p.outside3d[voxel]; }
 
+// The phase of a (corrected) grey under the profile's thresholds: 0 void, 1 mortar (solid), 2 aggregate.
+std::uint8_t phase_of_grey(const VoidProfile& p, double g) {
+  return static_cast<std::uint8_t>(g < p.thresholds[0] ? 0 : (p.two_phase || g < p.thresholds[1] ? 1 : 2));
+}
+
+bool drift_mapped(const VoidProfile& p) { return !p.drift.slice_gain.empty() || !p.drift.ring_gain.empty(); }
+
+// Without drift a grey's phase is the same everywhere: a table over every raw grey (empty with drift).
+std::vector<std::uint8_t> phase_table(const VoidProfile& p, int bits) {
+  std::vector<std::uint8_t> t(drift_mapped(p) ? 0 : top_grey(bits) + 1);
+  for (std::size_t g = 0; g < t.size(); ++g) t[g] = phase_of_grey(p, static_cast<double>(g));
+  return t;
+}
+
 // The cross-section's pixels with their ring, sector and drift ring.
 struct Section {
   std::vector<std::uint32_t> px;
@@ -263,14 +277,9 @@ Counts classify(const Volume& v, const Section& sec, VoidProfile& p, const Segme
   c.ring_all = c.ring_void;
   c.sec_void.assign(static_cast<std::size_t>(v.depth) * sectors, 0.0);
   c.sec_all = c.sec_void;
-  // Without drift a grey's phase is the same everywhere: a lookup table; with drift, thresholds in
-  // raw greys per slice and drift ring.
-  const bool mapped = !p.drift.slice_gain.empty() || !p.drift.ring_gain.empty();
-  std::vector<std::uint8_t> phase_of(mapped ? 0 : top_grey(v.bits) + 1);
-  for (std::size_t g = 0; g < phase_of.size(); ++g) {
-    const double x = static_cast<double>(g);
-    phase_of[g] = static_cast<std::uint8_t>(x < p.thresholds[0] ? 0 : (p.two_phase || x < p.thresholds[1] ? 1 : 2));
-  }
+  // Without drift a lookup table; with drift, thresholds in raw greys per slice and drift ring.
+  const bool mapped = drift_mapped(p);
+  const std::vector<std::uint8_t> phase_of = phase_table(p, v.bits);
   const bool any_out = !p.outside3d.empty();
 #pragma omp parallel for schedule(dynamic)
   for (int k = first; k <= last; ++k) {
@@ -697,7 +706,7 @@ std::vector<std::uint8_t> phases_of(const Slice& s, int k, const VoidProfile& p)
       const std::size_t px = static_cast<std::size_t>(y) * s.width + x;
       if (!in_section(p, x, y, s.width) || outside(p, base + px)) continue;
       const double v = corrected_grey(p, k, x, y, s.pixels[px]);
-      out[px] = v < p.thresholds[0] ? 0 : (p.two_phase || v < p.thresholds[1] ? 1 : 2);
+      out[px] = phase_of_grey(p, v);
     }
   }
   return out;
@@ -708,12 +717,8 @@ std::vector<std::uint8_t> phases_of(const Slice& s, int k, const VoidProfile& p)
 BigVector<std::uint8_t> phase_volume(const Volume& v, const VoidProfile& p) {
   const int nz = p.last_kept - p.first_kept + 1;
   BigVector<std::uint8_t> out(v.plane() * static_cast<std::size_t>(nz));
-  const bool mapped = !p.drift.slice_gain.empty() || !p.drift.ring_gain.empty();
-  std::vector<std::uint8_t> phase_of(mapped ? 0 : top_grey(v.bits) + 1);
-  for (std::size_t g = 0; g < phase_of.size(); ++g) {
-    const double x = static_cast<double>(g);
-    phase_of[g] = static_cast<std::uint8_t>(x < p.thresholds[0] ? 0 : (p.two_phase || x < p.thresholds[1] ? 1 : 2));
-  }
+  const bool mapped = drift_mapped(p);
+  const std::vector<std::uint8_t> phase_of = phase_table(p, v.bits);
   std::vector<std::uint8_t> section(v.plane());
   for (int y = 0; y < v.height; ++y) {
     for (int x = 0; x < v.width; ++x) section[static_cast<std::size_t>(y) * v.width + x] = in_section(p, x, y, v.width);
@@ -730,7 +735,7 @@ BigVector<std::uint8_t> phase_volume(const Volume& v, const VoidProfile& p) {
         o[i] = phase_of[v.voxels[base + i]];
       } else {
         const double g = corrected_grey(p, k, static_cast<int>(i % v.width), static_cast<int>(i / v.width), v.voxels[base + i]);
-        o[i] = static_cast<std::uint8_t>(g < p.thresholds[0] ? 0 : (p.two_phase || g < p.thresholds[1] ? 1 : 2));
+        o[i] = phase_of_grey(p, g);
       }
     }
   }
