@@ -67,7 +67,6 @@ class BucketQueue {
       --current_;
     }
   }
-  std::size_t current() const { return current_; }
 
  private:
   std::vector<std::vector<std::uint32_t>> buckets_;
