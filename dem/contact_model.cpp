@@ -20,6 +20,12 @@ double eta_from(const InteractionSpec& s, const std::string& where) {
   throw InputError(fmt::format("{}: damping '{}' is not exact or liggghts", where, s.damping));
 }
 
+CoulombCap cap_from(const InteractionSpec& s) {
+  if (s.coulomb_cap == "total") return CoulombCap::total;
+  if (s.coulomb_cap == "liggghts") return CoulombCap::liggghts;
+  throw InputError(fmt::format("coulomb_cap '{}' is not total or liggghts", s.coulomb_cap));
+}
+
 PairLaw make_hertz(const InteractionSpec& s, const Material& a, const Material& b) {
   PairLaw law;
   law.normal = NormalLaw::hertz;
@@ -29,6 +35,7 @@ PairLaw make_hertz(const InteractionSpec& s, const Material& a, const Material& 
   law.hertz.eta_t = law.hertz.eta_n;
   law.hertz.tangential = s.tangential == "mindlin";
   law.hertz.friction = s.friction;
+  law.hertz.cap = cap_from(s);
   law.hertz.sqrt_st_over_sn = std::sqrt(4.0 * law.hertz.G_eff_Pa / law.hertz.E_eff_Pa);
   return law;
 }
@@ -41,6 +48,7 @@ PairLaw make_linear(const InteractionSpec& s, const Material&, const Material&) 
   law.linear.zeta = linear_zeta_for_restitution(s.restitution);
   law.linear.tangential = s.tangential == "linear";
   law.linear.friction = s.friction;
+  law.linear.cap = cap_from(s);
   return law;
 }
 
@@ -107,7 +115,11 @@ PairLaw make_pair_law(const InteractionSpec& spec, const Material& a, const Mate
   if (spec.normal == "linear" && spec.tangential == "linear" && spec.k_t_N_m <= 0.0) {
     throw InputError(fmt::format("{}: tangential 'linear' needs tangential_stiffness > 0", where));
   }
+  if (spec.lever_arm != "contact_point" && spec.lever_arm != "radius") {
+    throw InputError(fmt::format("{}: lever_arm '{}' is not contact_point or radius", where, spec.lever_arm));
+  }
   PairLaw law = it->second(spec, a, b);
+  law.lever_radius = spec.lever_arm == "radius";
   if (spec.rolling == "constant_torque") {
     law.rolling_friction = spec.rolling_friction;
   } else if (spec.rolling != "none") {
@@ -171,12 +183,16 @@ InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial
   static constexpr std::array<std::string_view, 2> kDamping{"exact", "liggghts"};
   static constexpr std::array<std::string_view, 3> kTangential{"mindlin", "linear", "none"};
   static constexpr std::array<std::string_view, 2> kRolling{"constant_torque", "none"};
+  static constexpr std::array<std::string_view, 2> kCap{"total", "liggghts"};
+  static constexpr std::array<std::string_view, 2> kLever{"contact_point", "radius"};
   InteractionSpec spec;
   spec.normal = s.choice_or("normal", kNormal, "hertz");
   spec.damping = s.choice_or("damping", kDamping, "exact");
   spec.restitution = s.number_or("restitution", 1.0, config::Range{0.0, 1.0, true, false});
   spec.tangential = s.choice_or("tangential", kTangential, spec.normal == "linear" ? "linear" : "mindlin");
   spec.friction = s.number_or("friction", 0.0, config::Range::non_negative());
+  spec.coulomb_cap = s.choice_or("coulomb_cap", kCap, "total");
+  spec.lever_arm = s.choice_or("lever_arm", kLever, "contact_point");
   spec.rolling = s.choice_or("rolling", kRolling, "none");
   spec.rolling_friction = s.number_or("rolling_friction", 0.0, config::Range::non_negative());
   if (spec.normal == "evcm") {

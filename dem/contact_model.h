@@ -34,6 +34,10 @@ struct PairLaw {
   LinearParams linear;
   EvcmParams evcm;                // normal == evcm only
   double rolling_friction = 0.0;  // constant-torque rolling resistance mu_r; 0 = off
+  // Lever arm of the contact force about each centre: R - delta/2 (the contact point midway through
+  // the overlap; angular momentum conserved exactly) or R (the Chung & Ooi benchmarks' assumption;
+  // each contact then adds delta n x F_t to the total angular momentum per unit time).
+  bool lever_radius = false;
   bool tangential() const {
     return (normal == NormalLaw::hertz && hertz.tangential) || (normal == NormalLaw::linear && linear.tangential) ||
            normal == NormalLaw::evcm;
@@ -47,6 +51,8 @@ struct InteractionSpec {
   double restitution = 1.0;
   std::string tangential = "mindlin";       // "mindlin", "linear", "none"
   double friction = 0.0;
+  std::string coulomb_cap = "total";        // "total" (spring + dashpot capped) or "liggghts" (spring only)
+  std::string lever_arm = "contact_point";  // "contact_point" (R - delta/2) or "radius" (R)
   std::string rolling = "none";             // "constant_torque", "none"
   double rolling_friction = 0.0;
   double k_n_N_m = 0.0;                     // linear law only
@@ -92,7 +98,7 @@ class ContactModel {
 };
 
 // Reads one `interactions:` entry of a scene (keys: normal, damping, restitution, tangential,
-// friction, rolling, rolling_friction, normal_stiffness, tangential_stiffness; for evcm also
+// friction, coulomb_cap, lever_arm, rolling, rolling_friction, normal_stiffness, tangential_stiffness; for evcm also
 // bond_damping, bond_start, rebond, tensile_strength, compressive_strength, shear_strength).
 // `mortar` is the mortar at the scene's temperature (for evcm laws).
 InteractionSpec read_interaction(const config::Section& s, const BurgersMaterial& mortar, double temperature_K);

@@ -35,11 +35,46 @@ constexpr std::size_t kParallelMin = 512;
     case NormalLaw::none:
       return f;
   }
-  if (law.rolling_friction > 0.0) f.torque += rolling_resistance_torque(law.rolling_friction, f.normal_force_N, c);
+  if (law.rolling_friction > 0.0) {
+    f.torque_dissipative = rolling_resistance_torque(law.rolling_friction, f.normal_force_N, c);
+    f.torque += f.torque_dissipative;
+  }
   return f;
 }
 
+// The energy terms of one contact's force over a step of c.dt_s: its springs' energy, the work of its
+// dissipative parts on the relative motion, the slip's loss.
+[[gnu::always_inline]] inline void add_energy(const ContactForce& f, const ContactState& c, bool bond, double viscous_J,
+                                              EnergyBalance& e) {
+  const double force_work = -f.dissipative.dot(c.v_rel) * c.dt_s;
+  const double torque_work = -f.torque_dissipative.dot(c.omega_rel) * c.dt_s;
+  e.friction += f.slip_J;
+  if (bond) {
+    e.bond_elastic += f.stored_energy_J;
+    e.damping += force_work + torque_work;
+    e.bond_viscosity += viscous_J;
+  } else {
+    e.contact_elastic += f.stored_energy_J;
+    e.damping += force_work;
+    e.rolling += torque_work;
+  }
+}
+
 }  // namespace
+
+EnergyBalance& EnergyBalance::operator+=(const EnergyBalance& o) {
+  kinetic += o.kinetic;
+  rotational += o.rotational;
+  potential += o.potential;
+  contact_elastic += o.contact_elastic;
+  bond_elastic += o.bond_elastic;
+  damping += o.damping;
+  friction += o.friction;
+  rolling += o.rolling;
+  bond_viscosity += o.bond_viscosity;
+  wall_work += o.wall_work;
+  return *this;
+}
 
 System::System(ContactModel model, Particles particles, std::vector<Wall> walls, SystemOptions options, Clumps clumps)
     : model_(std::move(model)),
@@ -237,7 +272,7 @@ void System::partition_work() {
 }
 
 template <bool kEnergy>
-[[gnu::flatten]] void System::pair_range(std::size_t r, double& stored, double& dissipated, bool& too_deep) {
+[[gnu::flatten]] void System::pair_range(std::size_t r, EnergyBalance& e, bool& too_deep) {
   // The pair pass over thread range r: the rows of pairs of the particles the range owns.
   Particles& p = particles_;
   const auto& second = neighbors_.second();
@@ -270,7 +305,9 @@ template <bool kEnergy>
         c.normal = d / dist;
         c.overlap_m = touch - dist;
         too_deep = too_deep || c.overlap_m > std::min(ra, rb);
-        const double la = ra - 0.5 * c.overlap_m, lb = rb - 0.5 * c.overlap_m;
+        const PairLaw& law = model_.law(mat_a, p.material[b]);
+        const double half_overlap = law.lever_radius ? 0.0 : 0.5 * c.overlap_m;
+        const double la = ra - half_overlap, lb = rb - half_overlap;
         c.v_rel = va - p.v[b] + (la * wa + lb * p.omega[b]).cross(c.normal);
         c.omega_rel = wa - p.omega[b];
         c.r_eff_m = ra * rb / touch;
@@ -278,11 +315,14 @@ template <bool kEnergy>
         c.inv_inertia_sum = ia + p.inv_inertia[b];
         c.dt_s = dt;
         Vec3 no_history = Vec3::Zero();
-        const PairLaw& law = model_.law(mat_a, p.material[b]);
         ContactForce cf;
+        bool bond_force = false;
+        double viscous_J = 0.0;
         if (law.normal != NormalLaw::evcm) {
           cf = evaluate(law, c, history_ ? shear_[k] : no_history);
-        } else if (!evcm_step(law.evcm, c, a, b, dist, bonds_[k], dissipated, cf) && c.overlap_m > 0.0) {
+        } else if (evcm_step(law.evcm, c, a, b, dist, bonds_[k], viscous_J, cf)) {
+          bond_force = true;
+        } else if (c.overlap_m > 0.0) {
           // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
           cf = evaluate(law, c, history_ ? shear_[k] : no_history);
         }
@@ -292,10 +332,7 @@ template <bool kEnergy>
         t_a += la * nxf + cf.torque;
         pair_force_[k] = f;
         pair_torque_second_[k] = lb * nxf - cf.torque;
-        if constexpr (kEnergy) {
-          stored += cf.stored_energy_J;
-          dissipated -= (cf.dissipative.dot(c.v_rel) + cf.torque.dot(c.omega_rel)) * dt;
-        }
+        if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
       }
       row_force_[a] = f_a;
       row_torque_[a] = t_a;
@@ -303,7 +340,7 @@ template <bool kEnergy>
   }
 
 template <bool kEnergy>
-[[gnu::flatten]] void System::gather_range(std::size_t t, double& stored, double& dissipated, double& wall_work, bool& too_deep) {
+[[gnu::flatten]] void System::gather_range(std::size_t t, EnergyBalance& e, bool& too_deep) {
   // The gather over thread range t: each owned particle's forces, its partners' shares and walls.
   Particles& p = particles_;
   const std::size_t nw = walls_.size();
@@ -340,7 +377,8 @@ template <bool kEnergy>
         c.normal = touch.normal;
         c.overlap_m = touch.overlap_m;
         too_deep = too_deep || c.overlap_m > p.radius[i];
-        const double l = p.radius[i] - 0.5 * c.overlap_m;
+        const PairLaw& law = model_.law(p.material[i], wall.material);
+        const double l = p.radius[i] - (law.lever_radius ? 0.0 : 0.5 * c.overlap_m);
         const Vec3 cp = p.x[i] + l * c.normal;
         const Vec3 vw = wall_velocity_at(wall, cp);
         c.v_rel = p.v[i] + p.omega[i].cross(l * c.normal) - vw;
@@ -350,17 +388,15 @@ template <bool kEnergy>
         c.inv_inertia_sum = p.inv_inertia[i];
         c.dt_s = dt;
         Vec3 no_history = Vec3::Zero();
-        const ContactForce cf =
-            evaluate(model_.law(p.material[i], wall.material), c, history_ ? wall_shear_[i * nw + w] : no_history);
+        const ContactForce cf = evaluate(law, c, history_ ? wall_shear_[i * nw + w] : no_history);
         const Vec3 fc = cf.force();
         f += fc;
         tq += l * c.normal.cross(fc) + cf.torque;
         wf[w] -= fc;
         wt[w] += (cp - wall.point).cross(-fc) - cf.torque;
         if constexpr (kEnergy) {
-          stored += cf.stored_energy_J;
-          dissipated -= (cf.dissipative.dot(c.v_rel) + cf.torque.dot(c.omega_rel)) * dt;
-          wall_work += fc.dot(vw) * dt;
+          add_energy(cf, c, false, 0.0, e);
+          e.wall_work += fc.dot(vw) * dt;
         }
       }
       p.force[i] = f;
@@ -371,32 +407,40 @@ template <bool kEnergy>
 template <bool kEnergy>
 void System::compute_forces() {
   Particles& p = particles_;
-  double stored = 0.0, dissipated = 0.0, wall_work = 0.0;
-
   const int teams = static_cast<int>(part_.size()) - 1;
+  if constexpr (kEnergy) range_energy_.assign(static_cast<std::size_t>(std::max(teams, 1)), EnergyBalance{});
+  EnergyBalance* range_energy = range_energy_.data();
   bool too_deep = false;  // an overlap beyond a radius: the step is far too large
   // One range runs without OpenMP: a parallel region of one thread still makes libgomp allocate a
   // team, which costs more than a two-sphere step.
   if (teams > 1) {
-#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated) reduction(|| : too_deep)
+#pragma omp parallel num_threads(teams) reduction(|| : too_deep)
     for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r + 1 < part_.size();
          r += static_cast<std::size_t>(omp_get_num_threads())) {
-      pair_range<kEnergy>(r, stored, dissipated, too_deep);
+      EnergyBalance e;
+      pair_range<kEnergy>(r, e, too_deep);
+      if constexpr (kEnergy) range_energy[r] += e;
     }
   } else {
-    pair_range<kEnergy>(0, stored, dissipated, too_deep);
+    EnergyBalance e;
+    pair_range<kEnergy>(0, e, too_deep);
+    if constexpr (kEnergy) range_energy[0] += e;
   }
 
   const std::size_t nw = walls_.size();
   const bool has_clumps = p.has_clumps();
   if (teams > 1) {
-#pragma omp parallel num_threads(teams) reduction(+ : stored, dissipated, wall_work) reduction(|| : too_deep)
+#pragma omp parallel num_threads(teams) reduction(|| : too_deep)
     for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
          t += static_cast<std::size_t>(omp_get_num_threads())) {
-      gather_range<kEnergy>(t, stored, dissipated, wall_work, too_deep);
+      EnergyBalance e;
+      gather_range<kEnergy>(t, e, too_deep);
+      if constexpr (kEnergy) range_energy[t] += e;
     }
   } else {
-    gather_range<kEnergy>(0, stored, dissipated, wall_work, too_deep);
+    EnergyBalance e;
+    gather_range<kEnergy>(0, e, too_deep);
+    if constexpr (kEnergy) range_energy[0] += e;
   }
   for (std::size_t w = 0; w < nw; ++w) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
@@ -410,9 +454,10 @@ void System::compute_forces() {
   if (has_clumps) reduce_to_clumps();
   if (too_deep) report_deep_overlap();
   if constexpr (kEnergy) {
-    stored_J_ = stored;
-    dissipated_J_ += dissipated;
-    wall_work_J_ += wall_work;
+    // The elastic terms are those of this computation; the rest add up over time (in range order).
+    energy_.contact_elastic = 0.0;
+    energy_.bond_elastic = 0.0;
+    for (const EnergyBalance& e : range_energy_) energy_ += e;
   }
 }
 
@@ -501,7 +546,7 @@ void System::step() {
 
 [[gnu::noinline]] bool System::evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b,
                                           double distance,
-                       BondState& bond, double& dissipated, ContactForce& out) const {
+                       BondState& bond, double& viscous_J, ContactForce& out) const {
   const Particles& p = particles_;
   const auto& mats = model_.materials();
   const bool mortar_a = mats[p.material[a]].mortar_core, mortar_b = mats[p.material[b]].mortar_core;
@@ -531,7 +576,7 @@ void System::step() {
     return false;
   }
   bool broke = false;
-  out = evcm_bonded(e, c, pair, bond, dissipated, broke);
+  out = evcm_bonded(e, c, pair, bond, viscous_J, broke);
   return true;
 }
 
@@ -652,9 +697,7 @@ EnergyBalance System::energy() const {
     e.rotational += 0.5 * clumps_.L[c].dot(clumps_.omega(c));
     e.potential -= clumps_.mass[c] * options_.gravity.dot(clumps_.x[c]);
   }
-  e.stored = stored_J_;
-  e.dissipated = dissipated_J_;
-  e.wall_work = wall_work_J_;
+  e += energy_;
   return e;
 }
 
@@ -688,7 +731,7 @@ std::size_t System::slot_of(std::int64_t id) const {
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 5;
+constexpr std::uint32_t kStateVersion = 6;
 }
 
 std::string System::save_state() const {
@@ -757,9 +800,10 @@ std::string System::save_state() const {
     for (const Vec3& v : {b.Fs, b.uks, b.Mb, b.ukb, b.core_shear, b.core_bend}) w.put(v);
   }
   w.put(particles_.core_radius);
-  w.put(stored_J_);
-  w.put(dissipated_J_);
-  w.put(wall_work_J_);
+  for (const double v : {energy_.contact_elastic, energy_.bond_elastic, energy_.damping, energy_.friction, energy_.rolling,
+                         energy_.bond_viscosity, energy_.wall_work}) {
+    w.put(v);
+  }
   return w.bytes();
 }
 
@@ -835,9 +879,10 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
     for (Vec3* v : {&b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear, &b.core_bend}) *v = r.get<Vec3>();
   }
   r.get(particles_.core_radius);
-  stored_J_ = r.get<double>();
-  dissipated_J_ = r.get<double>();
-  wall_work_J_ = r.get<double>();
+  for (double* v : {&energy_.contact_elastic, &energy_.bond_elastic, &energy_.damping, &energy_.friction, &energy_.rolling,
+                    &energy_.bond_viscosity, &energy_.wall_work}) {
+    *v = r.get<double>();
+  }
   if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
   const std::size_t np = neighbors_.pair_count();
   pair_force_.resize(np);

@@ -29,16 +29,26 @@ struct SystemOptions {
   bool track_energy = false;             // energy balance terms (costs a little per contact)
 };
 
-// Energy terms [J]. With track_energy: stored, dissipated and wall_work are filled; then
-// kinetic + rotational + stored + potential + dissipated - wall_work is conserved.
+// Energy terms [J]. The kinetic and potential terms always; the others with track_energy. Then
+// total() (kinetic + rotational + elastic + potential + dissipated - wall work) is conserved up to the
+// integrator's error (docs/physics.md, "Energy balance").
 struct EnergyBalance {
-  double kinetic = 0.0;
+  double kinetic = 0.0;         // translational
   double rotational = 0.0;
-  double stored = 0.0;       // in the contact springs at the last force computation
-  double potential = 0.0;    // gravity, relative to the origin
-  double dissipated = 0.0;   // cumulative, by damping and rolling resistance
-  double wall_work = 0.0;    // cumulative work of moving walls on the particles
-  double total() const { return kinetic + rotational + stored + potential + dissipated - wall_work; }
+  double potential = 0.0;       // gravity, relative to the origin
+  double contact_elastic = 0.0; // held in the contact springs (normal and tangential) at the last force computation
+  double bond_elastic = 0.0;    // held in the bonds (Burgers springs, elastic core contacts)
+  // Cumulative since the start:
+  double damping = 0.0;         // viscous dashpots of contacts and the bonds' damping (eq. 33-36)
+  double friction = 0.0;        // Coulomb sliding
+  double rolling = 0.0;         // rolling resistance
+  double bond_viscosity = 0.0;  // the Burgers dashpots of the bonds
+  double wall_work = 0.0;       // work of moving walls on the particles
+  double dissipated() const { return damping + friction + rolling + bond_viscosity; }
+  double elastic() const { return contact_elastic + bond_elastic; }
+  double total() const { return kinetic + rotational + potential + elastic() + dissipated() - wall_work; }
+  // Adds the terms a force computation produces (elastic, dissipated, wall work).
+  EnergyBalance& operator+=(const EnergyBalance& o);
 };
 
 class System {
@@ -94,7 +104,7 @@ class System {
   // The EVCM path of a pair: forms bonds, advances bonded ones; false when the pair is an
   // unbonded contact (then Hertz-Mindlin on the coats applies).
   bool evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b, double distance,
-                 BondState& bond, double& dissipated, ContactForce& out) const;
+                 BondState& bond, double& viscous_J, ContactForce& out) const;
   // Clumps: member slots per clump (after any reordering), member motion from the bodies, and the
   // reduction of member forces into body forces and torques.
   void index_members();
@@ -103,9 +113,9 @@ class System {
   template <bool kEnergy>
   void compute_forces();
   template <bool kEnergy>
-  void pair_range(std::size_t r, double& stored, double& dissipated, bool& too_deep);
+  void pair_range(std::size_t r, EnergyBalance& e, bool& too_deep);
   template <bool kEnergy>
-  void gather_range(std::size_t t, double& stored, double& dissipated, double& wall_work, bool& too_deep);
+  void gather_range(std::size_t t, EnergyBalance& e, bool& too_deep);
 
   ContactModel model_;
   Particles particles_;
@@ -144,8 +154,10 @@ class System {
   std::size_t wall_stride_ = 0;
   std::vector<std::size_t> part_;  // particle ranges of the threads, rebuilt with the list
   std::vector<double> work_;       // estimated work per particle, for part_
-  // Energy bookkeeping.
-  double stored_J_ = 0.0, dissipated_J_ = 0.0, wall_work_J_ = 0.0;
+  // Energy bookkeeping: the elastic terms of the last force computation and the cumulative ones; per
+  // thread range, summed in range order.
+  EnergyBalance energy_;
+  std::vector<EnergyBalance> range_energy_;
 };
 
 }  // namespace pavetwin::dem

@@ -90,7 +90,7 @@ TEST_CASE("conservation: momentum and angular momentum with friction and rolling
     scale_a += s.particles().mass[i] * s.particles().x[i].norm() * s.particles().v[i].norm();
   }
   s.run(20000);
-  REQUIRE(s.energy().dissipated > 0.0);
+  REQUIRE(s.energy().dissipated() > 0.0);
   const auto [l1, a1] = momenta();
   CHECK((l1 - l0).norm() < 1e-12 * scale_l);
   CHECK((a1 - a0).norm() < 1e-10 * scale_a);

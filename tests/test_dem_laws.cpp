@@ -99,6 +99,141 @@ TEST_CASE("laws: conformance of every registered law", "[dem][laws]") {
   }
 }
 
+namespace {
+
+// The largest |F_t| / (mu F_n) over every step of an oblique impact (a sphere on a wall, or two
+// spheres), with spin, for one law; 0 when the contact never carried a normal force.
+double worst_coulomb_ratio(const InteractionSpec& spec, bool wall, double angle_deg, bool coated) {
+  const double r = 0.005, v = 2.0, th = angle_deg * std::numbers::pi / 180;
+  Particles p;
+  p.add(Vec3(0, 0, r * 1.0001), r, 2500, 0, Vec3(v * std::sin(th), 0, -v * std::cos(th)));
+  p.omega[0] = Vec3(30, -200, 50);
+  std::vector<Wall> walls;
+  if (wall) {
+    Wall w;
+    w.material = 1;
+    walls.push_back(w);
+  } else {
+    p.add(Vec3(0, 0, -r * 1.0001), r, 2500, 0, Vec3(-v * std::sin(th), 0, v * std::cos(th)));
+  }
+  if (coated) {
+    for (std::size_t i = 0; i < p.size(); ++i) p.set_core(i, r / 1.1);
+  }
+  System s(test::model_with(spec), std::move(p), std::move(walls), test::options(2e-8));
+  double worst = 0.0;
+  bool touched = false;
+  for (int k = 0; k < 200000; ++k) {
+    s.step();
+    const auto& q = s.particles();
+    const Vec3 n = wall ? Vec3(0, 0, -1) : Vec3(q.x[1] - q.x[0]).normalized();
+    const Vec3 f = q.force[0];
+    const double fn = -f.dot(n);  // compressive: the force on 0 points away from its partner
+    const double ft = (f + fn * n).norm();
+    if (fn > 0) {
+      touched = true;
+      worst = std::max(worst, ft / (spec.friction * fn));
+    } else if (touched) {
+      break;
+    }
+    CHECK(ft <= spec.friction * std::max(fn, 0.0) * (1 + 1e-12) + 1e-12);
+  }
+  CHECK(touched);
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("laws: |F_t| <= mu F_n at every step of damped oblique impacts, for every law", "[dem][laws]") {
+  for (auto [name, spec] : all_laws()) {
+    spec.restitution = 0.3;  // strong damping: the dashpot alone can exceed the limit at the onset
+    const bool evcm = spec.normal == "evcm";
+    if (evcm) spec.bond_start_s = 1e9;  // coated and never bonded: the unbonded Hertz-Mindlin contact
+    for (const bool wall : {true, false}) {
+      for (const double angle : {10.0, 30.0, 60.0, 85.0}) {
+        INFO(name << (wall ? " on a wall" : " sphere on sphere") << " at " << angle << " deg");
+        worst_coulomb_ratio(spec, wall, angle, evcm);
+      }
+    }
+  }
+  // The bare-aggregate EVCM pair (its elastic core contact, eq. 7-10) as well.
+  InteractionSpec bare;
+  bare.normal = "evcm";
+  bare.friction = 0.5;
+  bare.mortar = {15.12e6, 530.09e6, 10.52e6, 2.05e6, 0.35};
+  worst_coulomb_ratio(bare, false, 30.0, false);
+}
+
+TEST_CASE("laws: LIGGGHTS' spring-only Coulomb cap is kept as an option and exceeds mu F_n", "[dem][laws]") {
+  InteractionSpec spec;
+  spec.restitution = 0.3;
+  spec.friction = 0.4;
+  const double capped = worst_coulomb_ratio(spec, true, 30.0, false);
+  CHECK(capped <= 1.0 + 1e-12);
+  spec.coulomb_cap = "liggghts";
+  const ContactModel model = test::model_with(spec);
+  // The same impact with the spring alone capped: the dashpot adds on top of mu F_n while sticking.
+  const double r = 0.005, v = 2.0, th = 30 * std::numbers::pi / 180;
+  Particles p;
+  p.add(Vec3(0, 0, r * 1.0001), r, 2500, 0, Vec3(v * std::sin(th), 0, -v * std::cos(th)));
+  p.omega[0] = Vec3(30, -200, 50);
+  Wall w;
+  w.material = 1;
+  System s(model, std::move(p), {w}, test::options(2e-8));
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    s.step();
+    const Vec3 f = s.particles().force[0];
+    if (f.z() > 0) worst = std::max(worst, Vec3(f.x(), f.y(), 0).norm() / (spec.friction * f.z()));
+    if (k > 100 && f.z() <= 0) break;
+  }
+  CHECK(worst > 1.5);
+}
+
+TEST_CASE("laws: gross sliding impact: impulse ratio mu, tangential restitution and spin as rigid-body theory", "[dem][laws]") {
+  // Sphere on a rigid plane at a large angle, no initial spin, sliding throughout: the tangential
+  // impulse is mu (1 + e) m v_n, so v_t' = v_t - mu (1 + e) v_n, omega' = (5/2) mu (1 + e) v_n / R and
+  // the contact point's tangential restitution e_t = 1 - (7/2) mu (1 + e) v_n / v_t (Chung & Ooi 2011, test 4).
+  const Material soft{"polyethylene", 1400.0, 1e9, 0.4};
+  for (const char* lever : {"radius", "contact_point"}) {
+    InteractionSpec spec;
+    spec.restitution = 0.5;
+    spec.friction = 0.4;
+    spec.lever_arm = lever;
+    const double r = 0.0025, vn = 1.0, vt = 3.0;
+    Particles p;
+    p.add(Vec3(0, 0, r * 1.0001), r, soft.density_kg_m3, 0, Vec3(vt, 0, -vn));
+    Wall w;
+    w.material = 1;
+    System s(test::model_with(spec, soft), std::move(p), {w}, test::options(1e-8));
+    double impulse_n = 0, impulse_t = 0, max_overlap = 0;
+    for (int k = 0; k < 2000000; ++k) {
+      s.step();
+      const Vec3 f = s.particles().force[0];
+      impulse_n += f.z() * 1e-8;
+      impulse_t += -f.x() * 1e-8;
+      max_overlap = std::max(max_overlap, r - s.particles().x[0].z());
+      if (k > 100 && f.z() <= 0) break;
+    }
+    const auto& q = s.particles();
+    const double e = q.v[0].z() / vn;
+    INFO(lever << ": e = " << e << ", overlap/R = " << max_overlap / r);
+    CHECK(impulse_t / impulse_n == Approx(spec.friction).epsilon(1e-3));
+    CHECK(impulse_t / impulse_n <= spec.friction * (1 + 1e-9));
+    CHECK(q.v[0].x() == Approx(vt - spec.friction * (1 + e) * vn).epsilon(1e-3));
+    const double spin = 2.5 * spec.friction * (1 + e) * vn / r;
+    const double e_t = 1 - 3.5 * spec.friction * (1 + e) * vn / vt;
+    const double e_t_sim = (q.v[0].x() - q.omega[0].y() * r) / vt;
+    if (std::string(lever) == "radius") {
+      CHECK(q.omega[0].y() == Approx(spin).epsilon(1e-3));
+      CHECK(e_t_sim == Approx(e_t).epsilon(1e-3));
+    } else {
+      // The lever R - delta/2 turns the sphere less: about 0.4 delta_max / R short of theory.
+      CHECK(q.omega[0].y() < spin);
+      CHECK(q.omega[0].y() == Approx(spin * (1 - 0.4 * max_overlap / r)).epsilon(0.1 * max_overlap / r));
+    }
+  }
+}
+
 TEST_CASE("laws: a sliding sphere decelerates at mu g, then rolls at 5/7 of its speed", "[dem][laws]") {
   InteractionSpec spec;
   spec.restitution = 0.5;

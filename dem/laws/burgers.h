@@ -93,6 +93,20 @@ inline double burgers_advance(const BurgersStep& s, T& F, T& u_k, const T& du) {
   return dissipated;
 }
 
+// Elastic energy held by an element's springs, F^2 / (2 K_m) + K_k u_k^2 / 2 [J].
+template <class T>
+inline double burgers_stored(const BurgersConstants& k, const T& F, const T& u_k) {
+  double f2 = 0.0, u2 = 0.0;
+  if constexpr (std::is_same_v<T, double>) {
+    f2 = F * F;
+    u2 = u_k * u_k;
+  } else {
+    f2 = F.squaredNorm();
+    u2 = u_k.squaredNorm();
+  }
+  return 0.5 * f2 / k.K_m + (std::isfinite(k.K_k) ? 0.5 * k.K_k * u2 : 0.0);
+}
+
 // Analytic creep compliance of the element: displacement per unit constant force applied at t = 0,
 // J(t) = 1/K_m + t/C_m + (1 - exp(-K_k t / C_k)) / K_k (PHYSICS.md §4).
 inline double burgers_creep(const BurgersConstants& k, double t) {

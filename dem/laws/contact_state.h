@@ -25,9 +25,11 @@ struct ContactState {
 struct ContactForce {
   Vec3 elastic = Vec3::Zero();      // [N]
   Vec3 dissipative = Vec3::Zero();  // [N]
-  Vec3 torque = Vec3::Zero();       // rolling resistance etc. [N m]
+  Vec3 torque = Vec3::Zero();       // rolling resistance, bond moments [N m]
+  Vec3 torque_dissipative = Vec3::Zero();  // the dissipative part of `torque` (rolling resistance, bond damping)
   double normal_force_N = 0.0;      // magnitude of the repulsive normal force
   double stored_energy_J = 0.0;     // elastic energy held by the contact's springs
+  double slip_J = 0.0;              // spring energy lost to sliding in this step (dem/laws/coulomb.h)
   Vec3 force() const { return elastic + dissipative; }
 };
 

@@ -105,7 +105,10 @@ inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, cons
     out.elastic = -b.Fn * n - b.Fs;
     out.dissipative = -fn_d * n - ft_d;
     out.torque = -b.Mb - b.Mt * n - mb_d - mt_d * n;
+    out.torque_dissipative = -mb_d - mt_d * n;
     out.normal_force_N = b.Fn;
+    out.stored_energy_J = burgers_stored(m.normal, b.Fn, b.ukn) + burgers_stored(m.shear, b.Fs, b.uks) +
+                          burgers_stored(m.bending, b.Mb, b.ukb) + burgers_stored(m.torsion, b.Mt, b.ukt);
   }
 
   // Elastic core contact in parallel (eq. 7-10) once the aggregate cores touch.
@@ -114,20 +117,17 @@ inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, cons
     const double ks = p.core_G_eq_Pa * g.area_m2 / g.length_m;
     const double fn = kn * (pair.core_reach_m - pair.distance_m);
     b.core_shear += vt * h;
-    Vec3 fs = -ks * b.core_shear;
-    const double cap = p.friction * fn;
-    if (fs.squaredNorm() > cap * cap) {
-      const double scale = cap / fs.norm();
-      b.core_shear *= scale;
-      fs *= scale;
-    }
+    out.elastic += -fn * n;
+    out.stored_energy_J += 0.5 * fn * (pair.core_reach_m - pair.distance_m);
+    // Coulomb slip of the core contact (no dashpot: both caps agree).
+    coulomb_tangential(ks, 0.0, p.friction * fn, CoulombCap::total, vt, b.core_shear, out);
     // Elastic moments (eq. 13-16), incremental: K_torq = G_eq J / L_b, K_bend = E_eq I / L_b.
-    b.core_twist -= p.core_G_eq_Pa * g.J_m4 / g.length_m * wn * h;
-    b.core_bend -= p.core_E_eq_Pa * g.I_m4 / g.length_m * wt * h;
-    out.elastic += -fn * n + fs;
+    const double k_twist = p.core_G_eq_Pa * g.J_m4 / g.length_m, k_bend = p.core_E_eq_Pa * g.I_m4 / g.length_m;
+    b.core_twist -= k_twist * wn * h;
+    b.core_bend -= k_bend * wt * h;
     out.torque += b.core_bend + b.core_twist * n;
     out.normal_force_N += fn;
-    out.stored_energy_J += 0.5 * fn * (pair.core_reach_m - pair.distance_m) + 0.5 * ks * b.core_shear.squaredNorm();
+    out.stored_energy_J += 0.5 * b.core_twist * b.core_twist / k_twist + 0.5 * b.core_bend.squaredNorm() / k_bend;
   } else {
     b.core_shear.setZero();
     b.core_bend.setZero();

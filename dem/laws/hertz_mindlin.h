@@ -3,7 +3,7 @@
 //   S_n = 2 E* sqrt(R* delta),  F_n = (2/3) S_n delta = (4/3) E* sqrt(R*) delta^(3/2)
 //   S_t = 8 G* sqrt(R* delta),  F_t = -S_t xi  (xi: accumulated tangential displacement)
 //   damping  F_nd = -eta_n sqrt(S_n m*) v_n,  F_td = -eta_t sqrt(S_t m*) v_t
-//   Coulomb  |F_t| <= mu F_n (the spring is rescaled while sliding; no tangential damping then)
+//   Coulomb  |F_t| <= mu F_n on the total tangential force (or LIGGGHTS' spring-only cap), see coulomb.h
 // The repulsive normal force is never negative (no attraction of unbonded contacts).
 // eta from the restitution e: LIGGGHTS/EDEM use eta = -2 sqrt(5/6) ln e / sqrt(ln^2 e + pi^2), which
 // is exact only for a linear spring; hertz_eta_for_restitution() solves the Hertz case exactly.
@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "dem/laws/contact_state.h"
+#include "dem/laws/coulomb.h"
 
 namespace pavetwin::dem {
 
@@ -23,6 +24,7 @@ struct HertzMindlinParams {
   double eta_t = 0.0;       // tangential damping factor [-]
   double friction = 0.0;    // Coulomb mu [-]; 0 with tangential off
   bool tangential = true;   // false: frictionless (no history touched)
+  CoulombCap cap = CoulombCap::total;
   // sqrt(S_t / S_n) = sqrt(4 G* / E*), so the tangential damping needs no square root of its own.
   double sqrt_st_over_sn = 0.0;
 };
@@ -58,19 +60,7 @@ double hertz_restitution_for_eta(double eta);
   keep_in_plane(shear, n);
   shear += vt * c.dt_s;
   const double s_t = 8.0 * p.G_eff_Pa * sqrt_rd;
-  Vec3 ft_el = -s_t * shear;
-  const double ft_max = p.friction * out.normal_force_N;
-  const double ft_el_norm2 = ft_el.squaredNorm();
-  if (ft_el_norm2 > ft_max * ft_max) {
-    // Sliding: the spring is shortened to the Coulomb limit; the energy it loses is dissipated.
-    const double scale = ft_max / std::sqrt(ft_el_norm2);
-    shear *= scale;
-    ft_el *= scale;
-  } else {
-    out.dissipative += (-p.eta_t * sqrt_snm * p.sqrt_st_over_sn) * vt;
-  }
-  out.elastic += ft_el;
-  out.stored_energy_J += 0.5 * s_t * shear.squaredNorm();
+  coulomb_tangential(s_t, p.eta_t * sqrt_snm * p.sqrt_st_over_sn, p.friction * out.normal_force_N, p.cap, vt, shear, out);
   return out;
 }
 

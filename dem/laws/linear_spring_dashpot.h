@@ -1,12 +1,13 @@
 // Linear spring-dashpot contact (Cundall-Strack): F_n = k_n delta + gamma_n v_n with
 // gamma_n = 2 zeta sqrt(k_n m*), zeta = -ln e / sqrt(ln^2 e + pi^2) (exact restitution e for this law);
-// tangential spring k_t with history and Coulomb cap. Critical time step sqrt(m/k_n) (PHYSICS.md §9).
+// tangential spring k_t with history and Coulomb's limit (coulomb.h). Critical time step sqrt(m/k_n) (PHYSICS.md §9).
 // Cheaper and easier to reason about than Hertz; use it for scaled-stiffness studies.
 #pragma once
 
 #include <cmath>
 
 #include "dem/laws/contact_state.h"
+#include "dem/laws/coulomb.h"
 
 namespace pavetwin::dem {
 
@@ -16,6 +17,7 @@ struct LinearParams {
   double zeta = 0.0;      // damping ratio [-], applied to normal and tangential
   double friction = 0.0;  // Coulomb mu
   bool tangential = true;
+  CoulombCap cap = CoulombCap::total;
 };
 
 // Damping ratio giving restitution e for the linear spring-dashpot.
@@ -37,18 +39,8 @@ double linear_zeta_for_restitution(double e);
   const Vec3 vt = c.v_rel - vn * n;
   keep_in_plane(shear, n);
   shear += vt * c.dt_s;
-  Vec3 ft_el = -p.k_t_N_m * shear;
-  const double ft_max = p.friction * out.normal_force_N;
-  const double ft_el_norm = ft_el.norm();
-  if (ft_el_norm > ft_max) {
-    const double scale = ft_el_norm > 0.0 ? ft_max / ft_el_norm : 0.0;
-    shear *= scale;
-    ft_el *= scale;
-  } else {
-    out.dissipative += -2.0 * p.zeta * std::sqrt(p.k_t_N_m * c.m_eff_kg) * vt;
-  }
-  out.elastic += ft_el;
-  out.stored_energy_J += 0.5 * p.k_t_N_m * shear.squaredNorm();
+  coulomb_tangential(p.k_t_N_m, 2.0 * p.zeta * std::sqrt(p.k_t_N_m * c.m_eff_kg), p.friction * out.normal_force_N, p.cap, vt,
+                     shear, out);
   return out;
 }
 
