@@ -25,7 +25,7 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   ro.progress = !global.quiet;
   ro.output_folder = opt.out;
   ro.max_steps = opt.max_steps;
-  const dem::CriticalStep crit = dem::critical_time_step(scene.particles, scene.model, scene.walls);
+  const dem::CriticalStep crit = dem::critical_time_step(scene.particles, scene.model, scene.walls, scene.clumps);
   spdlog::info("scene '{}': {} particles, {} walls, time step {:.4g} s ({:.3g} of the critical {:.4g} s: {})", scene.name,
                scene.particles.size(), scene.walls.size(), scene.options.dt_s, scene.options.dt_s / crit.dt_s, crit.dt_s,
                crit.limited_by);

@@ -40,11 +40,17 @@ Grid make_grid(std::span<const Vec3> x, double h, std::size_t max_cells) {
     hi = hi.cwiseMax(p);
   }
   Grid g{lo, h, 1, 1, 1};
+  // Counted in doubles before any cast: a blown-up run's far particles would overflow a long.
+  const Vec3 span = hi - lo;
+  if (!span.allFinite()) throw InputError("a particle position is not finite: the run blew up; reduce the time step");
   for (;;) {
-    g.nx = static_cast<long>((hi.x() - lo.x()) / g.h) + 1;
-    g.ny = static_cast<long>((hi.y() - lo.y()) / g.h) + 1;
-    g.nz = static_cast<long>((hi.z() - lo.z()) / g.h) + 1;
-    if (static_cast<double>(g.nx) * g.ny * g.nz <= static_cast<double>(max_cells)) return g;
+    const Vec3 n = (span / g.h).array().floor() + 1.0;
+    if (n.prod() <= static_cast<double>(max_cells)) {
+      g.nx = static_cast<long>(n.x());
+      g.ny = static_cast<long>(n.y());
+      g.nz = static_cast<long>(n.z());
+      return g;
+    }
     g.h *= 1.5;  // sparse or runaway particles: coarser cells, bounded memory
   }
 }

@@ -397,24 +397,6 @@ Scene read_scene(const config::Document& doc) {
     if (sc.gyratory) rs->fail("drum", "a scene has one compaction device: gyratory or roller");
     sc.roller = read_roller(*rs, sc.walls, compress, Vec3(g[0], g[1], g[2]));
   }
-  const Section time = root.section("time");
-  if (time.has("step") == time.has("step_fraction")) {
-    time.fail("step", "give exactly one of 'step' (e.g. 1e-6 s) or 'step_fraction' (of the critical step, e.g. 0.2)");
-  }
-  sc.force_time_step = time.boolean_or("force_time_step", false);
-  if (time.has("step")) {
-    sc.options.dt_s = time.quantity("step", dims::time, Range::positive());
-  } else {
-    sc.step_fraction = time.number("step_fraction", Range{0.0, 10.0, true, false});
-  }
-  const CriticalStep crit = critical_time_step(sc.particles, sc.model, sc.walls);
-  if (sc.step_fraction) sc.options.dt_s = *sc.step_fraction * crit.dt_s;
-  try {
-    check_time_step(sc.options.dt_s, crit, sc.force_time_step);
-  } catch (const InputError& e) {
-    time.fail(time.has("step") ? "step" : "step_fraction", e.what());
-  }
-
   if (const auto nb = root.optional_section("neighbors")) {
     sc.options.skin_m = nb->quantity_or("skin", dims::length, "0 m", Range::non_negative());
     sc.options.reorder_every_builds = static_cast<int>(nb->integer_or("reorder_every", 10, Range::closed(0, 1e6)));
@@ -487,8 +469,7 @@ Scene read_scene(const config::Document& doc) {
       const Section gy = st.section("gyrate");
       stage.gyrations = gy.integer("gyrations", Range::closed(1, 1e6));
       stage.stop_height_m = gy.optional_quantity("stop_height", dims::length, Range::positive());
-      // One step of slack so the last gyration's phase is reached.
-      stage.duration_s = static_cast<double>(stage.gyrations) * sc.gyratory->period_s() + 2.0 * sc.options.dt_s;
+      stage.duration_s = static_cast<double>(stage.gyrations) * sc.gyratory->period_s();  // + slack, below
     } else if (st.has("pass")) {
       if (!sc.roller) st.fail("pass", "needs a top-level roller: section (drum, load, travel, mat)");
       static constexpr std::array<std::string_view, 2> kDirections{"forward", "backward"};
@@ -507,6 +488,37 @@ Scene read_scene(const config::Document& doc) {
     sc.stages.push_back(stage);
   }
   if (sc.stages.empty()) root.fail("stages", "is required: list at least one stage (name and duration, or name and settle)");
+
+  const Section time = root.section("time");
+  if (time.has("step") == time.has("step_fraction")) {
+    time.fail("step", "give exactly one of 'step' (e.g. 1e-6 s) or 'step_fraction' (of the critical step, e.g. 0.2)");
+  }
+  sc.force_time_step = time.boolean_or("force_time_step", false);
+  if (time.has("step")) {
+    sc.options.dt_s = time.quantity("step", dims::time, Range::positive());
+  } else {
+    sc.step_fraction = time.number("step_fraction", Range{0.0, 10.0, true, false});
+  }
+  // The critical step at the stiffest mortar the scene runs (its temperature and every stage's).
+  CriticalStep crit = critical_time_step(sc.particles, sc.model, sc.walls, sc.clumps);
+  for (const Stage& stage : sc.stages) {
+    if (!stage.temperature_K || !sc.model.any_evcm()) continue;
+    ContactModel at = sc.model;
+    at.update_mortar(sc.speedup.compress(sc.mortar_table->at(*stage.temperature_K, sc.extrapolation).burgers), *stage.temperature_K);
+    const CriticalStep c = critical_time_step(sc.particles, at, sc.walls, sc.clumps);
+    if (c.dt_s < crit.dt_s) crit = {c.dt_s, fmt::format("{} at stage '{}' ({:.0f} C)", c.limited_by, stage.name, *stage.temperature_K - 273.15)};
+  }
+  if (sc.step_fraction) sc.options.dt_s = *sc.step_fraction * crit.dt_s;
+  try {
+    check_time_step(sc.options.dt_s, crit, sc.force_time_step);
+  } catch (const InputError& e) {
+    time.fail(time.has("step") ? "step" : "step_fraction", e.what());
+  }
+
+  // One step of slack so the last gyration's phase is reached.
+  for (Stage& stage : sc.stages) {
+    if (stage.gyrations > 0) stage.duration_s += 2.0 * sc.options.dt_s;
+  }
 
   const Section out = root.section("output");
   sc.output.folder = out.string_or("folder", "out/" + sc.name);

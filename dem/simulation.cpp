@@ -138,7 +138,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   doc.write_resolved(folder / (scene.name + ".resolved.yaml"));
 
   System sys(scene.model, scene.particles, scene.walls, scene.options, scene.clumps);
-  const CriticalStep crit = critical_time_step(sys.particles(), sys.model(), sys.walls());
+  const CriticalStep crit = critical_time_step(sys.particles(), sys.model(), sys.walls(), sys.clumps());
   summary.dt_s = scene.options.dt_s;
   summary.critical_dt_s = crit.dt_s;
   summary.critical_limited_by = crit.limited_by;

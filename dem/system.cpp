@@ -505,8 +505,8 @@ void System::step() {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!p.x[i].allFinite()) {
         throw InputError(fmt::format("particle {} has a non-finite position at step {}: the run blew up; "
-                                     "reduce the time step below the critical one (or the stiffness)",
-                                     p.id[i], step_));
+                                     "reduce the time step ({:.3g} s) below the critical one (or the stiffness)",
+                                     p.id[i], step_, dt));
       }
     }
   }

@@ -1,11 +1,20 @@
-// The critical time step of a scene (PHYSICS.md §9): the Rayleigh step of the smallest sphere for
-// Hertz contacts, sqrt(m / k_n) of the lightest sphere for linear ones; the smallest over the
-// materials in use. A scene's step above it is refused unless forced.
+// The critical time step of a scene (PHYSICS.md §9), the smallest over every stiffness the scene holds:
+// - Hertz contacts: the Rayleigh step of the smallest sphere of each material, shortened by
+//   sqrt(E*_aa / E*_ab) against a stiffer partner (a steel wall, a stiffer material);
+// - linear contacts: sqrt(m / k_n) of the lightest sphere;
+// - EVCM: the unbonded Hertz contact as above; the elastic core contact (eq. 9); the mortar bonds'
+//   Maxwell springs (eq. 17-24, the stiffest temperature of the scene) in the normal mode
+//   sqrt(m / K_n), the shear mode with the sphere's rotation sqrt(m / (3.5 K_s)) and bending
+//   sqrt(I / K_bend), on the longest plausible bond (the smallest sphere on the largest);
+// - clump members: the mass a contact on a member sees, 1 / (1/M + d^2 / I_min) (d: the member's
+//   offset from the body's centre), where it is below the member sphere's own mass.
+// A scene's step above it is refused unless forced.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "dem/clumps.h"
 #include "dem/contact_model.h"
 #include "dem/particles.h"
 #include "dem/walls.h"
@@ -20,7 +29,8 @@ struct CriticalStep {
 // Rayleigh wave step pi r sqrt(rho / G) / (0.1631 nu + 0.8766) [s].
 double rayleigh_time_step(double radius_m, double density_kg_m3, const Material& m);
 
-CriticalStep critical_time_step(const Particles& p, const ContactModel& model, const std::vector<Wall>& walls);
+CriticalStep critical_time_step(const Particles& p, const ContactModel& model, const std::vector<Wall>& walls,
+                                const Clumps& clumps = {});
 
 // Throws InputError naming both numbers when dt > critical, unless `force`; returns dt / critical.
 double check_time_step(double dt_s, const CriticalStep& critical, bool force);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <random>
 
 #include <catch2/catch.hpp>
 
@@ -136,5 +137,48 @@ TEST_CASE("stability: mortar constants at the table's ends, beyond it refused or
       CHECK(std::isfinite(value));
       CHECK(value > 0);
     }
+  }
+}
+
+TEST_CASE("stability: a soft material with stiff mortar bonds runs at 0.2 of the bond-aware critical step", "[stability][bond]") {
+  // Issue 16's case: particles of E = 1 MPa whose bonds have E1 = 50.9 MPa. The Rayleigh step of the
+  // particle material alone is about 7x too long; the critical step must come from the bonds.
+  const Material soft{"soft", 2500.0, 1e6, 0.3};
+  InteractionSpec spec;
+  spec.normal = "evcm";
+  spec.restitution = 0.5;
+  spec.friction = 0.5;
+  spec.mortar = {50.9e6, 600e6, 15e6, 3e6, 0.35};
+  const ContactModel model = test::model_with(spec, soft);
+  auto lattice = [] {
+    Particles p;
+    const double r = 0.005, coat = 1.1, gap = 2 * r * 0.999;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) {
+          const std::size_t s = p.add(Vec3(i * gap, j * gap, k * gap), r, 2500, 0, Vec3(u(rng), u(rng), u(rng)));
+          p.set_core(s, r / coat);
+        }
+    return p;
+  };
+  const CriticalStep crit = critical_time_step(lattice(), model, {});
+  INFO(crit.limited_by);
+  CHECK_THAT(crit.limited_by, Contains("mortar bonds"));
+  const double rayleigh = rayleigh_time_step(0.005, 2500, soft);
+  CHECK(crit.dt_s < 0.2 * rayleigh);
+  // Stable at 0.2 of it: bonded and viscoelastic, the motion decays.
+  {
+    System s(model, lattice(), {}, test::options(0.2 * crit.dt_s));
+    const double e0 = s.energy().kinetic + s.energy().rotational;
+    REQUIRE_NOTHROW(s.run(20000));
+    CHECK(s.bond_count() > 0);
+    CHECK(s.energy().kinetic + s.energy().rotational <= e0);
+  }
+  // At 0.2 of the particle material's Rayleigh step (the old estimate) it blows up.
+  {
+    System s(model, lattice(), {}, test::options(0.2 * rayleigh));
+    CHECK_THROWS_AS(s.run(20000), InputError);
   }
 }
