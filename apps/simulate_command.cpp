@@ -1,7 +1,9 @@
 // `pavetwin simulate SCENE.yaml`: runs a DEM scene and writes its outputs and a summary.json.
+#include <algorithm>
 #include <memory>
 #include <string>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <spdlog/spdlog.h>
@@ -12,9 +14,57 @@
 #include "common/config.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
+#include "dem/laws/bond.h"
 #include "dem/time_step.h"
 
 namespace pavetwin::app {
+namespace {
+
+// The mortar in force at the scene's temperature (after time compression) and the Burgers element of
+// each bond mode for a bond between two spheres of the mean radius (eq. 17-24), when the scene has
+// EVCM laws; null otherwise.
+nlohmann::json mortar_summary(const dem::Scene& scene) {
+  const auto& mats = scene.model.materials();
+  for (std::uint16_t a = 0; a < mats.size(); ++a) {
+    for (std::uint16_t b = a; b < mats.size(); ++b) {
+      const dem::PairLaw& law = scene.model.law(a, b);
+      if (law.normal != dem::NormalLaw::evcm) continue;
+      const dem::BurgersMaterial& m = law.evcm.mortar;
+      double mean_r = 0.0;
+      for (const double r : scene.particles.radius) mean_r += r;
+      mean_r /= std::max<std::size_t>(scene.particles.size(), 1);
+      const double L = 2.0 * mean_r;
+      const dem::BurgersModes modes = dem::burgers_modes(dem::bond_geometry(L), m, m.E1_Pa);
+      auto mode = [](const dem::BurgersConstants& k, const char* unit_k, const char* unit_c) {
+        return nlohmann::json{{fmt::format("K_maxwell [{}]", unit_k), k.K_m},
+                              {fmt::format("C_maxwell [{}]", unit_c), k.C_m},
+                              {fmt::format("K_kelvin [{}]", unit_k), k.K_k},
+                              {fmt::format("C_kelvin [{}]", unit_c), k.C_k}};
+      };
+      return {{"between", {mats[a].name, mats[b].name}},
+              {"E1_MPa", m.E1_Pa * 1e-6},
+              {"eta1_MPa_s", m.eta1_Pa_s * 1e-6},
+              {"E2_MPa", m.E2_Pa * 1e-6},
+              {"eta2_MPa_s", m.eta2_Pa_s * 1e-6},
+              {"poisson_ratio", m.poisson},
+              {"viscosities_time_compressed_by", scene.speedup.time_compression},
+              {"bond_strengths_MPa",
+               {{"tensile", law.evcm.strength.tensile_Pa * 1e-6},
+                {"compressive", law.evcm.strength.compressive_Pa * 1e-6},
+                {"shear", law.evcm.strength.shear_Pa * 1e-6}}},
+              {"bond_modes",
+               {{"bond_length_m", L},
+                {"note", "a bond between two spheres of the mean radius (K, C scale with L for the forces, L^3 for the moments)"},
+                {"normal", mode(modes.normal, "N/m", "N s/m")},
+                {"shear", mode(modes.shear, "N/m", "N s/m")},
+                {"bending", mode(modes.bending, "N m/rad", "N m s/rad")},
+                {"torsion", mode(modes.torsion, "N m/rad", "N m s/rad")}}}};
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
 
 int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
@@ -49,6 +99,7 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   j["threads"] = omp_get_max_threads();
   j["resumed"] = s.resumed;
   if (scene.temperature_K) j["temperature_C"] = *scene.temperature_K - 273.15;
+  if (const auto mortar = mortar_summary(scene); !mortar.is_null()) j["mortar"] = mortar;
   // A temperature outside the mortar table is flagged in every output that reports the run.
   j["temperature_extrapolated"] = scene.temperature_extrapolated;
   if (scene.temperature_extrapolated) spdlog::warn("the mortar's constants are extrapolated outside its table in this run");

@@ -24,8 +24,15 @@ namespace pavetwin::dem {
 namespace {
 
 std::string history_header(const System& s, const std::vector<std::int64_t>& pair) {
-  std::string h = "step,time [s],kinetic_energy [J],rotational_energy [J],contacts";
-  if (pair.size() == 2) h += ",pair_normal_force [N],pair_overlap [m],bonds";
+  std::string h = "step,time [s],kinetic_energy [J],rotational_energy [J],contacts,wall_contacts";
+  if (s.options().track_energy) {
+    h += ",gravity_potential [J],contact_elastic [J],bond_elastic [J],damping_dissipated [J],friction_dissipated [J],"
+         "rolling_dissipated [J],bond_viscous_dissipated [J],wall_work [J],energy_total [J]";
+  }
+  if (pair.size() == 2) {
+    h += ",pair_normal_force [N],pair_overlap [m],pair_tangential_force [N],pair_bending_moment [N m],"
+         "pair_torsion_moment [N m],bonds";
+  }
   for (const auto& w : s.walls()) {
     h += fmt::format(",{0}_x [m],{0}_y [m],{0}_z [m],{0}_fx [N],{0}_fy [N],{0}_fz [N]", w.name);
   }
@@ -34,10 +41,16 @@ std::string history_header(const System& s, const std::vector<std::int64_t>& pai
 
 std::string history_row(const System& s, const std::vector<std::int64_t>& pair) {
   const EnergyBalance e = s.energy();
-  std::string row = fmt::format("{},{:.9g},{:.9g},{:.9g},{}", s.step_count(), s.time_s(), e.kinetic, e.rotational, s.contact_count());
+  std::string row = fmt::format("{},{:.9g},{:.9g},{:.9g},{},{}", s.step_count(), s.time_s(), e.kinetic, e.rotational,
+                                s.contact_count(), s.wall_contact_count());
+  if (s.options().track_energy) {
+    row += fmt::format(",{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}", e.potential, e.contact_elastic,
+                       e.bond_elastic, e.damping, e.friction, e.rolling, e.bond_viscosity, e.wall_work, e.total());
+  }
   if (pair.size() == 2) {
-    const auto [force, overlap] = s.pair_force_and_overlap(pair[0], pair[1]);
-    row += fmt::format(",{:.9g},{:.9g},{}", force, overlap, s.bond_count());
+    const System::PairReading r = s.pair_reading(pair[0], pair[1]);
+    row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}", r.normal_force_N, r.overlap_m, r.tangential_force_N,
+                       r.bending_moment_Nm, r.torsion_moment_Nm, s.bond_count());
   }
   for (const auto& w : s.walls()) {
     row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", w.point.x(), w.point.y(), w.point.z(), w.force.x(),
@@ -199,6 +212,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   };
   auto save = [&] {
     history_out.flush();
+    pvd.flush();
     write_checkpoint(checkpoint, sys, progress, device_state());
   };
   bool stopped = false;

@@ -349,6 +349,7 @@ template <bool kEnergy>
   const Vec3 g = options_.gravity;
   const bool has_clumps = p.has_clumps();
   const double dt = options_.dt_s;
+    std::size_t wall_contacts = 0;
     Vec3* wf = thread_wall_force_.data() + t * wall_stride_;
     Vec3* wt = thread_wall_torque_.data() + t * wall_stride_;
     for (std::size_t w = 0; w < nw; ++w) {
@@ -373,6 +374,7 @@ template <bool kEnergy>
           if (history_) wall_shear_[i * nw + w].setZero();
           continue;
         }
+        ++wall_contacts;
         ContactState c;
         c.normal = touch.normal;
         c.overlap_m = touch.overlap_m;
@@ -402,6 +404,7 @@ template <bool kEnergy>
       p.force[i] = f;
       p.torque[i] = tq;
     }
+    range_wall_contacts_[t] = wall_contacts;
   }
 
 template <bool kEnergy>
@@ -409,6 +412,7 @@ void System::compute_forces() {
   Particles& p = particles_;
   const int teams = static_cast<int>(part_.size()) - 1;
   if constexpr (kEnergy) range_energy_.assign(static_cast<std::size_t>(std::max(teams, 1)), EnergyBalance{});
+  range_wall_contacts_.resize(static_cast<std::size_t>(std::max(teams, 1)));
   EnergyBalance* range_energy = range_energy_.data();
   bool too_deep = false;  // an overlap beyond a radius: the step is far too large
   // One range runs without OpenMP: a parallel region of one thread still makes libgomp allocate a
@@ -705,23 +709,39 @@ std::size_t System::contact_count() const {
   return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), Touch::yes));
 }
 
+std::size_t System::wall_contact_count() const {
+  return std::accumulate(range_wall_contacts_.begin(), range_wall_contacts_.end(), std::size_t{0});
+}
+
 std::size_t System::bond_count() const {
   std::size_t n = 0;
   for (const auto& b : bonds_) n += b.bonded;
   return n;
 }
 
-std::pair<double, double> System::pair_force_and_overlap(std::int64_t ida, std::int64_t idb) const {
+System::PairReading System::pair_reading(std::int64_t ida, std::int64_t idb) const {
   std::size_t a = slot_of(ida), b = slot_of(idb);
+  const double sign = a > b ? -1.0 : 1.0;  // the torsion as seen by the first-named particle
   if (a > b) std::swap(a, b);
+  const Particles& p = particles_;
+  const Vec3 d = p.x[b] - p.x[a];
+  PairReading out;
+  out.overlap_m = p.radius[a] + p.radius[b] - d.norm();
   const auto& row = neighbors_.row_begin();
   for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
     if (neighbors_.second()[k] != b) continue;
-    const Vec3 d = particles_.x[b] - particles_.x[a];
-    const double overlap = particles_.radius[a] + particles_.radius[b] - d.norm();
-    return {-pair_force_[k].dot(d.normalized()), overlap};
+    const Vec3 n = d.normalized();
+    const Vec3& f = pair_force_[k];
+    out.normal_force_N = -f.dot(n);
+    out.tangential_force_N = (f - f.dot(n) * n).norm();
+    // The couple on a beyond the force's moment: pair_torque_second_ = l_b n x f - couple.
+    const double lb = p.radius[b] - (model_.law(p.material[a], p.material[b]).lever_radius ? 0.0 : 0.5 * out.overlap_m);
+    const Vec3 couple = lb * n.cross(f) - pair_torque_second_[k];
+    out.torsion_moment_Nm = sign * couple.dot(n);
+    out.bending_moment_Nm = (couple - couple.dot(n) * n).norm();
+    break;
   }
-  return {0.0, particles_.radius[a] + particles_.radius[b] - (particles_.x[b] - particles_.x[a]).norm()};
+  return out;
 }
 
 std::size_t System::slot_of(std::int64_t id) const {

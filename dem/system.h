@@ -77,8 +77,9 @@ class System {
   };
   Memory memory() const;
   EnergyBalance energy() const;
-  // Pairs whose spheres touched in the last force computation.
+  // Pairs whose spheres touched in the last force computation, and sphere-wall contacts.
   std::size_t contact_count() const;
+  std::size_t wall_contact_count() const;
   // The whole dynamic state (particles, walls, contact history, neighbour list, clocks) as bytes,
   // and back: restoring into a System built from the same scene continues bit for bit.
   std::string save_state() const;
@@ -88,9 +89,20 @@ class System {
   void set_mortar(const BurgersMaterial& mortar, double temperature_K) { model_.update_mortar(mortar, temperature_K); }
   // EVCM bonds intact at the last force computation.
   std::size_t bond_count() const;
-  // Normal force [N, > 0 compressive] and overlap of the coats [m] of the pair (a, b) by stable id:
-  // for probes such as the plate test. Zero when the pair is not in the list.
-  std::pair<double, double> pair_force_and_overlap(std::int64_t a, std::int64_t b) const;
+  // The force and moments between the pair (a, b) by stable id, for probes such as the plate test:
+  // zero forces when the pair is not in the list.
+  struct PairReading {
+    double normal_force_N = 0.0;      // > 0 compressive
+    double overlap_m = 0.0;           // of the coats (< 0: apart)
+    double tangential_force_N = 0.0;  // magnitude
+    double bending_moment_Nm = 0.0;   // magnitude of the couple's tangential part (bond bending, rolling resistance)
+    double torsion_moment_Nm = 0.0;   // the couple about the normal, on a
+  };
+  PairReading pair_reading(std::int64_t a, std::int64_t b) const;
+  std::pair<double, double> pair_force_and_overlap(std::int64_t a, std::int64_t b) const {
+    const PairReading r = pair_reading(a, b);
+    return {r.normal_force_N, r.overlap_m};
+  }
   // Slot of the particle with stable id `id` (linear search).
   std::size_t slot_of(std::int64_t id) const;
 
@@ -158,6 +170,7 @@ class System {
   // thread range, summed in range order.
   EnergyBalance energy_;
   std::vector<EnergyBalance> range_energy_;
+  std::vector<std::size_t> range_wall_contacts_;  // per thread range, at the last force computation
 };
 
 }  // namespace pavetwin::dem

@@ -107,8 +107,10 @@ void write_particles_vtp(const std::filesystem::path& file, const System& s, boo
 
 void PvdSeries::add(double time_s, const std::filesystem::path& snapshot) {
   entries_.emplace_back(time_s, snapshot.filename().string());
-  write();
+  if (entries_.size() % kWriteEvery == 0) write();
 }
+
+void PvdSeries::flush() const { write(); }
 
 void PvdSeries::truncate_after(double time_s) {
   std::erase_if(entries_, [time_s](const auto& e) { return e.first > time_s; });

@@ -17,7 +17,12 @@ void write_particles_vtp(const std::filesystem::path& file, const System& s, boo
 class PvdSeries {
  public:
   explicit PvdSeries(std::filesystem::path file) : file_(std::move(file)) {}
+  // Adds a snapshot; the index is rewritten every kWriteEvery snapshots and by flush(), not at each
+  // (an atomic, synced rewrite per snapshot cost 36 ms). A run flushes it with each checkpoint, so a
+  // killed run's index lists at least the snapshots up to its checkpoint, which is what resume keeps.
   void add(double time_s, const std::filesystem::path& snapshot);
+  void flush() const;
+  static constexpr std::size_t kWriteEvery = 50;
   // Keeps only the entries written before `time_s` (used when a run resumes).
   void truncate_after(double time_s);
   // Reads an existing collection written by this class (resume); a missing file leaves it empty.

@@ -7,6 +7,11 @@
 #include <omp.h>
 
 #include "dem_fixtures.h"
+#include "temp_dir.h"
+#include "common/config.h"
+#include "common/csv_table.h"
+#include "dem/scene.h"
+#include "dem/simulation.h"
 
 using namespace pavetwin;
 using namespace pavetwin::dem;
@@ -120,4 +125,67 @@ TEST_CASE("conservation: the same run on 1 and 2 threads gives identical particl
     identical = identical && one.id[i] == two.id[i] && one.x[i] == two.x[i] && one.v[i] == two.v[i] && one.omega[i] == two.omega[i];
   }
   CHECK(identical);
+}
+
+namespace {
+
+// 60 spheres falling into a closed 40 mm box of steel walls, no damping; `law` is the interaction's
+// extra keys. Returns the history's largest |E_total - E_0| / E_0 and the friction term / E_0.
+std::pair<double, double> box_energy_drift(const std::string& law, double step_fraction, const std::string& name) {
+  const std::string scene = R"(name: energy_box
+materials:
+  - {name: grain, density: 2650 kg/m^3, youngs_modulus: 52 MPa, poisson_ratio: 0.3}
+  - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
+interactions:
+  - {between: [grain, grain], restitution: 1, )" + law + R"(}
+  - {between: [grain, steel], restitution: 1, )" + law + R"(}
+particles:
+  region: {shape: box, min: [0 mm, 0 mm, 10 mm], max: [40 mm, 40 mm, 39 mm]}
+  seed: 3
+  groups:
+    - {count: 60, min_diameter: 3 mm, max_diameter: 6 mm, material: grain}
+walls:
+  - {name: floor, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 0, 1], material: steel}
+  - {name: x0, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [1, 0, 0], material: steel}
+  - {name: x1, shape: plane, point: [40 mm, 0 mm, 0 mm], normal: [-1, 0, 0], material: steel}
+  - {name: y0, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 1, 0], material: steel}
+  - {name: y1, shape: plane, point: [0 mm, 40 mm, 0 mm], normal: [0, -1, 0], material: steel}
+  - {name: lid, shape: plane, point: [0 mm, 0 mm, 40 mm], normal: [0, 0, -1], material: steel}
+time: {step_fraction: )" + std::to_string(step_fraction) + R"(}
+track_energy: true
+stages:
+  - {name: bounce, duration: 0.3 s}
+output: {history_every: 1 ms}
+)";
+  const auto dir = test::fresh_dir("energy_" + name);
+  const auto doc = config::Document::parse(scene, (dir / "scene.yaml").string());
+  RunOptions ro;
+  ro.progress = false;
+  ro.output_folder = dir / "out";
+  run_scene(read_scene(doc), doc, ro);
+  const CsvTable h = CsvTable::load(dir / "out" / "history.csv");
+  const double e0 = h.number(0, "energy_total", units::dims::energy);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < h.rows(); ++i) worst = std::max(worst, std::abs(h.number(i, "energy_total", units::dims::energy) - e0) / e0);
+  return {worst, h.number(h.rows() - 1, "friction_dissipated", units::dims::energy) / e0};
+}
+
+}  // namespace
+
+TEST_CASE("conservation: an undamped box reports its energy balance in the history", "[dem][conservation]") {
+  // Frictionless Hertz spheres: the balance closes to the integrator's error, below 1e-4 up to 0.05
+  // of the critical step (measured: 2.5e-7 at 0.01, 6.8e-6 at 0.05, 2.7e-4 at the default 0.2).
+  for (const double fraction : {0.02, 0.05}) {
+    INFO("frictionless Hertz at " << fraction);
+    CHECK(box_energy_drift("tangential: none", fraction, "hertz").first < 1e-4);
+  }
+  CHECK(box_energy_drift("tangential: none", 0.2, "hertz_default").first < 1e-3);
+  // Frictional linear springs: most of the energy goes to sliding and the balance, friction term
+  // included, still closes below 1e-4 (a constant tangential stiffness: the bookkeeping is exact).
+  for (const double fraction : {0.02, 0.05}) {
+    INFO("frictional linear at " << fraction);
+    const auto [drift, friction] = box_energy_drift("friction: 0.5, normal: linear, normal_stiffness: 2e4 N/m", fraction, "linear");
+    CHECK(drift < 1e-4);
+    CHECK(friction > 0.5);
+  }
 }

@@ -14,9 +14,15 @@
 //   shortened to the limit and the dashpot is off, while it sticks the dashpot is added uncapped, so
 //   |F_t| exceeds mu F_n at the onset of sliding (kept for side-by-side benches with LIGGGHTS).
 //
-// Energy bookkeeping: `elastic` is the spring force as loaded this step (before the limit), whose work
-// the stored energy accounts; `dissipative` is the rest of the force (the dashpot and the limit's
-// correction); `slip_J` is the spring energy the slip took out (0.5 k_t (|xi_loaded|^2 - |xi|^2)).
+// Energy bookkeeping: the integrator's work of a force over a step is the trapezoid of its values at
+// the step's ends, so the energy the tangential force takes from the relative motion over the
+// displacement d = v_t dt is -(F_prev + F) . d / 2, where F_prev = -k_t xi_prev + dashpot (the kept
+// spring of the last step; the dashpot taken at this step's velocity). Less the change of the stored
+// 0.5 k_t |xi|^2, that is what the contact dissipated: the dashpot's -dashpot . d while sticking
+// (`dissipative`), the rest by sliding (`slip_J`). Exact for a constant k_t without damping, in
+// sticking, sliding and the transitions; with damping the dashpot's change over a step adds an O(dt)
+// error; Mindlin's k_t, which grows with the overlap, adds the incremental model's own
+// non-conservation (docs/physics.md, "Energy balance").
 #pragma once
 
 #include <cmath>
@@ -31,16 +37,18 @@ enum class CoulombCap : std::uint8_t { total, liggghts };
 // Adds the tangential force to `out` and updates the history `shear` (already rotated into the
 // tangent plane and incremented by v_t dt). k_t > 0 [N/m], gamma_t >= 0 [N s/m], ft_max = mu F_n [N].
 [[gnu::always_inline]] inline void coulomb_tangential(double k_t, double gamma_t, double ft_max, CoulombCap cap, const Vec3& vt,
-                                                      Vec3& shear, ContactForce& out) {
+                                                      double dt_s, Vec3& shear, ContactForce& out) {
   const Vec3 spring = -k_t * shear;
   const Vec3 dashpot = -gamma_t * vt;
-  const double loaded2 = shear.squaredNorm();
+  const Vec3 shear_loaded = shear;
   Vec3 total = spring + dashpot;
+  bool slid = false;
   if (cap == CoulombCap::total) {
     const double t2 = total.squaredNorm();
     if (t2 > ft_max * ft_max) {
       total *= ft_max / std::sqrt(t2);
       shear = total / -k_t;
+      slid = true;
     }
   } else {
     const double s2 = spring.squaredNorm();
@@ -48,12 +56,21 @@ enum class CoulombCap : std::uint8_t { total, liggghts };
       const double scale = ft_max / std::sqrt(s2);
       shear *= scale;
       total = spring * scale;
+      slid = true;
     }
   }
   const double kept2 = shear.squaredNorm();
-  out.elastic += spring;
-  out.dissipative += total - spring;
-  out.slip_J += 0.5 * k_t * (loaded2 - kept2);
+  const Vec3 d = vt * dt_s;
+  const Vec3 prev = shear_loaded - d;  // the kept spring of the last step, in today's tangent plane
+  const double taken = -0.5 * (dashpot - k_t * prev + total).dot(d) - 0.5 * k_t * (kept2 - prev.squaredNorm());
+  if (slid) {
+    out.elastic += total;
+    out.slip_J += taken;
+  } else {
+    out.elastic += spring;
+    out.dissipative += dashpot;
+    out.slip_J += taken + dashpot.dot(d);
+  }
   out.stored_energy_J += 0.5 * k_t * kept2;
 }
 
