@@ -10,6 +10,7 @@
 
 #include "common/atomic_file.h"
 #include "common/config.h"
+#include "common/csv_table.h"
 #include "dem/contact_model.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
@@ -176,18 +177,11 @@ TEST_CASE("evcm plate: the bundled plate scenes run and write force, overlap and
   const RunSummary s = run_scene(sc, doc, ro);
   CHECK(s.finished);
   const std::string history = read_file(ro.output_folder / "history.csv");
-  CHECK_THAT(history, Catch::Matchers::Contains("pair_normal_force [N],pair_overlap [m],bonds"));
+  CHECK_THAT(history, Catch::Matchers::Contains("pair_normal_force [N],pair_overlap [m],pair_tangential_force [N]"));
   // Peak force at the end of closing (t = 4 s): positive; after opening the bond is in tension or gone.
+  const CsvTable h = CsvTable::load(ro.output_folder / "history.csv");
   double peak = 0.0;
-  std::stringstream ss(history);
-  std::string line;
-  std::getline(ss, line);
-  while (std::getline(ss, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
-    peak = std::max(peak, std::stod(cells[5]));
-  }
+  for (std::size_t i = 0; i < h.rows(); ++i) peak = std::max(peak, h.number(i, "pair_normal_force", units::dims::force));
   CHECK(peak > 100.0);
 }
 
