@@ -20,6 +20,7 @@ add_library(twin_dem
   particles.cpp
   roller.cpp
   system.cpp
+  time_function.cpp
   time_step.cpp
   vtk_output.cpp
   walls.cpp

@@ -20,6 +20,7 @@ std::size_t Particles::add(const Vec3& centre, double radius_m, double density_k
   material.push_back(material_index);
   id.push_back(static_cast<std::int64_t>(id.size()));
   if (!core_radius.empty()) core_radius.push_back(radius_m);
+  if (!load.empty()) load.push_back(-1);
   if (has_clumps()) {
     clump.push_back(-1);
     body_offset.push_back(Vec3::Zero());
@@ -42,6 +43,11 @@ void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vect
 }
 }  // namespace
 
+void Particles::set_load(std::size_t i, std::int32_t k) {
+  if (load.empty()) load.assign(size(), -1);
+  load[i] = k;
+}
+
 void Particles::permute(const std::vector<std::uint32_t>& order) {
   auto& sv = scratch_vec_;
   auto& sd = scratch_double_;
@@ -61,6 +67,7 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply(id, order, s64);
   auto& s32 = scratch_i32_;
   apply(clump, order, s32);
+  apply(load, order, s32);
   apply(body_offset, order, sv);
 }
 

@@ -28,6 +28,8 @@ struct Particles {
   // Clump membership; both empty when the scene has no clumps (free spheres cost nothing extra).
   std::vector<std::int32_t> clump;   // index of the clump, -1 for a free sphere
   std::vector<Vec3> body_offset;     // centre in the clump's body frame [m]
+  // Index of the external load acting on the particle (-1: none); empty when the scene has no loads.
+  std::vector<std::int32_t> load;
 
   std::size_t size() const { return x.size(); }
   // Appends a solid sphere of the given density [kg/m^3]; returns its slot.
@@ -37,6 +39,15 @@ struct Particles {
   double core(std::size_t i) const { return core_radius.empty() ? radius[i] : core_radius[i]; }
   // Sets the core radius of particle i (creating the array on first use).
   void set_core(std::size_t i, double core_m);
+  // Prescribes particle i's motion: it keeps its velocity and angular velocity whatever the forces
+  // (inverse mass and inertia 0; at rest it is a fixed sphere). Its mass stays for the outputs.
+  void prescribe(std::size_t i) {
+    inv_mass[i] = 0.0;
+    inv_inertia[i] = 0.0;
+  }
+  bool prescribed(std::size_t i) const { return inv_mass[i] == 0.0; }
+  // Puts particle i under external load k (creating the array on first use).
+  void set_load(std::size_t i, std::int32_t k);
   // Reorders every array: new slot s holds what old slot order[s] held. The scratch buffers are
   // kept, so repeated reordering does not allocate.
   void permute(const std::vector<std::uint32_t>& order);

@@ -6,6 +6,7 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <set>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -99,12 +100,26 @@ void read_interactions(const Section& root, ContactModel& model, const BurgersMa
 
 // Every pair of materials that can meet (particle-particle, particle-wall) needs a law.
 void check_pairs_covered(const Section& root, const ContactModel& model, const Particles& p, const std::vector<Wall>& walls) {
-  std::vector<bool> used(model.materials().size(), false), wall_used(model.materials().size(), false);
-  for (const auto m : p.material) used[m] = true;
+  // Spheres that can meet per material: a free sphere meets any other, a clump's members only other
+  // bodies' spheres, prescribed spheres only free ones (a single sphere needs no sphere-sphere law).
+  const std::size_t nm = model.materials().size();
+  std::vector<std::size_t> free_count(nm, 0), count(nm, 0);
+  std::vector<bool> wall_used(nm, false);
+  std::vector<std::set<std::int32_t>> bodies(nm);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ++count[p.material[i]];
+    if (!p.prescribed(i)) ++free_count[p.material[i]];
+    bodies[p.material[i]].insert(p.has_clumps() && p.clump[i] >= 0 ? p.clump[i] : -2 - static_cast<std::int32_t>(i));
+  }
   for (const auto& w : walls) wall_used[w.material] = true;
-  for (std::uint16_t a = 0; a < used.size(); ++a) {
-    for (std::uint16_t b = 0; b < used.size(); ++b) {
-      if (!used[a] || !(used[b] || wall_used[b])) continue;
+  auto can_meet = [&](std::uint16_t a, std::uint16_t b) {
+    if (free_count[a] == 0 && free_count[b] == 0) return false;  // prescribed spheres never meet each other
+    if (a != b) return count[a] > 0 && count[b] > 0;
+    return bodies[a].size() > 1;
+  };
+  for (std::uint16_t a = 0; a < nm; ++a) {
+    for (std::uint16_t b = 0; b < nm; ++b) {
+      if (!can_meet(a, b) && !(wall_used[b] && free_count[a] > 0)) continue;
       if (model.law(a, b).normal == NormalLaw::none) {
         root.fail("interactions", fmt::format("no interaction between '{}' and '{}'; add an entry with between: [{}, {}]",
                                               model.materials()[a].name, model.materials()[b].name,
@@ -165,11 +180,13 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
                     Clumps& clumps, std::optional<double>& fines_cutoff_m) {
   const Section ps = root.section("particles");
   if (ps.has("file")) {
-    const auto mat = material_at(model, ps, "material");
+    // The material of the spheres, unless the file names one per row.
+    const std::optional<std::uint16_t> mat =
+        ps.has("material") ? std::optional<std::uint16_t>(material_at(model, ps, "material")) : std::nullopt;
     std::filesystem::path file = ps.string("file");
     if (file.is_relative()) file = base / file;
     try {
-      read_particle_file(file, mat, model.materials()[mat].density_kg_m3, out);
+      read_particle_file(file, mat, model, out);
     } catch (const InputError& e) {
       ps.fail("file", e.what());
     }
@@ -195,6 +212,8 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   std::vector<const ClumpTemplate*> shapes;
   std::vector<double> scales;
   std::vector<double> coats;  // lambda of each body (spheres only)
+  std::vector<Vec3> velocities, spins;  // initial, of each body
+  std::vector<bool> prescribed;         // its motion kept whatever the forces
   std::vector<std::unique_ptr<ClumpTemplate>> templates;
   if (table5) {
     // The paper's sample (Table 5): exact counts and volumes per band, coated by lambda.
@@ -220,6 +239,9 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
       shapes.push_back(shape);
       scales.push_back(scale);
       coats.push_back(sizes.coat_factor);
+      velocities.push_back(Vec3::Zero());
+      spins.push_back(Vec3::Zero());
+      prescribed.push_back(false);
     }
   }
   for (const auto& g : groups) {
@@ -228,10 +250,17 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     const double dmax = g.quantity_or("max_diameter", dims::length, fmt::format("{} m", dmin), Range::positive());
     if (dmax < dmin) g.fail("max_diameter", "must not be below min_diameter");
     const auto mat = material_at(model, g, "material");
+    const Vec3 velocity = read_optional_vec3(g, "velocity", dims::velocity).value_or(Vec3::Zero());
+    const Vec3 spin = read_optional_vec3(g, "angular_velocity", dims::angular_velocity).value_or(Vec3::Zero());
+    static constexpr std::array<std::string_view, 3> kMotions{"free", "fixed", "prescribed"};
+    const std::string motion = g.choice_or("motion", kMotions, "free");
     // Mortar coat: the sphere's radius is lambda x the drawn (core) radius.
     const double coat = g.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
     // A template file, or a library of them (each body draws one, uniformly).
     const std::vector<const ClumpTemplate*> library = templates_of(g, base, templates);
+    if (!library.empty() && (motion != "free" || spin != Vec3::Zero())) {
+      g.fail("motion", "clumps are free bodies here: give them a velocity only (no angular_velocity or motion)");
+    }
     std::uniform_real_distribution<double> u(dmin, dmax);
     std::uniform_int_distribution<std::size_t> pick(0, library.empty() ? 0 : library.size() - 1);
     for (long long i = 0; i < count; ++i) {
@@ -243,6 +272,9 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
       mats.push_back(mat);
       shapes.push_back(shape);
       scales.push_back(scale);
+      velocities.push_back(motion == "fixed" ? Vec3::Zero() : velocity);
+      spins.push_back(motion == "fixed" ? Vec3::Zero() : spin);
+      prescribed.push_back(motion != "free");
     }
   }
   std::vector<Vec3> centres;
@@ -254,11 +286,14 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
   for (std::size_t i = 0; i < radii.size(); ++i) {
     const double density = model.materials()[mats[i]].density_kg_m3;
     if (shapes[i] == nullptr) {
-      const std::size_t slot = out.add(centres[i], radii[i], density, mats[i]);
+      const std::size_t slot = out.add(centres[i], radii[i], density, mats[i], velocities[i]);
+      out.omega[slot] = spins[i];
+      if (prescribed[i]) out.prescribe(slot);
       if (coats[i] != 1.0) out.set_core(slot, radii[i] / coats[i]);
     } else {
       const std::size_t first = out.size();
-      add_clump(out, clumps, shapes[i]->scaled(scales[i]).coated(coats[i]), centres[i], random_orientation(rng), density, mats[i]);
+      add_clump(out, clumps, shapes[i]->scaled(scales[i]).coated(coats[i]), centres[i], random_orientation(rng), density, mats[i],
+                velocities[i]);
       if (coats[i] != 1.0) {
         for (std::size_t slot = first; slot < out.size(); ++slot) out.set_core(slot, out.radius[slot] / coats[i]);
       }
@@ -295,7 +330,7 @@ std::vector<Wall> read_walls(const Section& root, const ContactModel& model, dou
   return out;
 }
 
-WallMotion read_motion(const Section& s, const std::vector<Wall>& walls, double rate_scale) {
+WallMotion read_motion(const Section& s, const std::vector<Wall>& walls, double rate_scale, const std::filesystem::path& base) {
   WallMotion m;
   m.wall = s.string("wall");
   const auto it = std::find_if(walls.begin(), walls.end(), [&](const Wall& w) { return w.name == m.wall; });
@@ -316,12 +351,92 @@ WallMotion read_motion(const Section& s, const std::vector<Wall>& walls, double 
                                                             Range::positive());
   }
   m.stop_servo = s.boolean_or("stop_servo", false);
+  // A prescribed path: a sine about where the stage finds the wall, or a table of offsets from there.
+  if (const auto osc = s.optional_section("oscillation")) {
+    const Vec3 amplitude = read_vec3(*osc, "amplitude", dims::length);
+    const double f = rate_scale * osc->quantity("frequency", dims::frequency, Range::positive());
+    const double phase = osc->quantity_or("phase", dims::angle, "0 deg");
+    m.path = std::make_shared<const TimeFunction>(sine_function(amplitude, f, phase));
+  }
+  if (s.has("path")) {
+    if (m.path) s.fail("path", "give either oscillation or path, not both");
+    std::filesystem::path file = s.string("path");
+    if (file.is_relative()) file = base / file;
+    try {
+      TimeFunction table = load_time_table(file, dims::length);
+      for (double& t : table.t_s) t /= rate_scale;  // time compression runs the table faster
+      m.path = std::make_shared<const TimeFunction>(std::move(table));
+    } catch (const InputError& e) {
+      s.fail("path", e.what());
+    }
+  }
+  if (m.path && (m.velocity || m.servo_force_N)) s.fail(m.velocity ? "velocity" : "servo", "a wall follows one motion: a velocity, a servo or a path");
+  if (m.path && it->floating) s.fail("path", "a floating wall moves under its own load, not on a path");
   return m;
+}
+
+// External loads: a force and torque on listed particles (by id) or on every particle of a material,
+// constant or scaled by a sine or a table of a factor over time.
+std::vector<ExternalLoad> read_loads(const Section& root, const ContactModel& model, const std::filesystem::path& base,
+                                     double rate_scale, Particles& p) {
+  std::vector<ExternalLoad> out;
+  for (const auto& s : root.sections("loads")) {
+    ExternalLoad load;
+    load.force_N = read_optional_vec3(s, "force", dims::force).value_or(Vec3::Zero());
+    load.torque_Nm = read_optional_vec3(s, "torque", dims::energy).value_or(Vec3::Zero());
+    if (!s.has("force") && !s.has("torque")) s.fail("force", "give a force [N] or a torque [N m] (or both)");
+    if (const auto sine = s.optional_section("sine")) {
+      load.factor = sine_function(Vec3(1, 0, 0), rate_scale * sine->quantity("frequency", dims::frequency, Range::positive()),
+                                  sine->quantity_or("phase", dims::angle, "0 deg"));
+    }
+    if (s.has("table")) {
+      if (load.factor) s.fail("table", "give either sine or table, not both");
+      std::filesystem::path file = s.string("table");
+      if (file.is_relative()) file = base / file;
+      try {
+        load.factor = load_time_table(file, dims::none, "factor");
+        for (double& t : load.factor->t_s) t /= rate_scale;
+      } catch (const InputError& e) {
+        s.fail("table", e.what());
+      }
+    }
+    const auto k = static_cast<std::int32_t>(out.size());
+    std::size_t hits = 0;
+    auto put = [&](std::size_t i, const char* key) {
+      if (p.has_clumps() && p.clump[i] >= 0) s.fail(key, fmt::format("particle {} is a clump's member; loads act on free spheres", p.id[i]));
+      if (!p.load.empty() && p.load[i] >= 0) s.fail(key, fmt::format("particle {} has a load already (one load a particle)", p.id[i]));
+      p.set_load(i, k);
+      ++hits;
+    };
+    if (s.has("particles")) {
+      if (s.has("material")) s.fail("material", "give either particles (ids) or material, not both");
+      for (const auto& text : s.string_list("particles")) {
+        long long id = -1;
+        try {
+          id = std::stoll(text);
+        } catch (const std::exception&) {
+          s.fail("particles", fmt::format("'{}' is not a particle id (a whole number)", text));
+        }
+        if (id < 0 || id >= static_cast<long long>(p.size())) {
+          s.fail("particles", fmt::format("particle {} does not exist (the scene has {})", id, p.size()));
+        }
+        put(static_cast<std::size_t>(id), "particles");
+      }
+    } else {
+      const auto mat = material_at(model, s, "material");
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.material[i] == mat) put(i, "material");
+      }
+    }
+    if (hits == 0) s.fail("particles", "selects no particle");
+    out.push_back(load);
+  }
+  return out;
 }
 
 }  // namespace
 
-void read_particle_file(const std::filesystem::path& file, std::uint16_t material, double density_kg_m3,
+void read_particle_file(const std::filesystem::path& file, std::optional<std::uint16_t> material, const ContactModel& model,
                         Particles& out) {
   const CsvTable t = CsvTable::load(file);
   auto column = [&t](const char* name) -> std::pair<std::string, bool> {
@@ -339,10 +454,42 @@ void read_particle_file(const std::filesystem::path& file, std::uint16_t materia
       throw InputError(fmt::format("{}: column '{}': {}", t.where(row), c.first, e.what()));
     }
   };
+  // Optional vectors: all three components or none.
+  auto optional_vec = [&t](std::size_t row, const char* a, const char* b, const char* c, const units::Dimension& dim) -> Vec3 {
+    const int given = int(t.has_column(a)) + int(t.has_column(b)) + int(t.has_column(c));
+    if (given == 0) return Vec3::Zero();
+    if (given != 3) throw InputError(fmt::format("{}: give all of the columns {}, {}, {} or none", t.name(), a, b, c));
+    return {t.number(row, a, dim), t.number(row, b, dim), t.number(row, c, dim)};
+  };
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const double r = value(i, cols[3]);
-    if (!(r > 0.0)) throw InputError(fmt::format("{}: radius {} m is not positive", t.where(i), r));
-    out.add(Vec3(value(i, cols[0]), value(i, cols[1]), value(i, cols[2])), r, density_kg_m3, material);
+    if (!(r > 0.0) || !std::isfinite(r)) throw InputError(fmt::format("{}: radius {} m is not positive", t.where(i), r));
+    if (!material && !t.has_column("material")) {
+      throw InputError(fmt::format("{}: no 'material' column and no material given; add one (a material name per row)", t.name()));
+    }
+    std::uint16_t mat = material.value_or(0);
+    if (t.has_column("material")) {
+      try {
+        mat = model.material_index(t.text(i, "material"));
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: column 'material': {}", t.where(i), e.what()));
+      }
+    }
+    const std::size_t slot = out.add(Vec3(value(i, cols[0]), value(i, cols[1]), value(i, cols[2])), r,
+                                     model.materials()[mat].density_kg_m3, mat, optional_vec(i, "vx", "vy", "vz", dims::velocity));
+    out.omega[slot] = optional_vec(i, "wx", "wy", "wz", dims::angular_velocity);
+    if (t.has_column("motion")) {
+      const std::string& motion = t.text(i, "motion");
+      if (motion == "fixed") {
+        out.v[slot].setZero();
+        out.omega[slot].setZero();
+        out.prescribe(slot);
+      } else if (motion == "prescribed") {
+        out.prescribe(slot);
+      } else if (motion != "free") {
+        throw InputError(fmt::format("{}: column 'motion' is '{}'; give free, fixed or prescribed", t.where(i), motion));
+      }
+    }
   }
   if (t.rows() == 0) throw InputError(fmt::format("{}: no spheres in the file", t.name()));
 }
@@ -387,6 +534,7 @@ Scene read_scene(const config::Document& doc) {
   read_particles(root, sc.model, base, sc.particles, sc.clumps, sc.fines_cutoff_m);
   sc.walls = read_walls(root, sc.model, compress);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);
+  sc.options.loads = read_loads(root, sc.model, base, compress, sc.particles);
 
   const auto g = root.quantity_list_or("gravity", dims::acceleration, "[0 m/s^2, 0 m/s^2, -9.81 m/s^2]");
   if (g.size() != 3) root.fail("gravity", "needs 3 components [x, y, z]");
@@ -484,7 +632,7 @@ Scene read_scene(const config::Document& doc) {
       if (so.min_time_s >= so.max_time_s) s.fail("min_time", "must be below max_time");
       stage.settle = so;
     }
-    for (const auto& m : st.sections("walls")) stage.walls.push_back(read_motion(m, sc.walls, compress));
+    for (const auto& m : st.sections("walls")) stage.walls.push_back(read_motion(m, sc.walls, compress, base));
     sc.stages.push_back(stage);
   }
   if (sc.stages.empty()) root.fail("stages", "is required: list at least one stage (name and duration, or name and settle)");

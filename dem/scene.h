@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@ struct WallMotion {
   double servo_gain_m_per_Ns = 0.0;
   double servo_max_speed_m_s = 0.0;
   bool stop_servo = false;
+  // A prescribed path from the stage's start: a sine (oscillation) or a table of offsets (path file).
+  std::shared_ptr<const TimeFunction> path;
+  // Whether the entry sets the wall's motion (velocity, path or servo): a path ends when another does.
+  bool sets_motion() const { return velocity || path || servo_force_N; }
 };
 
 struct Stage {
@@ -81,8 +86,10 @@ struct Scene {
 Scene read_scene(const config::Document& doc);
 
 // Reads spheres from a CSV with columns x, y, z, radius (units in brackets, or the `_m` suffix of
-// the shared benchmark beds).
-void read_particle_file(const std::filesystem::path& file, std::uint16_t material, double density_kg_m3,
+// the shared benchmark beds) and, optionally, vx, vy, vz [velocity], wx, wy, wz [angular velocity],
+// material (a name of the scene's; default `material`, which may then be absent) and motion (free, fixed or
+// prescribed: the velocity and spin kept whatever the forces).
+void read_particle_file(const std::filesystem::path& file, std::optional<std::uint16_t> material, const ContactModel& model,
                         Particles& out);
 
 }  // namespace pavetwin::dem

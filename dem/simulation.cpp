@@ -82,10 +82,28 @@ void trim_history(const std::filesystem::path& file, long long step) {
   write_file_atomically(file, out);
 }
 
+// The paths the stages up to `index` left on the walls, without restarting them (resume: the time
+// along each path is in the checkpoint).
+void reattach_paths(System& s, const Scene& scene, std::size_t index) {
+  for (std::size_t k = 0; k <= index && k < scene.stages.size(); ++k) {
+    for (const auto& m : scene.stages[k].walls) {
+      if (!m.sets_motion()) continue;
+      for (auto& w : s.walls()) {
+        if (w.name == m.wall) w.path = m.path;
+      }
+    }
+  }
+}
+
 void apply_motions(System& s, const Stage& stage) {
   for (const auto& m : stage.walls) {
     for (auto& w : s.walls()) {
       if (w.name != m.wall) continue;
+      if (m.sets_motion()) {
+        w.path = m.path;
+        w.path_time_s = 0.0;
+        if (m.path) w.velocity.setZero();
+      }
       if (m.velocity) w.velocity = *m.velocity;
       if (m.omega) w.omega = *m.omega;
       if (m.servo_force_N) {
@@ -186,6 +204,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
       gyratory->write_table();
     }
     if (roller) roller->restore(device);
+    reattach_paths(sys, scene, progress.stage);
     pvd.load();
     pvd.truncate_after(sys.time_s());
     trim_history(history, sys.step_count());

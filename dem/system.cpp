@@ -73,6 +73,7 @@ EnergyBalance& EnergyBalance::operator+=(const EnergyBalance& o) {
   rolling += o.rolling;
   bond_viscosity += o.bond_viscosity;
   wall_work += o.wall_work;
+  external_work += o.external_work;
   return *this;
 }
 
@@ -283,7 +284,7 @@ template <bool kEnergy>
       // kept in the pair's slot for b's gather.
       Vec3 f_a = Vec3::Zero(), t_a = Vec3::Zero();
       const Vec3 xa = p.x[a], va = p.v[a], wa = p.omega[a];
-      const double ra = p.radius[a], ma = p.mass[a], ia = p.inv_inertia[a];
+      const double ra = p.radius[a], ia = p.inv_inertia[a];
       const auto mat_a = p.material[a];
       for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
         const std::uint32_t b = second[k];
@@ -311,7 +312,8 @@ template <bool kEnergy>
         c.v_rel = va - p.v[b] + (la * wa + lb * p.omega[b]).cross(c.normal);
         c.omega_rel = wa - p.omega[b];
         c.r_eff_m = ra * rb / touch;
-        c.m_eff_kg = ma * p.mass[b] / (ma + p.mass[b]);
+        const double inv_m = p.inv_mass[a] + p.inv_mass[b];  // 0 between two prescribed particles
+        c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
         c.inv_inertia_sum = ia + p.inv_inertia[b];
         c.dt_s = dt;
         Vec3 no_history = Vec3::Zero();
@@ -386,7 +388,7 @@ template <bool kEnergy>
         c.v_rel = p.v[i] + p.omega[i].cross(l * c.normal) - vw;
         c.omega_rel = p.omega[i] - wall.omega;
         c.r_eff_m = p.radius[i];
-        c.m_eff_kg = p.mass[i];
+        c.m_eff_kg = p.inv_mass[i] > 0.0 ? p.mass[i] : 0.0;  // a prescribed particle does not respond
         c.inv_inertia_sum = p.inv_inertia[i];
         c.dt_s = dt;
         Vec3 no_history = Vec3::Zero();
@@ -400,6 +402,10 @@ template <bool kEnergy>
           add_energy(cf, c, false, 0.0, e);
           e.wall_work += fc.dot(vw) * dt;
         }
+      }
+      if constexpr (kEnergy) {
+        // A prescribed particle works on the others with the opposite of the contact forces on it.
+        if (p.inv_mass[i] == 0.0) e.external_work -= ((f - p.mass[i] * g).dot(p.v[i]) + tq.dot(p.omega[i])) * dt;
       }
       p.force[i] = f;
       p.torque[i] = tq;
@@ -483,12 +489,25 @@ void System::step() {
     rotate_free(clumps_.q[c], clumps_.L[c], clumps_.inertia[c], dt);
   }
   if (has_clumps) update_members();
+  // External loads at the step's start (the first kick) and end (the second).
+  const bool has_loads = !p.load.empty();
+  if (has_loads) {
+    evaluate_loads(time_s_, load_force_then_, load_torque_then_);
+    evaluate_loads(time_s_ + dt, load_force_now_, load_torque_now_);
+  }
+  const Vec3* load_then = load_force_then_.data();
+  const Vec3* load_torque_then = load_torque_then_.data();
   // Half kick, drift and the neighbour-list check in one pass over each thread's own particles.
   auto kick_drift = [&](std::size_t t, bool& rebuild_needed, bool& blown_up) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
       if (!has_clumps || p.clump[i] < 0) {
-        p.v[i] += half * p.inv_mass[i] * p.force[i];
-        p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+        Vec3 f = p.force[i], tq = p.torque[i];
+        if (has_loads && p.load[i] >= 0) {
+          f += load_then[p.load[i]];
+          tq += load_torque_then[p.load[i]];
+        }
+        p.v[i] += half * p.inv_mass[i] * f;
+        p.omega[i] += half * p.inv_inertia[i] * tq;
         p.x[i] += dt * p.v[i];
       }
       const double d2 = (p.x[i] - x_ref[i]).squaredNorm();
@@ -523,11 +542,27 @@ void System::step() {
     compute_forces<false>();
   }
   const int teams_now = static_cast<int>(part_.size()) - 1;
+  if (has_loads && options_.track_energy) {
+    // The loads' work over the step: the trapezoid of their values on the displacement (v at the half step).
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::int32_t k = p.load[i];
+      if (k < 0 || (has_clumps && p.clump[i] >= 0)) continue;
+      energy_.external_work += 0.5 * dt * ((load_force_then_[k] + load_force_now_[k]).dot(p.v[i]) +
+                                           (load_torque_then_[k] + load_torque_now_[k]).dot(p.omega[i]));
+    }
+  }
+  const Vec3* load_now = load_force_now_.data();
+  const Vec3* load_torque_now = load_torque_now_.data();
   auto kick = [&](std::size_t t) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
       if (has_clumps && p.clump[i] >= 0) continue;
-      p.v[i] += half * p.inv_mass[i] * p.force[i];
-      p.omega[i] += half * p.inv_inertia[i] * p.torque[i];
+      Vec3 f = p.force[i], tq = p.torque[i];
+      if (has_loads && p.load[i] >= 0) {
+        f += load_now[p.load[i]];
+        tq += load_torque_now[p.load[i]];
+      }
+      p.v[i] += half * p.inv_mass[i] * f;
+      p.omega[i] += half * p.inv_inertia[i] * tq;
     }
     };
   if (teams_now > 1) {
@@ -683,6 +718,17 @@ void System::reduce_to_clumps() {
   }
 }
 
+void System::evaluate_loads(double t_s, std::vector<Vec3>& force, std::vector<Vec3>& torque) const {
+  const auto& loads = options_.loads;
+  force.resize(loads.size());
+  torque.resize(loads.size());
+  for (std::size_t k = 0; k < loads.size(); ++k) {
+    const double f = loads[k].factor_at(t_s);
+    force[k] = f * loads[k].force_N;
+    torque[k] = f * loads[k].torque_Nm;
+  }
+}
+
 void System::run(long long steps) {
   for (long long s = 0; s < steps; ++s) step();
 }
@@ -691,7 +737,8 @@ EnergyBalance System::energy() const {
   EnergyBalance e;
   const Particles& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.has_clumps() && p.clump[i] >= 0) continue;
+    // Clump members count in their body; prescribed particles are driven, like walls.
+    if ((p.has_clumps() && p.clump[i] >= 0) || p.inv_mass[i] == 0.0) continue;
     e.kinetic += 0.5 * p.mass[i] * p.v[i].squaredNorm();
     e.rotational += 0.5 * p.omega[i].squaredNorm() / p.inv_inertia[i];
     e.potential -= p.mass[i] * options_.gravity.dot(p.x[i]);
@@ -751,7 +798,7 @@ std::size_t System::slot_of(std::int64_t id) const {
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 6;
+constexpr std::uint32_t kStateVersion = 7;
 }
 
 std::string System::save_state() const {
@@ -775,6 +822,7 @@ std::string System::save_state() const {
   w.put(p.material);
   w.put(p.id);
   w.put(p.clump);
+  w.put(p.load);
   w.put(p.body_offset);
   w.put<std::uint64_t>(clumps_.size());
   w.put(clumps_.x);
@@ -807,6 +855,7 @@ std::string System::save_state() const {
     w.put(wall.float_axis);
     w.put(wall.float_mass_kg);
     w.put(wall.float_load_N);
+    w.put(wall.path_time_s);
   }
   neighbors_.save(w);
   w.put(shear_);
@@ -821,7 +870,7 @@ std::string System::save_state() const {
   }
   w.put(particles_.core_radius);
   for (const double v : {energy_.contact_elastic, energy_.bond_elastic, energy_.damping, energy_.friction, energy_.rolling,
-                         energy_.bond_viscosity, energy_.wall_work}) {
+                         energy_.bond_viscosity, energy_.wall_work, energy_.external_work}) {
     w.put(v);
   }
   return w.bytes();
@@ -853,6 +902,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   r.get(p.material);
   r.get(p.id);
   r.get(p.clump);
+  r.get(p.load);
   r.get(p.body_offset);
   if (r.get<std::uint64_t>() != clumps_.size()) throw InputError(fmt::format("{}: checkpoint of another scene (clumps)", name));
   r.get(clumps_.x);
@@ -886,6 +936,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
     wall.float_axis = r.get<Vec3>();
     wall.float_mass_kg = r.get<double>();
     wall.float_load_N = r.get<double>();
+    wall.path_time_s = r.get<double>();
   }
   neighbors_.restore(r);
   r.get(shear_);
@@ -900,7 +951,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   }
   r.get(particles_.core_radius);
   for (double* v : {&energy_.contact_elastic, &energy_.bond_elastic, &energy_.damping, &energy_.friction, &energy_.rolling,
-                    &energy_.bond_viscosity, &energy_.wall_work}) {
+                    &energy_.bond_viscosity, &energy_.wall_work, &energy_.external_work}) {
     *v = r.get<double>();
   }
   if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));

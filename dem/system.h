@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -17,9 +18,19 @@
 #include "dem/contact_model.h"
 #include "dem/neighbor_list.h"
 #include "dem/particles.h"
+#include "dem/time_function.h"
 #include "dem/walls.h"
 
 namespace pavetwin::dem {
+
+// An external force and torque on every particle that names it (Particles::load): constant, or
+// scaled by the x component of a time function (a sine or a table of the factor).
+struct ExternalLoad {
+  Vec3 force_N = Vec3::Zero();
+  Vec3 torque_Nm = Vec3::Zero();
+  std::optional<TimeFunction> factor;
+  double factor_at(double t_s) const { return factor ? factor->at(t_s).x() : 1.0; }
+};
 
 struct SystemOptions {
   double dt_s = 0.0;
@@ -27,6 +38,7 @@ struct SystemOptions {
   double skin_m = 0.0;                   // Verlet skin; 0 picks 0.2 x the smallest radius
   int reorder_every_builds = 10;         // Morton reordering every N list builds; 0 never
   bool track_energy = false;             // energy balance terms (costs a little per contact)
+  std::vector<ExternalLoad> loads;       // indexed by Particles::load
 };
 
 // Energy terms [J]. The kinetic and potential terms always; the others with track_energy. Then
@@ -44,9 +56,10 @@ struct EnergyBalance {
   double rolling = 0.0;         // rolling resistance
   double bond_viscosity = 0.0;  // the Burgers dashpots of the bonds
   double wall_work = 0.0;       // work of moving walls on the particles
+  double external_work = 0.0;   // work of external loads and of prescribed particles on the others
   double dissipated() const { return damping + friction + rolling + bond_viscosity; }
   double elastic() const { return contact_elastic + bond_elastic; }
-  double total() const { return kinetic + rotational + potential + elastic() + dissipated() - wall_work; }
+  double total() const { return kinetic + rotational + potential + elastic() + dissipated() - wall_work - external_work; }
   // Adds the terms a force computation produces (elastic, dissipated, wall work).
   EnergyBalance& operator+=(const EnergyBalance& o);
 };
@@ -171,6 +184,9 @@ class System {
   EnergyBalance energy_;
   std::vector<EnergyBalance> range_energy_;
   std::vector<std::size_t> range_wall_contacts_;  // per thread range, at the last force computation
+  // The loads' force and torque at the start and the end of the step in progress.
+  std::vector<Vec3> load_force_then_, load_torque_then_, load_force_now_, load_torque_now_;
+  void evaluate_loads(double t_s, std::vector<Vec3>& force, std::vector<Vec3>& torque) const;
 };
 
 }  // namespace pavetwin::dem

@@ -74,6 +74,7 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto m = p.material[i];
     rmax = std::max(rmax, p.radius[i]);
+    if (p.prescribed(i)) continue;  // a prescribed sphere does not respond: its partners set the step
     coated[m] = coated[m] || p.core(i) < p.radius[i] || mats[m].mortar_core;
     const double own = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
     if (p.radius[i] < rmin[m]) {
@@ -92,6 +93,7 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
   if (p.has_clumps()) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       const auto m = p.material[i];
+      if (p.prescribed(i)) continue;
       const double own = rho[m] * 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
       if (own > 0.0) clump_factor[m] = std::min(clump_factor[m], std::sqrt(std::min(1.0, contact_mass(p, clumps, i) / own)));
     }

@@ -22,6 +22,10 @@ void advance_wall(Wall& w, double dt_s) {
     const double accel = (w.force.dot(w.float_axis) - w.float_load_N) / w.float_mass_kg;
     w.velocity += (accel * dt_s) * w.float_axis;
   }
+  if (w.path) {
+    w.velocity = (w.path->at(w.path_time_s + dt_s) - w.path->at(w.path_time_s)) / dt_s;
+    w.path_time_s += dt_s;
+  }
   w.point += w.velocity * dt_s;
   if (w.gyrating) {
     w.gyration_phase_rad += w.gyration_rate_rad_s * dt_s;

@@ -12,8 +12,10 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
+#include "dem/time_function.h"
 #include "dem/vec.h"
 
 namespace pavetwin::dem {
@@ -58,6 +60,11 @@ struct Wall {
   Vec3 float_axis = Vec3::UnitZ();
   double float_mass_kg = 0.0;
   double float_load_N = 0.0;            // pushes along -float_axis (a weight: m g)
+
+  // Prescribed path: `point` follows the function's offset from where the path started (a sine or a
+  // table), the velocity of each step the offset's change over it; path_time_s is the time along it.
+  std::shared_ptr<const TimeFunction> path;
+  double path_time_s = 0.0;
 
   // Recorded each step: total force and torque (about `point`) that the particles exert on it.
   Vec3 force = Vec3::Zero();
