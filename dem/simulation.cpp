@@ -27,7 +27,7 @@ std::string history_header(const System& s, const std::vector<std::int64_t>& pai
   std::string h = "step,time [s],kinetic_energy [J],rotational_energy [J],contacts,wall_contacts";
   if (s.options().track_energy) {
     h += ",gravity_potential [J],contact_elastic [J],bond_elastic [J],damping_dissipated [J],friction_dissipated [J],"
-         "rolling_dissipated [J],bond_viscous_dissipated [J],wall_work [J],energy_total [J]";
+         "rolling_dissipated [J],bond_viscous_dissipated [J],wall_work [J],external_work [J],energy_total [J]";
   }
   if (pair.size() == 2) {
     h += ",pair_normal_force [N],pair_overlap [m],pair_tangential_force [N],pair_bending_moment [N m],"
@@ -44,8 +44,9 @@ std::string history_row(const System& s, const std::vector<std::int64_t>& pair) 
   std::string row = fmt::format("{},{:.9g},{:.9g},{:.9g},{},{}", s.step_count(), s.time_s(), e.kinetic, e.rotational,
                                 s.contact_count(), s.wall_contact_count());
   if (s.options().track_energy) {
-    row += fmt::format(",{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}", e.potential, e.contact_elastic,
-                       e.bond_elastic, e.damping, e.friction, e.rolling, e.bond_viscosity, e.wall_work, e.total());
+    row += fmt::format(",{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}", e.potential,
+                       e.contact_elastic, e.bond_elastic, e.damping, e.friction, e.rolling, e.bond_viscosity, e.wall_work,
+                       e.external_work, e.total());
   }
   if (pair.size() == 2) {
     const System::PairReading r = s.pair_reading(pair[0], pair[1]);

@@ -398,14 +398,15 @@ template <bool kEnergy>
         tq += l * c.normal.cross(fc) + cf.torque;
         wf[w] -= fc;
         wt[w] += (cp - wall.point).cross(-fc) - cf.torque;
-        if constexpr (kEnergy) {
-          add_energy(cf, c, false, 0.0, e);
-          e.wall_work += fc.dot(vw) * dt;
-        }
+        if constexpr (kEnergy) add_energy(cf, c, false, 0.0, e);
       }
       if constexpr (kEnergy) {
-        // A prescribed particle works on the others with the opposite of the contact forces on it.
-        if (p.inv_mass[i] == 0.0) e.external_work -= ((f - p.mass[i] * g).dot(p.v[i]) + tq.dot(p.omega[i])) * dt;
+        // A prescribed particle works on the others with the opposite of the contact forces on it:
+        // the trapezoid of the last step's force (still in p.force) and this one's, over its motion.
+        if (p.inv_mass[i] == 0.0 && force_time_s_ > time_s_) {
+          const Vec3 weight = p.mass[i] * g;
+          e.external_work -= 0.5 * ((f + p.force[i] - 2.0 * weight).dot(p.v[i]) + (tq + p.torque[i]).dot(p.omega[i])) * dt;
+        }
       }
       p.force[i] = f;
       p.torque[i] = tq;
@@ -458,8 +459,16 @@ void System::compute_forces() {
       f += thread_wall_force_[t * wall_stride_ + w];
       tq += thread_wall_torque_[t * wall_stride_ + w];
     }
-    walls_[w].force = f;
-    walls_[w].torque = tq;
+    Wall& wall = walls_[w];
+    if constexpr (kEnergy) {
+      // The wall's work on the particles over the step it just moved: the trapezoid of the force and
+      // torque the particles exert on it, last step's and this one's, over its motion (none at set-up).
+      if (force_time_s_ > time_s_) {
+        range_energy[0].wall_work -= 0.5 * ((wall.force + f).dot(wall.velocity) + (wall.torque + tq).dot(wall.omega)) * options_.dt_s;
+      }
+    }
+    wall.force = f;
+    wall.torque = tq;
   }
   if (has_clumps) reduce_to_clumps();
   if (too_deep) report_deep_overlap();

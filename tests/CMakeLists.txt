@@ -16,6 +16,7 @@ add_executable(pavetwin_tests
   test_dem_conservation.cpp
   test_dem_packing.cpp
   test_dem_scene.cpp
+  test_dem_scene_inputs.cpp
   test_dem_clumps.cpp
   test_dem_clump_scene.cpp
   test_dem_walls.cpp
