@@ -197,10 +197,33 @@ void read_particles(const Section& root, const ContactModel& model, const std::f
     }
     return;
   }
+  // Spheres listed one by one (benchmarks, small set-ups): centre, radius, material and optionally
+  // velocity, angular velocity and motion.
+  if (ps.has("spheres")) {
+    for (const auto& sp : ps.sections("spheres")) {
+      const auto mat = material_at(model, sp, "material");
+      const double r = sp.quantity("radius", dims::length, Range::positive());
+      const std::size_t slot = out.add(read_vec3(sp, "centre", dims::length), r, model.materials()[mat].density_kg_m3, mat,
+                                       read_optional_vec3(sp, "velocity", dims::velocity).value_or(Vec3::Zero()));
+      out.omega[slot] = read_optional_vec3(sp, "angular_velocity", dims::angular_velocity).value_or(Vec3::Zero());
+      static constexpr std::array<std::string_view, 3> kMotions{"free", "fixed", "prescribed"};
+      const std::string motion = sp.choice_or("motion", kMotions, "free");
+      if (motion == "fixed") {
+        out.v[slot].setZero();
+        out.omega[slot].setZero();
+      }
+      if (motion != "free") out.prescribe(slot);
+      const double coat = sp.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
+      if (coat != 1.0) out.set_core(slot, r / coat);
+    }
+    if (out.size() == 0) ps.fail("spheres", "lists no sphere");
+    if (ps.has("groups") || ps.has("table5")) ps.fail("spheres", "give spheres, file, table5 or groups, one of them");
+    return;
+  }
   const auto groups = ps.sections("groups");
   const auto table5 = ps.optional_section("table5");
   if (groups.empty() && !table5) {
-    ps.fail("groups", "give 'file' (a CSV of spheres), 'table5' (the paper's sample) or 'groups' (sizes to insert)");
+    ps.fail("groups", "give 'file' (a CSV of spheres), 'spheres' (a list), 'table5' (the paper's sample) or 'groups' (sizes to insert)");
   }
   const InsertionRegion region = read_region(ps.section("region"));
   const auto seed = static_cast<std::uint64_t>(ps.integer_or("seed", 1, Range::at_least(0)));
@@ -674,22 +697,27 @@ Scene read_scene(const config::Document& doc) {
   sc.output.history_every_s = out.quantity_or("history_every", dims::time, "0 s", Range::non_negative());
   sc.output.checkpoint_every_s = out.quantity_or("checkpoint_every", dims::time, "0 s", Range::non_negative());
   sc.output.contacts = out.boolean_or("contacts", false);
-  if (out.has("pair")) {
-    const auto ids = out.string_list("pair");
-    if (ids.size() != 2) out.fail("pair", "needs two particle ids, e.g. [0, 1]");
-    for (const auto& id : ids) {
+  auto particle_ids = [&](std::string_view key) {
+    std::vector<std::int64_t> ids;
+    for (const auto& id : out.string_list(key)) {
       long long v = -1;
       try {
         v = std::stoll(id);
       } catch (const std::exception&) {
-        out.fail("pair", fmt::format("'{}' is not a particle id (a whole number)", id));
+        out.fail(key, fmt::format("'{}' is not a particle id (a whole number)", id));
       }
       if (v < 0 || v >= static_cast<long long>(sc.particles.size())) {
-        out.fail("pair", fmt::format("particle {} does not exist (the scene has {})", v, sc.particles.size()));
+        out.fail(key, fmt::format("particle {} does not exist (the scene has {})", v, sc.particles.size()));
       }
-      sc.output.pair.push_back(v);
+      ids.push_back(v);
     }
+    return ids;
+  };
+  if (out.has("pair")) {
+    sc.output.pair = particle_ids("pair");
+    if (sc.output.pair.size() != 2) out.fail("pair", "needs two particle ids, e.g. [0, 1]");
   }
+  if (out.has("track")) sc.output.track = particle_ids("track");
   doc.finish();
   return sc;
 }

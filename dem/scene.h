@@ -56,6 +56,7 @@ struct OutputSettings {
   double checkpoint_every_s = 0.0;  // 0: only at the end
   bool contacts = false;            // write contacts as lines in the snapshots
   std::vector<std::int64_t> pair;   // two particle ids whose normal force and overlap go into the history
+  std::vector<std::int64_t> track;  // particle ids whose position, velocity and spin go into the history
 };
 
 struct Scene {

@@ -23,7 +23,8 @@
 namespace pavetwin::dem {
 namespace {
 
-std::string history_header(const System& s, const std::vector<std::int64_t>& pair) {
+std::string history_header(const System& s, const OutputSettings& out) {
+  const auto& pair = out.pair;
   std::string h = "step,time [s],kinetic_energy [J],rotational_energy [J],contacts,wall_contacts";
   if (s.options().track_energy) {
     h += ",gravity_potential [J],contact_elastic [J],bond_elastic [J],damping_dissipated [J],friction_dissipated [J],"
@@ -33,13 +34,19 @@ std::string history_header(const System& s, const std::vector<std::int64_t>& pai
     h += ",pair_normal_force [N],pair_overlap [m],pair_tangential_force [N],pair_bending_moment [N m],"
          "pair_torsion_moment [N m],bonds";
   }
+  for (const auto id : out.track) {
+    h += fmt::format(",p{0}_x [m],p{0}_y [m],p{0}_z [m],p{0}_vx [m/s],p{0}_vy [m/s],p{0}_vz [m/s],p{0}_wx [rad/s],p{0}_wy [rad/s],"
+                     "p{0}_wz [rad/s]",
+                     id);
+  }
   for (const auto& w : s.walls()) {
     h += fmt::format(",{0}_x [m],{0}_y [m],{0}_z [m],{0}_fx [N],{0}_fy [N],{0}_fz [N]", w.name);
   }
   return h + "\n";
 }
 
-std::string history_row(const System& s, const std::vector<std::int64_t>& pair) {
+std::string history_row(const System& s, const OutputSettings& out) {
+  const auto& pair = out.pair;
   const EnergyBalance e = s.energy();
   std::string row = fmt::format("{},{:.9g},{:.9g},{:.9g},{},{}", s.step_count(), s.time_s(), e.kinetic, e.rotational,
                                 s.contact_count(), s.wall_contact_count());
@@ -52,6 +59,12 @@ std::string history_row(const System& s, const std::vector<std::int64_t>& pair) 
     const System::PairReading r = s.pair_reading(pair[0], pair[1]);
     row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}", r.normal_force_N, r.overlap_m, r.tangential_force_N,
                        r.bending_moment_Nm, r.torsion_moment_Nm, s.bond_count());
+  }
+  for (const auto id : out.track) {
+    const std::size_t i = s.slot_of(id);
+    const auto& p = s.particles();
+    row += fmt::format(",{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}", p.x[i].x(), p.x[i].y(), p.x[i].z(),
+                       p.v[i].x(), p.v[i].y(), p.v[i].z(), p.omega[i].x(), p.omega[i].y(), p.omega[i].z());
   }
   for (const auto& w : s.walls()) {
     row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", w.point.x(), w.point.y(), w.point.z(), w.force.x(),
@@ -212,7 +225,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     summary.resumed = true;
     spdlog::info("resumed from {} at t = {:.6g} s (step {})", checkpoint.string(), sys.time_s(), sys.step_count());
   } else {
-    write_file_atomically(history, history_header(sys, scene.output.pair) + history_row(sys, scene.output.pair));
+    write_file_atomically(history, history_header(sys, scene.output) + history_row(sys, scene.output));
     const auto snap = folder / fmt::format("particles_{:05}.vtp", progress.snapshots++);
     write_particles_vtp(snap, sys, scene.output.contacts);
     pvd.add(sys.time_s(), snap);
@@ -269,7 +282,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
       const long long taken = sys.step_count() - start_step;
       const bool every_100 = sys.step_count() % 100 == 0;
       if (scene.output.history_every_s > 0 ? sys.time_s() >= progress.next_history_s - 0.5 * dt : every_100) {
-        history_out << history_row(sys, scene.output.pair);
+        history_out << history_row(sys, scene.output);
         progress.next_history_s += scene.output.history_every_s;
       }
       if (scene.output.snapshot_every_s > 0 && sys.time_s() >= progress.next_snapshot_s - 0.5 * dt) {
@@ -330,15 +343,16 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     // Where a killed run would be: the last checkpoint stays as it was written.
     return summary;
   }
-  history_out << history_row(sys, scene.output.pair);
+  history_out << history_row(sys, scene.output);
   history_out.flush();
   snapshot();
-  // The final packing as a table (compare/ reads it): coats and aggregate cores.
+  // The final packing as a table (compare/ reads it): coats and aggregate cores, velocities and spins.
   const Particles& p = sys.particles();
-  std::string packing = "id,x [m],y [m],z [m],radius [m],core_radius [m],clump\n";
+  std::string packing = "id,x [m],y [m],z [m],radius [m],core_radius [m],clump,vx [m/s],vy [m/s],vz [m/s],wx [rad/s],wy [rad/s],wz [rad/s]\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
-    packing += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", p.id[i], p.x[i].x(), p.x[i].y(), p.x[i].z(), p.radius[i],
-                           p.core(i), p.clump.empty() ? -1 : p.clump[i]);
+    packing += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n", p.id[i],
+                           p.x[i].x(), p.x[i].y(), p.x[i].z(), p.radius[i], p.core(i), p.clump.empty() ? -1 : p.clump[i],
+                           p.v[i].x(), p.v[i].y(), p.v[i].z(), p.omega[i].x(), p.omega[i].y(), p.omega[i].z());
   }
   write_file_atomically(folder / "particles_final.csv", packing);
   save();

@@ -33,6 +33,7 @@ add_executable(pavetwin_tests
   test_compare.cpp
   test_reconstruct.cpp
   test_stability.cpp
+  test_verification.cpp
 )
 pavetwin_target(pavetwin_tests)
 target_link_libraries(pavetwin_tests PRIVATE twin_common twin_dem twin_imaging twin_reconstruct twin_compare Catch2::Catch2)
