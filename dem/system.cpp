@@ -504,19 +504,21 @@ void System::step() {
     evaluate_loads(time_s_, load_force_then_, load_torque_then_);
     evaluate_loads(time_s_ + dt, load_force_now_, load_torque_now_);
   }
-  const Vec3* load_then = load_force_then_.data();
-  const Vec3* load_torque_then = load_torque_then_.data();
+  // A half kick of a free sphere by its forces and its load's (`load_force`, `load_torque`: the loads' values).
+  auto half_kick = [&](std::size_t i, const Vec3* load_force, const Vec3* load_torque) {
+    Vec3 f = p.force[i], tq = p.torque[i];
+    if (has_loads && p.load[i] >= 0) {
+      f += load_force[p.load[i]];
+      tq += load_torque[p.load[i]];
+    }
+    p.v[i] += half * p.inv_mass[i] * f;
+    p.omega[i] += half * p.inv_inertia[i] * tq;
+  };
   // Half kick, drift and the neighbour-list check in one pass over each thread's own particles.
   auto kick_drift = [&](std::size_t t, bool& rebuild_needed, bool& blown_up) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
       if (!has_clumps || p.clump[i] < 0) {
-        Vec3 f = p.force[i], tq = p.torque[i];
-        if (has_loads && p.load[i] >= 0) {
-          f += load_then[p.load[i]];
-          tq += load_torque_then[p.load[i]];
-        }
-        p.v[i] += half * p.inv_mass[i] * f;
-        p.omega[i] += half * p.inv_inertia[i] * tq;
+        half_kick(i, load_force_then_.data(), load_torque_then_.data());
         p.x[i] += dt * p.v[i];
       }
       const double d2 = (p.x[i] - x_ref[i]).squaredNorm();
@@ -560,18 +562,9 @@ void System::step() {
                                            (load_torque_then_[k] + load_torque_now_[k]).dot(p.omega[i]));
     }
   }
-  const Vec3* load_now = load_force_now_.data();
-  const Vec3* load_torque_now = load_torque_now_.data();
   auto kick = [&](std::size_t t) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
-      if (has_clumps && p.clump[i] >= 0) continue;
-      Vec3 f = p.force[i], tq = p.torque[i];
-      if (has_loads && p.load[i] >= 0) {
-        f += load_now[p.load[i]];
-        tq += load_torque_now[p.load[i]];
-      }
-      p.v[i] += half * p.inv_mass[i] * f;
-      p.omega[i] += half * p.inv_inertia[i] * tq;
+      if (!has_clumps || p.clump[i] < 0) half_kick(i, load_force_now_.data(), load_torque_now_.data());
     }
     };
   if (teams_now > 1) {

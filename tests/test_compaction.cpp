@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "scene_run.h"
 #include "temp_dir.h"
 
 #include <fmt/format.h>
@@ -207,37 +208,28 @@ std::string tiny_gyratory(const std::string& gyrate) {
   return replace(read_file(std::filesystem::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_gyratory.yaml"), "{gyrations: 3}", gyrate);
 }
 
-RunSummary run_text(const std::string& text, const std::filesystem::path& dir, long long max_steps = 0, bool resume = false) {
-  const auto doc = config::Document::parse(text, (dir / "scene.yaml").string());
-  RunOptions ro;
-  ro.progress = false;
-  ro.output_folder = dir / "out";
-  ro.max_steps = max_steps;
-  ro.resume = resume;
-  return run_scene(read_scene(doc), doc, ro);
-}
 
 }  // namespace
 
 TEST_CASE("gyratory: it stops at the stop height, and a killed run resumes to the same gyrations", "[compaction]") {
   const auto dir = fresh_dir("compaction_tiny");
-  const RunSummary full = run_text(tiny_gyratory("{gyrations: 3}"), dir);
+  const RunSummary full = test::run_scene_text(tiny_gyratory("{gyrations: 3}"), dir);
   REQUIRE(full.gyrations.size() == 3);
   const std::string table = read_file(dir / "out" / "gyrations.csv");
 
   // Killed part-way through the second gyration, then resumed: the same table, bit for bit.
   const auto dir2 = fresh_dir("compaction_tiny_resume");
   const long long kill_at = static_cast<long long>(std::llround((full.gyrations[0].time_s + 0.5 * 0.02) / full.dt_s));
-  const RunSummary part = run_text(tiny_gyratory("{gyrations: 3}"), dir2, kill_at);
+  const RunSummary part = test::run_scene_text(tiny_gyratory("{gyrations: 3}"), dir2, kill_at);
   CHECK_FALSE(part.finished);
-  const RunSummary rest = run_text(tiny_gyratory("{gyrations: 3}"), dir2, 0, true);
+  const RunSummary rest = test::run_scene_text(tiny_gyratory("{gyrations: 3}"), dir2, 0, true);
   CHECK(rest.resumed);
   CHECK(read_file(dir2 / "out" / "gyrations.csv") == table);
 
   // Told to stop above the height after the first gyration: one gyration, then done.
   const auto dir3 = fresh_dir("compaction_tiny_stop");
   const double h1 = full.gyrations[0].height_m;
-  const RunSummary stop = run_text(tiny_gyratory(fmt::format("{{gyrations: 3, stop_height: {} mm}}", h1 * 1e3 + 0.01)), dir3);
+  const RunSummary stop = test::run_scene_text(tiny_gyratory(fmt::format("{{gyrations: 3, stop_height: {} mm}}", h1 * 1e3 + 0.01)), dir3);
   REQUIRE(stop.gyrations.size() == 1);
   CHECK(stop.stop_height_reached);
 }

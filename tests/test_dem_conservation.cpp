@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "dem_fixtures.h"
+#include "scene_run.h"
 #include "temp_dir.h"
 #include "common/config.h"
 #include "common/csv_table.h"
@@ -158,11 +159,7 @@ stages:
 output: {history_every: 1 ms}
 )";
   const auto dir = test::fresh_dir("energy_" + name);
-  const auto doc = config::Document::parse(scene, (dir / "scene.yaml").string());
-  RunOptions ro;
-  ro.progress = false;
-  ro.output_folder = dir / "out";
-  run_scene(read_scene(doc), doc, ro);
+  test::run_scene_text(scene, dir);
   const CsvTable h = CsvTable::load(dir / "out" / "history.csv");
   const double e0 = h.number(0, "energy_total", units::dims::energy);
   double worst = 0.0;

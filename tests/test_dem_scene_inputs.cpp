@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "scene_run.h"
 #include "temp_dir.h"
 
 #include "common/config.h"
@@ -30,16 +31,7 @@ const char* kMaterials = R"(materials:
 
 void write(const std::filesystem::path& f, const std::string& text) { std::ofstream(f) << text; }
 
-RunSummary run(const std::filesystem::path& dir, const std::string& scene, bool resume = false, long long max_steps = 0) {
-  write(dir / "scene.yaml", scene);
-  const auto doc = config::Document::load(dir / "scene.yaml");
-  RunOptions ro;
-  ro.progress = false;
-  ro.output_folder = dir / "out";
-  ro.resume = resume;
-  ro.max_steps = max_steps;
-  return run_scene(read_scene(doc), doc, ro);
-}
+
 
 std::string error_of(const std::filesystem::path& dir, const std::string& scene) {
   write(dir / "scene.yaml", scene);
@@ -68,7 +60,7 @@ time: {step_fraction: 0.2}
 stages: [{name: fly, duration: 0.01 s}]
 output: {}
 )";
-  const RunSummary s = run(dir, scene);
+  const RunSummary s = test::run_scene_text(scene, dir);
   const CsvTable t = CsvTable::load(dir / "out" / "particles_final.csv");
   CHECK(t.number(0, "x", units::dims::length) == Approx(2.0 * s.simulated_s).epsilon(1e-9));  // 2 m/s
   CHECK(t.number(1, "x", units::dims::length) == Approx(0.0).margin(1e-15));   // fixed: velocity cleared
@@ -106,7 +98,7 @@ track_energy: true
 stages: [{name: hit, duration: 0.004 s}]
 output: {history_every: 0.1 ms}
 )";
-  const RunSummary s = run(dir, scene);
+  const RunSummary s = test::run_scene_text(scene, dir);
   const CsvTable h = CsvTable::load(dir / "out" / "history.csv");
   const CsvTable t = CsvTable::load(dir / "out" / "particles_final.csv");
   CHECK(t.number(0, "x", units::dims::length) == Approx(s.simulated_s).epsilon(1e-9));
@@ -139,7 +131,7 @@ time: {step: 1e-6 s}
 stages: [{name: push, duration: 0.02 s}]
 output: {}
 )";
-  run(dir, scene);
+  test::run_scene_text(scene, dir);
   const CsvTable t = CsvTable::load(dir / "out" / "particles_final.csv");
   const double T = 0.02, a = 1e-3 / m, w = 2 * std::numbers::pi * 50;
   CHECK(t.number(0, "z", units::dims::length) == Approx(0.5 * a * T * T).epsilon(1e-6));
@@ -170,7 +162,7 @@ stages:
   - {name: table, duration: 0.03 s, walls: [{wall: shaker, path: path.csv}]}
 output: {history_every: 1 ms, checkpoint_every: 5 ms}
 )";
-  run(dir, scene);
+  test::run_scene_text(scene, dir);
   const CsvTable h = CsvTable::load(dir / "out" / "history.csv");
   auto wall_z_at = [&](double t) {
     for (std::size_t i = 0; i < h.rows(); ++i) {
@@ -193,8 +185,8 @@ output: {history_every: 1 ms, checkpoint_every: 5 ms}
   // Killed in the table stage and resumed: the same history.
   const auto dir2 = test::fresh_dir("scene_path_resume");
   write(dir2 / "path.csv", "time [s],x [mm],y [mm],z [mm]\n0,0,0,0\n0.02,0,0,5\n0.04,0,0,5\n");
-  run(dir2, scene, false, 33000);
-  run(dir2, scene, true);
+  test::run_scene_text(scene, dir2, 33000);
+  test::run_scene_text(scene, dir2, 0, true);
   const CsvTable h2 = CsvTable::load(dir2 / "out" / "history.csv");
   REQUIRE(h2.rows() == h.rows());
   for (std::size_t i = 0; i < h.rows(); ++i) CHECK(h2.text(i, "shaker_z") == h.text(i, "shaker_z"));
