@@ -108,6 +108,13 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   thread_wall_force_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
   thread_wall_torque_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
   if (history_) wall_shear_.assign(particles_.size() * walls_.size(), Vec3::Zero());
+  for (const auto m : particles_.material) {
+    for (const Wall& w : walls_) {
+      if (model_.law(m, w.material).normal == NormalLaw::evcm && wall_bonds_.empty()) {
+        wall_bonds_.assign(particles_.size() * walls_.size(), BondState{});
+      }
+    }
+  }
   if (clumps_.size() > 0 && !particles_.has_clumps()) throw InputError("clumps given without their member spheres");
   index_members();
   update_members();
@@ -195,6 +202,14 @@ void System::rebuild() {
         std::copy_n(wall_shear_.begin() + static_cast<long>(order_[s] * w), w, wall_scratch_.begin() + static_cast<long>(s * w));
       }
       wall_shear_.swap(wall_scratch_);
+      if (!wall_bonds_.empty()) {
+        wall_bond_scratch_.resize(wall_bonds_.size());
+        for (std::size_t s = 0; s < n; ++s) {
+          std::copy_n(wall_bonds_.begin() + static_cast<long>(order_[s] * w), w,
+                      wall_bond_scratch_.begin() + static_cast<long>(s * w));
+        }
+        wall_bonds_.swap(wall_bond_scratch_);
+      }
     }
   }
 
@@ -322,7 +337,7 @@ template <bool kEnergy>
         double viscous_J = 0.0;
         if (law.normal != NormalLaw::evcm) {
           cf = evaluate(law, c, history_ ? shear_[k] : no_history);
-        } else if (evcm_step(law.evcm, c, a, b, dist, bonds_[k], viscous_J, cf)) {
+        } else if (evcm_step(law.evcm, c, evcm_side(a), evcm_side(b), dist, bonds_[k], viscous_J, cf)) {
           bond_force = true;
         } else if (c.overlap_m > 0.0) {
           // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
@@ -371,17 +386,21 @@ template <bool kEnergy>
       }
       for (std::size_t w = 0; w < nw; ++w) {
         const Wall& wall = walls_[w];
+        const PairLaw& law = model_.law(p.material[i], wall.material);
+        // A mortar bond to the wall holds beyond touching (up to a radius of stretch).
+        BondState* bond = !wall_bonds_.empty() && law.normal == NormalLaw::evcm ? &wall_bonds_[i * nw + w] : nullptr;
+        const bool bonded = bond != nullptr && bond->bonded;
         WallTouch touch;
-        if (!touch_wall(wall, p.x[i], p.radius[i], 0.0, touch) || touch.overlap_m <= 0.0) {
+        if (!touch_wall(wall, p.x[i], p.radius[i], bonded ? p.radius[i] : 0.0, touch) || (touch.overlap_m <= 0.0 && !bonded)) {
           if (history_) wall_shear_[i * nw + w].setZero();
+          if (bonded) *bond = BondState{0, 1};  // stretched beyond a radius: broken
           continue;
         }
-        ++wall_contacts;
+        if (touch.overlap_m > 0.0) ++wall_contacts;
         ContactState c;
         c.normal = touch.normal;
         c.overlap_m = touch.overlap_m;
         too_deep = too_deep || c.overlap_m > p.radius[i];
-        const PairLaw& law = model_.law(p.material[i], wall.material);
         const double l = p.radius[i] - (law.lever_radius ? 0.0 : 0.5 * c.overlap_m);
         const Vec3 cp = p.x[i] + l * c.normal;
         const Vec3 vw = wall_velocity_at(wall, cp);
@@ -392,13 +411,17 @@ template <bool kEnergy>
         c.inv_inertia_sum = p.inv_inertia[i];
         c.dt_s = dt;
         Vec3 no_history = Vec3::Zero();
-        const ContactForce cf = evaluate(law, c, history_ ? wall_shear_[i * nw + w] : no_history);
+        ContactForce cf;
+        bool bond_force = false;
+        double viscous_J = 0.0;
+        if (bond != nullptr) bond_force = evcm_step(law.evcm, c, evcm_side(i), EvcmSide{}, p.radius[i] - c.overlap_m, *bond, viscous_J, cf);
+        if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? wall_shear_[i * nw + w] : no_history);
         const Vec3 fc = cf.force();
         f += fc;
         tq += l * c.normal.cross(fc) + cf.torque;
         wf[w] -= fc;
         wt[w] += (cp - wall.point).cross(-fc) - cf.torque;
-        if constexpr (kEnergy) add_energy(cf, c, false, 0.0, e);
+        if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
       }
       if constexpr (kEnergy) {
         // A prescribed particle works on the others with the opposite of the contact forces on it:
@@ -585,19 +608,19 @@ void System::step() {
   ++step_;
 }
 
-[[gnu::noinline]] bool System::evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b,
-                                          double distance,
-                       BondState& bond, double& viscous_J, ContactForce& out) const {
+System::EvcmSide System::evcm_side(std::size_t i) const {
   const Particles& p = particles_;
-  const auto& mats = model_.materials();
-  const bool mortar_a = mats[p.material[a]].mortar_core, mortar_b = mats[p.material[b]].mortar_core;
-  const bool coated_a = p.core(a) < p.radius[a], coated_b = p.core(b) < p.radius[b];
-  const bool has_mortar = coated_a || coated_b || mortar_a || mortar_b;
+  return {model_.materials()[p.material[i]].mortar_core, p.core(i) < p.radius[i], p.core(i)};
+}
+
+[[gnu::noinline]] bool System::evcm_step(const EvcmParams& e, const ContactState& c, const EvcmSide& a, const EvcmSide& b,
+                                          double distance, BondState& bond, double& viscous_J, ContactForce& out) const {
+  const bool has_mortar = a.coated || b.coated || a.mortar || b.mortar;
   EvcmPair pair;
   pair.distance_m = distance;
-  pair.core_reach_m = p.core(a) + p.core(b);
-  pair.cores_elastic = !mortar_a && !mortar_b;
-  pair.both_coated = (coated_a || mortar_a) && (coated_b || mortar_b);
+  pair.core_reach_m = a.core_m + b.core_m;
+  pair.cores_elastic = !a.mortar && !b.mortar;
+  pair.both_coated = (a.coated || a.mortar) && (b.coated || b.mortar);
   pair.inertia_eq = 1.0 / c.inv_inertia_sum;
   pair.mortar_bond = has_mortar;
   if (!bond.bonded) {
@@ -701,7 +724,7 @@ System::Memory System::memory() const {
   m.pair_forces = held_bytes(pair_force_) + held_bytes(pair_torque_second_) + held_bytes(row_force_) + held_bytes(row_torque_) +
                   held_bytes(wall_scratch_) + held_bytes(thread_wall_force_) + held_bytes(thread_wall_torque_);
   m.tangential_history = held_bytes(shear_) + held_bytes(wall_shear_) + held_bytes(old_shear_);
-  m.bonds = held_bytes(bonds_) + held_bytes(old_bonds_) + held_bytes(keep_pairs_);
+  m.bonds = held_bytes(bonds_) + held_bytes(wall_bonds_) + held_bytes(old_bonds_) + held_bytes(keep_pairs_);
   return m;
 }
 
@@ -765,6 +788,7 @@ std::size_t System::wall_contact_count() const {
 std::size_t System::bond_count() const {
   std::size_t n = 0;
   for (const auto& b : bonds_) n += b.bonded;
+  for (const auto& b : wall_bonds_) n += b.bonded;
   return n;
 }
 
@@ -800,7 +824,7 @@ std::size_t System::slot_of(std::int64_t id) const {
 }
 
 namespace {
-constexpr std::uint32_t kStateVersion = 7;
+constexpr std::uint32_t kStateVersion = 8;
 }
 
 std::string System::save_state() const {
@@ -863,12 +887,14 @@ std::string System::save_state() const {
   w.put(shear_);
   w.put(wall_shear_);
   w.put(touching_);
-  w.put<std::uint64_t>(bonds_.size());
-  for (const BondState& b : bonds_) {
-    w.put(b.bonded);
-    w.put(b.broken);
-    for (const double v : {b.length_m, b.Fn, b.ukn, b.Mt, b.ukt, b.core_twist}) w.put(v);
-    for (const Vec3& v : {b.Fs, b.uks, b.Mb, b.ukb, b.core_shear, b.core_bend}) w.put(v);
+  for (const auto* bonds : {&bonds_, &wall_bonds_}) {
+    w.put<std::uint64_t>(bonds->size());
+    for (const BondState& b : *bonds) {
+      w.put(b.bonded);
+      w.put(b.broken);
+      for (const double v : {b.length_m, b.Fn, b.ukn, b.Mt, b.ukt, b.core_twist}) w.put(v);
+      for (const Vec3& v : {b.Fs, b.uks, b.Mb, b.ukb, b.core_shear, b.core_bend}) w.put(v);
+    }
   }
   w.put(particles_.core_radius);
   for (const double v : {energy_.contact_elastic, energy_.bond_elastic, energy_.damping, energy_.friction, energy_.rolling,
@@ -944,12 +970,14 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   r.get(shear_);
   r.get(wall_shear_);
   r.get(touching_);
-  bonds_.resize(r.get<std::uint64_t>());
-  for (BondState& b : bonds_) {
-    b.bonded = r.get<std::uint8_t>();
-    b.broken = r.get<std::uint8_t>();
-    for (double* v : {&b.length_m, &b.Fn, &b.ukn, &b.Mt, &b.ukt, &b.core_twist}) *v = r.get<double>();
-    for (Vec3* v : {&b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear, &b.core_bend}) *v = r.get<Vec3>();
+  for (auto* bonds : {&bonds_, &wall_bonds_}) {
+    bonds->resize(r.get<std::uint64_t>());
+    for (BondState& b : *bonds) {
+      b.bonded = r.get<std::uint8_t>();
+      b.broken = r.get<std::uint8_t>();
+      for (double* v : {&b.length_m, &b.Fn, &b.ukn, &b.Mt, &b.ukt, &b.core_twist}) *v = r.get<double>();
+      for (Vec3* v : {&b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear, &b.core_bend}) *v = r.get<Vec3>();
+    }
   }
   r.get(particles_.core_radius);
   for (double* v : {&energy_.contact_elastic, &energy_.bond_elastic, &energy_.damping, &energy_.friction, &energy_.rolling,

@@ -100,7 +100,7 @@ class System {
   void restore_state(std::string_view bytes, const std::string& name);
   // A change of the mortar's temperature: its Burgers constants and the bond strengths at T.
   void set_mortar(const BurgersMaterial& mortar, double temperature_K) { model_.update_mortar(mortar, temperature_K); }
-  // EVCM bonds intact at the last force computation.
+  // EVCM bonds intact at the last force computation (between particles and to walls).
   std::size_t bond_count() const;
   // The force and moments between the pair (a, b) by stable id, for probes such as the plate test:
   // zero forces when the pair is not in the list.
@@ -126,9 +126,16 @@ class System {
   void report_deep_overlap() const;
   // Warns (once, at set-up) when spheres start overlapping by more than 5 % of a radius.
   void warn_initial_overlaps() const;
-  // The EVCM path of a pair: forms bonds, advances bonded ones; false when the pair is an
-  // unbonded contact (then Hertz-Mindlin on the coats applies).
-  bool evcm_step(const EvcmParams& e, const ContactState& c, std::uint32_t a, std::uint32_t b, double distance,
+  // One side of an EVCM pair: a mortar core, a mortar coat (core < radius), the core's radius. A wall
+  // is bare and of no reach.
+  struct EvcmSide {
+    bool mortar = false, coated = false;
+    double core_m = 0.0;
+  };
+  EvcmSide evcm_side(std::size_t i) const;
+  // The EVCM path of a pair (or a particle and a wall): forms bonds, advances bonded ones; false when
+  // the pair is an unbonded contact (then Hertz-Mindlin on the coats applies).
+  bool evcm_step(const EvcmParams& e, const ContactState& c, const EvcmSide& a, const EvcmSide& b, double distance,
                  BondState& bond, double& viscous_J, ContactForce& out) const;
   // Clumps: member slots per clump (after any reordering), member motion from the bodies, and the
   // reduction of member forces into body forces and torques.
@@ -156,6 +163,8 @@ class System {
   bool history_ = false;                // some law keeps tangential springs
   bool evcm_ = false;                   // some law is the EVCM: bond states per pair
   std::vector<BondState> bonds_;        // per pair, when evcm_
+  std::vector<BondState> wall_bonds_;   // per particle x wall, when a particle-wall law is the EVCM
+  std::vector<BondState> wall_bond_scratch_;  // reordering scratch
   std::vector<BondState> old_bonds_;    // rebuild scratch
   std::vector<std::pair<std::uint32_t, std::uint32_t>> keep_pairs_;  // bonded pairs the list must keep
   std::vector<Vec3> pair_force_;         // on `first` [N] (`second` gets the opposite)

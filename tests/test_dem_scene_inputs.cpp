@@ -199,3 +199,37 @@ output: {history_every: 1 ms, checkpoint_every: 5 ms}
   back.replace(back.find("path: path.csv"), 14, "path: back.csv");
   CHECK_THAT(error_of(dir, back), Contains("back.csv") && Contains("must increase"));
 }
+
+TEST_CASE("scene inputs: a mortar bond to a wall holds below its tensile strength and breaks above it (eq. 31)", "[dem][scene][evcm]") {
+  // A coated sphere bonded to a plane at t = 0 is pulled off by a load ramped over 50 ms (quasi-static
+  // against the bond's ~1 ms period), then held: the bond, a cylinder of length L (the centre's distance
+  // to the plane when it formed) and radius L/2, breaks at F = sigma_t pi L^2 / 4.
+  const double r = 0.005, overlap = 5e-5, sigma = 20e3;
+  const double L = r - overlap, f_break = sigma * std::numbers::pi * L * L / 4;
+  const auto dir = test::fresh_dir("scene_wall_bond");
+  write(dir / "ramp.csv", "time [s],factor\n0,0\n0.05,1\n");
+  auto scene = [&](double f) {
+    return std::string("name: wall_bond\n") + R"(materials:
+  - {name: grain, density: 2650 kg/m^3, youngs_modulus: 1 GPa, poisson_ratio: 0.3}
+  - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
+temperature: 150 C
+interactions:
+  - {between: [grain, steel], normal: evcm, restitution: 0.5, friction: 0.5, bond_damping: 0.5, tensile_strength: 20 kPa}
+particles:
+  spheres: [{centre: [0 m, 0 m, )" + std::to_string(r - overlap) + R"( m], radius: 5 mm, material: grain, coat_factor: 1.1}]
+gravity: [0 m/s^2, 0 m/s^2, 0 m/s^2]
+walls: [{name: plate, shape: plane, point: [0 m, 0 m, 0 m], normal: [0, 0, 1], material: steel}]
+loads: [{particles: [0], force: [0 N, 0 N, )" + std::to_string(f) + R"( N], table: ramp.csv}]
+time: {step_fraction: 0.2}
+stages: [{name: pull, duration: 0.08 s}]
+output: {history_every: 1 ms, track: [0]}
+)";
+  };
+  auto lifted = [&](double f) {
+    test::run_scene_text(scene(f), dir);
+    const CsvTable t = CsvTable::load(dir / "out" / "particles_final.csv");
+    return t.number(0, "z", units::dims::length) - (r - overlap);
+  };
+  CHECK(lifted(0.98 * f_break) < 0.01 * r);  // held: the bond stretches a little (creep included)
+  CHECK(lifted(1.02 * f_break) > r);         // broken: the sphere flies off
+}
