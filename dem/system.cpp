@@ -18,6 +18,9 @@ namespace {
 
 // Below this many items a loop runs on one thread: starting threads would cost more than it saves.
 constexpr std::size_t kParallelMin = 512;
+// Wall totals and energy terms are summed per block of this many particle slots, the blocks in order,
+// and thread ranges start on block boundaries: the sums do not depend on the thread count.
+constexpr std::size_t kBlock = 64;
 
 // Evaluates the pair law chosen for the two materials.
 [[gnu::always_inline]] inline ContactForce evaluate(const PairLaw& law, const ContactState& c, Vec3& shear) {
@@ -102,11 +105,6 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   }
   history_ = model_.any_tangential();
   evcm_ = model_.any_evcm();
-  const int threads = omp_get_max_threads();
-  // Each thread's wall sums sit on their own cache lines (padding), so threads never share a line.
-  wall_stride_ = walls_.size() + 8;
-  thread_wall_force_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
-  thread_wall_torque_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
   if (history_) wall_shear_.assign(particles_.size() * walls_.size(), Vec3::Zero());
   for (const auto m : particles_.material) {
     for (const Wall& w : walls_) {
@@ -274,27 +272,34 @@ void System::partition_work() {
     total += w;
   }
   part_.assign(static_cast<std::size_t>(threads) + 1, n);
-  if (thread_wall_force_.size() < static_cast<std::size_t>(threads) * wall_stride_) {
-    thread_wall_force_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
-    thread_wall_torque_.assign(static_cast<std::size_t>(threads) * wall_stride_, Vec3::Zero());
-  }
   part_[0] = 0;
   double done = 0.0;
   int t = 1;
   for (std::size_t i = 0; i < n && t < threads; ++i) {
     done += work_[i];
-    if (done >= total * t / threads) part_[static_cast<std::size_t>(t++)] = i + 1;
+    // Ranges start on block boundaries (kBlock), so that no block is shared by two threads.
+    if (done >= total * t / threads) part_[static_cast<std::size_t>(t++)] = std::min(n, (i + kBlock) / kBlock * kBlock);
   }
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  block_wall_force_.resize(blocks * walls_.size());
+  block_wall_torque_.resize(blocks * walls_.size());
 }
 
 template <bool kEnergy>
-[[gnu::flatten]] void System::pair_range(std::size_t r, EnergyBalance& e, bool& too_deep) {
+[[gnu::flatten]] void System::pair_range(std::size_t r, bool& too_deep) {
   // The pair pass over thread range r: the rows of pairs of the particles the range owns.
   Particles& p = particles_;
   const auto& second = neighbors_.second();
   const auto& row = neighbors_.row_begin();
   const double dt = options_.dt_s;
+  EnergyBalance e;  // of the block in progress
     for (std::size_t a = part_[r]; a < part_[r + 1]; ++a) {
+      if constexpr (kEnergy) {
+        if (a % kBlock == 0 && a > part_[r]) {
+          block_energy_[a / kBlock - 1] += e;
+          e = EnergyBalance{};
+        }
+      }
       // The row of pairs (a, b > a): the force and torque on a add up here; those on each b are
       // kept in the pair's slot for b's gather.
       Vec3 f_a = Vec3::Zero(), t_a = Vec3::Zero();
@@ -354,10 +359,13 @@ template <bool kEnergy>
       row_force_[a] = f_a;
       row_torque_[a] = t_a;
     }
+  if constexpr (kEnergy) {
+    if (part_[r] < part_[r + 1]) block_energy_[(part_[r + 1] - 1) / kBlock] += e;
+  }
   }
 
 template <bool kEnergy>
-[[gnu::flatten]] void System::gather_range(std::size_t t, EnergyBalance& e, bool& too_deep) {
+[[gnu::flatten]] void System::gather_range(std::size_t t, bool& too_deep) {
   // The gather over thread range t: each owned particle's forces, its partners' shares and walls.
   Particles& p = particles_;
   const std::size_t nw = walls_.size();
@@ -367,13 +375,26 @@ template <bool kEnergy>
   const bool has_clumps = p.has_clumps();
   const double dt = options_.dt_s;
     std::size_t wall_contacts = 0;
-    Vec3* wf = thread_wall_force_.data() + t * wall_stride_;
-    Vec3* wt = thread_wall_torque_.data() + t * wall_stride_;
-    for (std::size_t w = 0; w < nw; ++w) {
-      wf[w].setZero();
-      wt[w].setZero();
-    }
+    EnergyBalance e;  // of the block in progress
+    Vec3* wf = nullptr;
+    Vec3* wt = nullptr;
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+      if (i % kBlock == 0 || i == part_[t]) {
+        // A new block: its wall sums start from zero; the last block's energy terms are handed in.
+        const std::size_t block = i / kBlock;
+        wf = block_wall_force_.data() + block * nw;
+        wt = block_wall_torque_.data() + block * nw;
+        for (std::size_t w = 0; w < nw; ++w) {
+          wf[w].setZero();
+          wt[w].setZero();
+        }
+        if constexpr (kEnergy) {
+          if (i > part_[t]) {
+            block_energy_[block - 1] += e;
+            e = EnergyBalance{};
+          }
+        }
+      }
       // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
       Vec3 f = has_clumps && p.clump[i] >= 0 ? Vec3::Zero() : Vec3(p.mass[i] * g);
       Vec3 tq = Vec3::Zero();
@@ -435,15 +456,17 @@ template <bool kEnergy>
       p.torque[i] = tq;
     }
     range_wall_contacts_[t] = wall_contacts;
+    if constexpr (kEnergy) {
+      if (part_[t] < part_[t + 1]) block_energy_[(part_[t + 1] - 1) / kBlock] += e;
+    }
   }
 
 template <bool kEnergy>
 void System::compute_forces() {
   Particles& p = particles_;
   const int teams = static_cast<int>(part_.size()) - 1;
-  if constexpr (kEnergy) range_energy_.assign(static_cast<std::size_t>(std::max(teams, 1)), EnergyBalance{});
+  if constexpr (kEnergy) block_energy_.assign((p.size() + kBlock - 1) / kBlock, EnergyBalance{});
   range_wall_contacts_.resize(static_cast<std::size_t>(std::max(teams, 1)));
-  EnergyBalance* range_energy = range_energy_.data();
   bool too_deep = false;  // an overlap beyond a radius: the step is far too large
   // One range runs without OpenMP: a parallel region of one thread still makes libgomp allocate a
   // team, which costs more than a two-sphere step.
@@ -451,14 +474,10 @@ void System::compute_forces() {
 #pragma omp parallel num_threads(teams) reduction(|| : too_deep)
     for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r + 1 < part_.size();
          r += static_cast<std::size_t>(omp_get_num_threads())) {
-      EnergyBalance e;
-      pair_range<kEnergy>(r, e, too_deep);
-      if constexpr (kEnergy) range_energy[r] += e;
+      pair_range<kEnergy>(r, too_deep);
     }
   } else {
-    EnergyBalance e;
-    pair_range<kEnergy>(0, e, too_deep);
-    if constexpr (kEnergy) range_energy[0] += e;
+    pair_range<kEnergy>(0, too_deep);
   }
 
   const std::size_t nw = walls_.size();
@@ -467,27 +486,30 @@ void System::compute_forces() {
 #pragma omp parallel num_threads(teams) reduction(|| : too_deep)
     for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t + 1 < part_.size();
          t += static_cast<std::size_t>(omp_get_num_threads())) {
-      EnergyBalance e;
-      gather_range<kEnergy>(t, e, too_deep);
-      if constexpr (kEnergy) range_energy[t] += e;
+      gather_range<kEnergy>(t, too_deep);
     }
   } else {
-    EnergyBalance e;
-    gather_range<kEnergy>(0, e, too_deep);
-    if constexpr (kEnergy) range_energy[0] += e;
+    gather_range<kEnergy>(0, too_deep);
+  }
+  const std::size_t blocks = (p.size() + kBlock - 1) / kBlock;
+  if constexpr (kEnergy) {
+    // The elastic terms are those of this computation; the rest add up over time (in block order).
+    energy_.contact_elastic = 0.0;
+    energy_.bond_elastic = 0.0;
+    for (const EnergyBalance& e : block_energy_) energy_ += e;
   }
   for (std::size_t w = 0; w < nw; ++w) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    for (std::size_t t = 0; t + 1 < part_.size(); ++t) {
-      f += thread_wall_force_[t * wall_stride_ + w];
-      tq += thread_wall_torque_[t * wall_stride_ + w];
+    for (std::size_t b = 0; b < blocks; ++b) {
+      f += block_wall_force_[b * nw + w];
+      tq += block_wall_torque_[b * nw + w];
     }
     Wall& wall = walls_[w];
     if constexpr (kEnergy) {
       // The wall's work on the particles over the step it just moved: the trapezoid of the force and
       // torque the particles exert on it, last step's and this one's, over its motion (none at set-up).
       if (force_time_s_ > time_s_) {
-        range_energy[0].wall_work -= 0.5 * ((wall.force + f).dot(wall.velocity) + (wall.torque + tq).dot(wall.omega)) * options_.dt_s;
+        energy_.wall_work -= 0.5 * ((wall.force + f).dot(wall.velocity) + (wall.torque + tq).dot(wall.omega)) * options_.dt_s;
       }
     }
     wall.force = f;
@@ -495,12 +517,6 @@ void System::compute_forces() {
   }
   if (has_clumps) reduce_to_clumps();
   if (too_deep) report_deep_overlap();
-  if constexpr (kEnergy) {
-    // The elastic terms are those of this computation; the rest add up over time (in range order).
-    energy_.contact_elastic = 0.0;
-    energy_.bond_elastic = 0.0;
-    for (const EnergyBalance& e : range_energy_) energy_ += e;
-  }
 }
 
 void System::step() {
@@ -722,7 +738,7 @@ System::Memory System::memory() const {
              held_bytes(clumps_.inertia) + held_bytes(clumps_.id) + held_bytes(member_begin_) + held_bytes(member_slots_) + held_bytes(member_fill_);
   m.neighbour_list = neighbors_.bytes() + held_bytes(old_first_) + held_bytes(old_second_) + held_bytes(old_sorted_) + held_bytes(touching_);
   m.pair_forces = held_bytes(pair_force_) + held_bytes(pair_torque_second_) + held_bytes(row_force_) + held_bytes(row_torque_) +
-                  held_bytes(wall_scratch_) + held_bytes(thread_wall_force_) + held_bytes(thread_wall_torque_);
+                  held_bytes(wall_scratch_) + held_bytes(block_wall_force_) + held_bytes(block_wall_torque_);
   m.tangential_history = held_bytes(shear_) + held_bytes(wall_shear_) + held_bytes(old_shear_);
   m.bonds = held_bytes(bonds_) + held_bytes(wall_bonds_) + held_bytes(old_bonds_) + held_bytes(keep_pairs_);
   return m;

@@ -3,8 +3,8 @@
 // One step: half kick, drift, wall motion, neighbour-list check (rebuild, with Morton reordering
 // every few rebuilds), forces, half kick. Forces are computed per pair into the pair's own slot and
 // then gathered per particle in a fixed order, so the result does not depend on the number of OpenMP
-// threads and no atomics are needed; wall totals are summed per thread in a fixed order, so they are
-// deterministic for a given thread count. Contact history (tangential springs) lives in the pair
+// threads and no atomics are needed; wall totals (and energy terms) are summed per fixed block of
+// particle slots, the blocks in order, so they do not depend on it either. Contact history (tangential springs) lives in the pair
 // table and follows pairs across rebuilds and reorderings; it exists only when a law needs it.
 // Nothing is allocated in the time loop once the neighbour list has reached its size.
 #pragma once
@@ -145,9 +145,9 @@ class System {
   template <bool kEnergy>
   void compute_forces();
   template <bool kEnergy>
-  void pair_range(std::size_t r, EnergyBalance& e, bool& too_deep);
+  void pair_range(std::size_t r, bool& too_deep);
   template <bool kEnergy>
-  void gather_range(std::size_t t, EnergyBalance& e, bool& too_deep);
+  void gather_range(std::size_t t, bool& too_deep);
 
   ContactModel model_;
   Particles particles_;
@@ -183,15 +183,14 @@ class System {
   std::vector<Vec3> old_shear_;
   std::vector<std::uint32_t> old_sorted_;
   std::vector<Vec3> wall_scratch_;
-  // Per-thread wall sums.
-  std::vector<Vec3> thread_wall_force_, thread_wall_torque_;
-  std::size_t wall_stride_ = 0;
+  // Wall sums per block of particle slots (system.cpp's kBlock), summed in block order.
+  std::vector<Vec3> block_wall_force_, block_wall_torque_;
   std::vector<std::size_t> part_;  // particle ranges of the threads, rebuilt with the list
   std::vector<double> work_;       // estimated work per particle, for part_
   // Energy bookkeeping: the elastic terms of the last force computation and the cumulative ones; per
-  // thread range, summed in range order.
+  // block of particle slots, summed in block order.
   EnergyBalance energy_;
-  std::vector<EnergyBalance> range_energy_;
+  std::vector<EnergyBalance> block_energy_;
   std::vector<std::size_t> range_wall_contacts_;  // per thread range, at the last force computation
   // The loads' force and torque at the start and the end of the step in progress.
   std::vector<Vec3> load_force_then_, load_torque_then_, load_force_now_, load_torque_now_;

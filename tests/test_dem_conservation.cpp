@@ -102,30 +102,53 @@ TEST_CASE("conservation: momentum and angular momentum with friction and rolling
   CHECK((a1 - a0).norm() < 1e-10 * scale_a);
 }
 
-TEST_CASE("conservation: the same run on 1 and 2 threads gives identical particles", "[dem][conservation]") {
+TEST_CASE("conservation: the same run on 1, 2 and 3 threads gives identical particles, walls and energies", "[dem][conservation]") {
+  // A lid under force control (a wall that moves under its own total, as the gyratory's ram and the
+  // roller's drum do) presses the packing: its total is summed per fixed block of particles, so its
+  // motion, the particles and the energy terms are bit for bit the same on any thread count.
   InteractionSpec spec;
   spec.restitution = 0.3;
   spec.friction = 0.7;
   spec.rolling = "constant_torque";
   spec.rolling_friction = 0.01;
+  struct Result {
+    Particles particles;
+    Vec3 lid;
+    EnergyBalance energy;
+  };
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     dem::SystemOptions o = test::options(2e-6, true);
     o.reorder_every_builds = 2;
-    System s(test::model_with(spec), lattice(9, 0.09, 0.004, 0.5, 3), test::box_walls(0.09), o);
+    auto walls = test::box_walls(0.09);
+    Wall& lid = walls[5];
+    lid.servo = true;
+    lid.servo_target_N = 50.0;
+    lid.servo_gain_m_per_Ns = 0.02;
+    lid.servo_max_speed_m_s = 1.0;
+    System s(test::model_with(spec), lattice(9, 0.09, 0.004, 0.5, 3), walls, o);
     s.run(3000);
-    return s.particles();
+    return Result{s.particles(), s.walls()[5].point, s.energy()};
   };
   const int before = omp_get_max_threads();
-  const Particles one = run(1);
-  const Particles two = run(2);
+  const Result one = run(1);
+  const Result two = run(2);
+  const Result three = run(3);
   omp_set_num_threads(before);
-  REQUIRE(one.size() == 729);
-  bool identical = true;
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    identical = identical && one.id[i] == two.id[i] && one.x[i] == two.x[i] && one.v[i] == two.v[i] && one.omega[i] == two.omega[i];
+  REQUIRE(one.particles.size() == 729);
+  CHECK(one.lid.z() < 0.09 - 1e-3);  // the lid came down onto the packing
+  for (const Result* other : {&two, &three}) {
+    bool identical = true;
+    for (std::size_t i = 0; i < one.particles.size(); ++i) {
+      const Particles &a = one.particles, &b = other->particles;
+      identical = identical && a.id[i] == b.id[i] && a.x[i] == b.x[i] && a.v[i] == b.v[i] && a.omega[i] == b.omega[i];
+    }
+    CHECK(identical);
+    CHECK(one.lid == other->lid);
+    CHECK(one.energy.total() == other->energy.total());
+    CHECK(one.energy.friction == other->energy.friction);
+    CHECK(one.energy.wall_work == other->energy.wall_work);
   }
-  CHECK(identical);
 }
 
 namespace {
