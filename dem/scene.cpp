@@ -428,6 +428,7 @@ std::vector<ExternalLoad> read_loads(const Section& root, const ContactModel& mo
     auto put = [&](std::size_t i, const char* key) {
       if (p.has_clumps() && p.clump[i] >= 0) s.fail(key, fmt::format("particle {} is a clump's member; loads act on free spheres", p.id[i]));
       if (!p.load.empty() && p.load[i] >= 0) s.fail(key, fmt::format("particle {} has a load already (one load a particle)", p.id[i]));
+      if (p.prescribed(i)) s.fail(key, fmt::format("particle {} is fixed or prescribed: a load would not move it", p.id[i]));
       p.set_load(i, k);
       ++hits;
     };

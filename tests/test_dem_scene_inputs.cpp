@@ -143,6 +143,13 @@ output: {}
   std::string bad = scene;
   bad.replace(bad.find("particles: [2]"), 14, "particles: [7]");
   CHECK_THAT(error_of(dir, bad), Contains("loads[2].particles") && Contains("particle 7 does not exist"));
+  write(dir / "fixed.csv", "x [mm],y [mm],z [mm],radius [mm],material,motion\n0,0,0,5,glass,fixed\n100,0,0,5,glass,free\n200,0,0,5,glass,free\n");
+  std::string on_fixed = scene;
+  on_fixed.replace(on_fixed.find("spheres.csv"), 11, "fixed.csv");
+  CHECK_THAT(error_of(dir, on_fixed), Contains("particle 0 is fixed or prescribed"));
+  std::string neither = scene;
+  neither.replace(neither.find("force: [0 N, 0 N, 1e-3 N], torque: [1e-7 N m, 0 N m, 0 N m]"), 59, "sine: {frequency: 1 Hz}");
+  CHECK_THAT(error_of(dir, neither), Contains("loads[0]") && Contains("give a force"));
 }
 
 TEST_CASE("scene inputs: a wall oscillates and follows a table, and a resumed run continues its path", "[dem][scene]") {
