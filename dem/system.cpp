@@ -336,6 +336,7 @@ template <bool kEnergy>
         c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
         c.inv_inertia_sum = ia + p.inv_inertia[b];
         c.dt_s = dt;
+        c.energy = kEnergy;
         Vec3 no_history = Vec3::Zero();
         ContactForce cf;
         bool bond_force = false;
@@ -431,6 +432,7 @@ template <bool kEnergy>
         c.m_eff_kg = p.inv_mass[i] > 0.0 ? p.mass[i] : 0.0;  // a prescribed particle does not respond
         c.inv_inertia_sum = p.inv_inertia[i];
         c.dt_s = dt;
+        c.energy = kEnergy;
         Vec3 no_history = Vec3::Zero();
         ContactForce cf;
         bool bond_force = false;

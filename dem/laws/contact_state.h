@@ -18,6 +18,7 @@ struct ContactState {
   double m_eff_kg = 0.0;            // m* = (1/m_i + 1/m_j)^-1 [kg]
   double inv_inertia_sum = 0.0;     // 1/I_i + 1/I_j [1/(kg m^2)], for the rolling-torque limit
   double dt_s = 0.0;                // time step [s]
+  bool energy = false;              // fill the energy terms (a compile-time constant where laws inline)
 };
 
 // The law's result: force on i (j receives the opposite), split into its elastic and dissipative

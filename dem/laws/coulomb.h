@@ -37,10 +37,10 @@ enum class CoulombCap : std::uint8_t { total, liggghts };
 // Adds the tangential force to `out` and updates the history `shear` (already rotated into the
 // tangent plane and incremented by v_t dt). k_t > 0 [N/m], gamma_t >= 0 [N s/m], ft_max = mu F_n [N].
 [[gnu::always_inline]] inline void coulomb_tangential(double k_t, double gamma_t, double ft_max, CoulombCap cap, const Vec3& vt,
-                                                      double dt_s, Vec3& shear, ContactForce& out) {
+                                                      double dt_s, bool energy, Vec3& shear, ContactForce& out) {
   const Vec3 spring = -k_t * shear;
   const Vec3 dashpot = -gamma_t * vt;
-  const Vec3 shear_loaded = shear;
+  const Vec3 shear_loaded = shear;  // for the energy terms
   Vec3 total = spring + dashpot;
   bool slid = false;
   if (cap == CoulombCap::total) {
@@ -59,18 +59,18 @@ enum class CoulombCap : std::uint8_t { total, liggghts };
       slid = true;
     }
   }
+  if (slid) {
+    out.elastic += total;
+  } else {
+    out.elastic += spring;
+    out.dissipative += dashpot;
+  }
+  if (!energy) return;
   const double kept2 = shear.squaredNorm();
   const Vec3 d = vt * dt_s;
   const Vec3 prev = shear_loaded - d;  // the kept spring of the last step, in today's tangent plane
   const double taken = -0.5 * (dashpot - k_t * prev + total).dot(d) - 0.5 * k_t * (kept2 - prev.squaredNorm());
-  if (slid) {
-    out.elastic += total;
-    out.slip_J += taken;
-  } else {
-    out.elastic += spring;
-    out.dissipative += dashpot;
-    out.slip_J += taken + dashpot.dot(d);
-  }
+  out.slip_J += slid ? taken : taken + dashpot.dot(d);
   out.stored_energy_J += 0.5 * k_t * kept2;
 }
 

@@ -120,7 +120,7 @@ inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, cons
     out.elastic += -fn * n;
     out.stored_energy_J += 0.5 * fn * (pair.core_reach_m - pair.distance_m);
     // Coulomb slip of the core contact (no dashpot: both caps agree).
-    coulomb_tangential(ks, 0.0, p.friction * fn, CoulombCap::total, vt, h, b.core_shear, out);
+    coulomb_tangential(ks, 0.0, p.friction * fn, CoulombCap::total, vt, h, c.energy, b.core_shear, out);
     // Elastic moments (eq. 13-16), incremental: K_torq = G_eq J / L_b, K_bend = E_eq I / L_b.
     const double k_twist = p.core_G_eq_Pa * g.J_m4 / g.length_m, k_bend = p.core_E_eq_Pa * g.I_m4 / g.length_m;
     b.core_twist -= k_twist * wn * h;

@@ -60,7 +60,7 @@ double hertz_restitution_for_eta(double eta);
   keep_in_plane(shear, n);
   shear += vt * c.dt_s;
   const double s_t = 8.0 * p.G_eff_Pa * sqrt_rd;
-  coulomb_tangential(s_t, p.eta_t * sqrt_snm * p.sqrt_st_over_sn, p.friction * out.normal_force_N, p.cap, vt, c.dt_s, shear, out);
+  coulomb_tangential(s_t, p.eta_t * sqrt_snm * p.sqrt_st_over_sn, p.friction * out.normal_force_N, p.cap, vt, c.dt_s, c.energy, shear, out);
   return out;
 }
 

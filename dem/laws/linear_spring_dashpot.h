@@ -40,7 +40,7 @@ double linear_zeta_for_restitution(double e);
   keep_in_plane(shear, n);
   shear += vt * c.dt_s;
   coulomb_tangential(p.k_t_N_m, 2.0 * p.zeta * std::sqrt(p.k_t_N_m * c.m_eff_kg), p.friction * out.normal_force_N, p.cap, vt,
-                     c.dt_s, shear, out);
+                     c.dt_s, c.energy, shear, out);
   return out;
 }
 
