@@ -408,9 +408,11 @@ template <bool kEnergy>
       }
       for (std::size_t w = 0; w < nw; ++w) {
         const Wall& wall = walls_[w];
-        const PairLaw& law = model_.law(p.material[i], wall.material);
-        // A mortar bond to the wall holds beyond touching (up to a radius of stretch).
-        BondState* bond = !wall_bonds_.empty() && law.normal == NormalLaw::evcm ? &wall_bonds_[i * nw + w] : nullptr;
+        // A mortar bond to the wall holds beyond touching (up to a radius of stretch). The law is
+        // looked up here only when some wall law bonds; otherwise once the sphere touches.
+        BondState* bond = !wall_bonds_.empty() && model_.law(p.material[i], wall.material).normal == NormalLaw::evcm
+                              ? &wall_bonds_[i * nw + w]
+                              : nullptr;
         const bool bonded = bond != nullptr && bond->bonded;
         WallTouch touch;
         if (!touch_wall(wall, p.x[i], p.radius[i], bonded ? p.radius[i] : 0.0, touch) || (touch.overlap_m <= 0.0 && !bonded)) {
@@ -423,6 +425,7 @@ template <bool kEnergy>
         c.normal = touch.normal;
         c.overlap_m = touch.overlap_m;
         too_deep = too_deep || c.overlap_m > p.radius[i];
+        const PairLaw& law = model_.law(p.material[i], wall.material);
         const double l = p.radius[i] - (law.lever_radius ? 0.0 : 0.5 * c.overlap_m);
         const Vec3 cp = p.x[i] + l * c.normal;
         const Vec3 vw = wall_velocity_at(wall, cp);
