@@ -20,6 +20,10 @@ add_library(twin_dem
   particles.cpp
   roller.cpp
   system.cpp
+  system_bonds.cpp
+  system_forces.cpp
+  system_rebuild.cpp
+  system_state.cpp
   time_function.cpp
   time_step.cpp
   vtk_output.cpp

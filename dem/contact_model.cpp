@@ -168,6 +168,14 @@ void ContactModel::update_mortar(const BurgersMaterial& mortar, double temperatu
     const double f = std::exp(-e.strength_decay_per_K * (temperature_K - e.strength_T_ref_K));
     e.strength = {e.strength_ref.tensile_Pa * f, e.strength_ref.compressive_Pa * f, e.strength_ref.shear_Pa * f};
   }
+  if (bond_dt_s_ > 0.0) prepare_bonds(bond_dt_s_);
+}
+
+void ContactModel::prepare_bonds(double dt_s) {
+  bond_dt_s_ = dt_s;
+  for (auto& l : table_) {
+    if (l.normal == NormalLaw::evcm) l.evcm.units = bond_units(l.evcm.mortar, l.evcm.maxwell_E_eq_Pa, dt_s);
+  }
 }
 
 bool ContactModel::any_rolling() const {

@@ -90,9 +90,13 @@ class ContactModel {
   // A change of temperature for every EVCM law: the mortar's Burgers constants at T and the bond
   // strengths at T.
   void update_mortar(const BurgersMaterial& mortar, double temperature_K);
+  // The EVCM laws' shared bond updates for the time step dt_s (EvcmParams::units), kept up to date
+  // by update_mortar from then on.
+  void prepare_bonds(double dt_s);
 
  private:
   std::vector<Material> materials_;
+  double bond_dt_s_ = 0.0;  // the step of prepare_bonds; 0 before
   std::size_t n_;
   std::vector<PairLaw> table_;
 };

@@ -142,12 +142,15 @@ class System {
   void index_members();
   void update_members();
   void reduce_to_clumps();
-  template <bool kEnergy>
+  // The forces at the current positions (with the energy terms when options_.track_energy).
   void compute_forces();
   template <bool kEnergy>
-  void pair_range(std::size_t r, bool& too_deep);
+  void forces();
+  // The pair pass and the gather over thread range r; true when an overlap exceeds a radius.
   template <bool kEnergy>
-  void gather_range(std::size_t t, bool& too_deep);
+  bool pair_range(std::size_t r);
+  template <bool kEnergy>
+  bool gather_range(std::size_t r);
 
   ContactModel model_;
   Particles particles_;
@@ -162,7 +165,7 @@ class System {
 
   bool history_ = false;                // some law keeps tangential springs
   bool evcm_ = false;                   // some law is the EVCM: bond states per pair
-  std::vector<BondState> bonds_;        // per pair, when evcm_
+  std::vector<BondState> bonds_;        // per pair, when evcm_ (bonded_ flags them)
   std::vector<BondState> wall_bonds_;   // per particle x wall, when a particle-wall law is the EVCM
   std::vector<BondState> wall_bond_scratch_;  // reordering scratch
   std::vector<BondState> old_bonds_;    // rebuild scratch
@@ -172,10 +175,13 @@ class System {
   std::vector<Vec3> row_force_, row_torque_;  // per particle: sums over the pairs it is `first` of
   std::vector<Vec3> shear_;             // per pair, when history_
   std::vector<Vec3> wall_shear_;        // per particle x wall, when history_
-  // Per pair: do the spheres touch. An enum, not a char type, so that its stores do not alias every
-  // other array for the optimiser (char may alias anything).
-  enum class Touch : std::uint8_t { no, yes };
+  // Per pair at the last force computation: apart (its force slots hold zeros, and are not written
+  // again until it touches: most listed pairs are apart), overlapping, or apart but held by a bond.
+  // An enum, not a char type, so that its stores do not alias every other array for the optimiser
+  // (char may alias anything). bonded_ uses no and yes.
+  enum class Touch : std::uint8_t { no, yes, bond };
   std::vector<Touch> touching_;
+  std::vector<Touch> bonded_;           // per pair, when evcm_: bonds_[k].bonded, read by every pair's check
   // Rebuild scratch.
   std::vector<std::uint32_t> order_, inverse_, member_fill_;
   std::vector<std::uint64_t> morton_code_;

@@ -94,7 +94,11 @@ inline bool touch_wall(const Wall& w, const Vec3& x, double r, double range, Wal
       const Vec3 rel = x - w.point;
       const double axial = rel.dot(w.axis);
       const Vec3 radial = rel - axial * w.axis;
-      const double rho = radial.norm();
+      const double rho2 = radial.squaredNorm();
+      // Inside a mould, clear of its face (the common case): no square root.
+      const double clear = w.radius_m - r - range;
+      if (w.shape == WallShape::cylinder && clear > 0.0 && rho2 < clear * clear) return false;
+      const double rho = std::sqrt(rho2);
       if (rho <= 0.0) return false;
       const Vec3 unit = radial / rho;
       const double beyond = std::abs(axial) - w.half_length_m;  // > 0: past an end of the wall

@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "common/paper_tables.h"
 #include "dem/laws/bond.h"
+#include "dem/laws/evcm.h"
 #include "dem/mortar_temperature.h"
 
 using namespace pavetwin;
@@ -88,4 +89,33 @@ TEST_CASE("mortar temperature: Table 2 at its temperatures, log-linear between, 
   CHECK(hot.burgers.E1_Pa == Approx(15.12e6 * std::pow(15.12e6 / 23.45e6, 10.0 / 25.0)));
   CHECK(t.at(363.15, Extrapolation::log_linear).burgers.E1_Pa > 40.27e6);
   CHECK_THROWS_WITH(MortarTable({}), Contains("no rows"));
+}
+
+TEST_CASE("bond: the tangential states turn with the contact plane as a rigid rotation does", "[bond]") {
+  // A pair turning as a rigid body carries its bond's states along: turn_with_normal on the new
+  // normal must give the rotated vectors, with their lengths, in the new plane.
+  const Vec3 n0 = Vec3(0.3, -0.5, 0.8).normalized();
+  const Vec3 axis = n0.cross(Vec3(1.0, 0.2, -0.1)).normalized();  // perpendicular to n0
+  for (const double angle : {1e-9, 1e-4, 0.05, 0.5}) {
+    const Eigen::AngleAxisd turn(angle, axis);
+    BondState b;
+    b.normal = n0;
+    const Vec3 t1 = axis.cross(n0), t2 = axis;
+    b.Fs = 3.0 * t1 + 1.0 * t2;
+    b.uks = -2e-6 * t1;
+    b.Mb = 0.4 * t2 - 0.1 * t1;
+    b.ukb = 1e-3 * (t1 + t2);
+    b.core_shear = 5e-7 * t2;
+    b.core_bend = -0.2 * t1;
+    const BondState before = b;
+    const Vec3 n = turn * n0;
+    turn_with_normal(b, n);
+    CHECK(b.normal == n);
+    for (const auto& [now, was] : {std::pair{b.Fs, before.Fs}, {b.uks, before.uks}, {b.Mb, before.Mb}, {b.ukb, before.ukb},
+                                   {b.core_shear, before.core_shear}, {b.core_bend, before.core_bend}}) {
+      const Vec3 rigid = turn * was;
+      CHECK((now - rigid).norm() <= 1e-12 * was.norm());
+      CHECK(std::abs(now.dot(n)) <= 1e-12 * was.norm());
+    }
+  }
 }

@@ -1,6 +1,7 @@
 // The Burgers element (trapezoidal update) against the analytic creep and relaxation of the Burgers
 // model, its limits, its stability over step sizes, and its energy balance.
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <catch2/catch.hpp>
@@ -144,4 +145,31 @@ TEST_CASE("burgers: dissipation is never negative and the energy balances", "[bu
     burgers_advance(s, Fs, uks, 1e-6);
   }
   CHECK(Fv.x() == Approx(Fs));
+}
+
+TEST_CASE("burgers: a mode scaled from the unit element advances as its own element does", "[burgers]") {
+  // The bond modes' constants are one unit element's times a geometric factor s (eq. 17-24):
+  // burgers_advance_scaled(unit, s) must give burgers_advance(burgers_step(s k)) up to rounding,
+  // its dissipation included, for Burgers, Maxwell (K_k = inf), standard-solid (C_m = inf) units.
+  const double h = 2e-4;
+  const BurgersConstants unit_burgers{15.12e6, 530.09e6, 10.52e6, 2.05e6};
+  const BurgersConstants unit_maxwell{15.12e6, 530.09e6, std::numeric_limits<double>::infinity(), 0.0};
+  const BurgersConstants unit_solid{15.12e6, std::numeric_limits<double>::infinity(), 10.52e6, 2.05e6};
+  for (const BurgersConstants& unit : {unit_burgers, unit_maxwell, unit_solid}) {
+    for (const double s : {7.85e-3, 3.1e-8, 2.4}) {
+      const BurgersConstants scaled{s * unit.K_m, s * unit.C_m, s * unit.K_k, s * unit.C_k};
+      const BurgersStep own = burgers_step(scaled, h), shared = burgers_step(unit, h);
+      double F1 = 0.0, u1 = 0.0, F2 = 0.0, u2 = 0.0, d1 = 0.0, d2 = 0.0;
+      for (int i = 0; i < 2000; ++i) {
+        const double du = 1e-6 * std::sin(0.01 * i) * (i < 1000 ? 1.0 : 0.0);
+        d1 += burgers_advance(own, F1, u1, du);
+        d2 += burgers_advance_scaled(shared, s, 1.0 / s, F2, u2, du, true);
+      }
+      const double F_scale = std::max(std::abs(F1), 1e-30 + s * unit.K_m * 1e-6);
+      CHECK(std::abs(F2 - F1) <= 1e-9 * F_scale);
+      CHECK(std::abs(u2 - u1) <= 1e-9 * std::max(std::abs(u1), 1e-12));
+      CHECK(std::abs(d2 - d1) <= 1e-9 * std::max(d1, 1e-30));
+      CHECK(d1 > 0.0);
+    }
+  }
 }

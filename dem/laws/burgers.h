@@ -93,6 +93,41 @@ inline double burgers_advance(const BurgersStep& s, T& F, T& u_k, const T& du) {
   return dissipated;
 }
 
+// A family of elements whose four constants are each s times those of one unit element (the
+// bond modes of eq. 17-24 scale E1, eta1, E2, eta2 by one geometric factor: A_b/L_b or I/L_b, times
+// the Poisson factors): with `unit` = burgers_step(unit constants, h), a = s a_unit, b = s b_unit, so
+//   F' = inv_x_unit (s (du + K_k/a u_k) + y_unit F),   u_k' = (b/a) u_k + (1/(2 a_unit s)) (F' + F),
+// which is burgers_advance(burgers_step(s k, h), ...) up to rounding, without a division per element.
+// `inv_s` = 1/s. With `energy`, returns the dashpots' dissipation (else 0).
+template <class T>
+[[gnu::always_inline]] inline double burgers_advance_scaled(const BurgersStep& unit, double s, double inv_s, T& F, T& u_k,
+                                                            const T& du, bool energy) {
+  const T F_new = unit.inv_x * (s * (du + unit.kk_over_a * u_k) + unit.y * F);
+  double dissipated = 0.0;
+  if (unit.kelvin) {
+    const T u_k_new = unit.b_over_a * u_k + (unit.half_over_a * inv_s) * (F_new + F);
+    if (energy && unit.C_k > 0.0) {
+      const T rate = (u_k_new - u_k) / unit.h;
+      if constexpr (std::is_same_v<T, double>) {
+        dissipated += s * unit.C_k * rate * rate * unit.h;
+      } else {
+        dissipated += s * unit.C_k * rate.squaredNorm() * unit.h;
+      }
+    }
+    u_k = u_k_new;
+  }
+  if (energy && std::isfinite(unit.C_m)) {
+    const T F_mean = 0.5 * (F_new + F);
+    if constexpr (std::is_same_v<T, double>) {
+      dissipated += F_mean * F_mean * unit.h * inv_s / unit.C_m;
+    } else {
+      dissipated += F_mean.squaredNorm() * unit.h * inv_s / unit.C_m;
+    }
+  }
+  F = F_new;
+  return dissipated;
+}
+
 // Elastic energy held by an element's springs, F^2 / (2 K_m) + K_k u_k^2 / 2 [J].
 template <class T>
 inline double burgers_stored(const BurgersConstants& k, const T& F, const T& u_k) {

@@ -1,0 +1,342 @@
+// The DEM system's force computation: the pair pass (each pair's law into its own slot), the
+// gather (per particle, in a fixed order, with walls), wall totals and energy terms in fixed blocks,
+// and the reduction of member forces to clumps.
+#include "dem/system.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "common/errors.h"
+#include "dem/laws/rolling_resistance.h"
+#include "dem/system_ranges.h"
+
+namespace pavetwin::dem {
+namespace {
+
+// Evaluates the pair law chosen for the two materials.
+[[gnu::always_inline]] inline ContactForce evaluate(const PairLaw& law, const ContactState& c, Vec3& shear) {
+  ContactForce f;
+  switch (law.normal) {
+    case NormalLaw::hertz:
+      f = hertz_mindlin(law.hertz, c, shear);
+      break;
+    case NormalLaw::linear:
+      f = linear_spring_dashpot(law.linear, c, shear);
+      break;
+    case NormalLaw::evcm:  // bonded pairs take their own path; unbonded ones are Hertz-Mindlin on the coats
+      f = hertz_mindlin(law.evcm.unbonded, c, shear);
+      break;
+    case NormalLaw::none:
+      return f;
+  }
+  if (law.rolling_friction > 0.0) {
+    f.torque_dissipative = rolling_resistance_torque(law.rolling_friction, f.normal_force_N, c);
+    f.torque += f.torque_dissipative;
+  }
+  return f;
+}
+
+// The energy terms of one contact's force over a step of c.dt_s: its springs' energy, the work of its
+// dissipative parts on the relative motion, the slip's loss.
+[[gnu::always_inline]] inline void add_energy(const ContactForce& f, const ContactState& c, bool bond, double viscous_J,
+                                              EnergyBalance& e) {
+  const double force_work = -f.dissipative.dot(c.v_rel) * c.dt_s;
+  const double torque_work = -f.torque_dissipative.dot(c.omega_rel) * c.dt_s;
+  e.friction += f.slip_J;
+  if (bond) {
+    e.bond_elastic += f.stored_energy_J;
+    e.damping += force_work + torque_work;
+    e.bond_viscosity += viscous_J;
+  } else {
+    e.contact_elastic += f.stored_energy_J;
+    e.damping += force_work;
+    e.rolling += torque_work;
+  }
+}
+
+}  // namespace
+
+template <bool kEnergy>
+[[gnu::flatten]] bool System::pair_range(std::size_t r) {
+  bool too_deep = false;
+  // The pair pass over thread range r: the rows of pairs of the particles the range owns.
+  Particles& p = particles_;
+  const auto& second = neighbors_.second();
+  const auto& row = neighbors_.row_begin();
+  const double dt = options_.dt_s;
+  EnergyBalance e;  // of the block in progress
+    for (std::size_t a = part_[r]; a < part_[r + 1]; ++a) {
+      if constexpr (kEnergy) {
+        if (a % kBlock == 0 && a > part_[r]) {
+          block_energy_[a / kBlock - 1] += e;
+          e = EnergyBalance{};
+        }
+      }
+      // The row of pairs (a, b > a): the force and torque on a add up here; those on each b are
+      // kept in the pair's slot for b's gather.
+      Vec3 f_a = Vec3::Zero(), t_a = Vec3::Zero();
+      const Vec3 xa = p.x[a], va = p.v[a], wa = p.omega[a];
+      const double ra = p.radius[a], ia = p.inv_inertia[a];
+      const auto mat_a = p.material[a];
+      for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
+        const std::uint32_t b = second[k];
+        const Vec3 d = p.x[b] - xa;
+        const double rb = p.radius[b];
+        const double touch = ra + rb;
+        const double dist2 = d.squaredNorm();
+        const bool bonded = evcm_ && bonded_[k] == Touch::yes;
+        if (dist2 >= touch * touch && !bonded) {
+          // Apart: the slots are cleared once, when the pair separates, and then left alone.
+          if (touching_[k] != Touch::no) {
+            pair_force_[k].setZero();
+            pair_torque_second_[k].setZero();
+            touching_[k] = Touch::no;
+            if (history_) shear_[k].setZero();
+          }
+          continue;
+        }
+        touching_[k] = dist2 < touch * touch ? Touch::yes : Touch::bond;
+        const double dist = std::sqrt(dist2);
+        ContactState c;
+        c.normal = d / dist;
+        c.overlap_m = touch - dist;
+        too_deep = too_deep || c.overlap_m > std::min(ra, rb);
+        const PairLaw& law = model_.law(mat_a, p.material[b]);
+        const double half_overlap = law.lever_radius ? 0.0 : 0.5 * c.overlap_m;
+        const double la = ra - half_overlap, lb = rb - half_overlap;
+        c.v_rel = va - p.v[b] + (la * wa + lb * p.omega[b]).cross(c.normal);
+        c.omega_rel = wa - p.omega[b];
+        c.r_eff_m = ra * rb / touch;
+        const double inv_m = p.inv_mass[a] + p.inv_mass[b];  // 0 between two prescribed particles
+        c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
+        c.inv_inertia_sum = ia + p.inv_inertia[b];
+        c.dt_s = dt;
+        c.energy = kEnergy;
+        Vec3 no_history = Vec3::Zero();
+        ContactForce cf;
+        bool bond_force = false;
+        double viscous_J = 0.0;
+        if (law.normal != NormalLaw::evcm) {
+          cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+        } else {
+          bond_force = evcm_step(law.evcm, c, evcm_side(a), evcm_side(b), dist, bonds_[k], viscous_J, cf);
+          bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
+          // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
+          if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+        }
+        const Vec3 f = cf.force();
+        const Vec3 nxf = c.normal.cross(f);
+        f_a += f;
+        t_a += la * nxf + cf.torque;
+        pair_force_[k] = f;
+        pair_torque_second_[k] = lb * nxf - cf.torque;
+        if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
+      }
+      row_force_[a] = f_a;
+      row_torque_[a] = t_a;
+    }
+  if constexpr (kEnergy) {
+    if (part_[r] < part_[r + 1]) block_energy_[(part_[r + 1] - 1) / kBlock] += e;
+  }
+  return too_deep;
+}
+
+template <bool kEnergy>
+[[gnu::flatten]] bool System::gather_range(std::size_t t) {
+  bool too_deep = false;
+  // The gather over thread range t: each owned particle's forces, its partners' shares and walls.
+  Particles& p = particles_;
+  const std::size_t nw = walls_.size();
+  const auto& col = neighbors_.col_begin();
+  const auto& col_pairs = neighbors_.col_pairs();
+  const Vec3 g = options_.gravity;
+  const bool has_clumps = p.has_clumps();
+  const double dt = options_.dt_s;
+    std::size_t wall_contacts = 0;
+    EnergyBalance e;  // of the block in progress
+    Vec3* wf = nullptr;
+    Vec3* wt = nullptr;
+    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+      if (i % kBlock == 0 || i == part_[t]) {
+        // A new block: its wall sums start from zero; the last block's energy terms are handed in.
+        const std::size_t block = i / kBlock;
+        wf = block_wall_force_.data() + block * nw;
+        wt = block_wall_torque_.data() + block * nw;
+        for (std::size_t w = 0; w < nw; ++w) {
+          wf[w].setZero();
+          wt[w].setZero();
+        }
+        if constexpr (kEnergy) {
+          if (i > part_[t]) {
+            block_energy_[block - 1] += e;
+            e = EnergyBalance{};
+          }
+        }
+      }
+      // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
+      Vec3 f = has_clumps && p.clump[i] >= 0 ? Vec3::Zero() : Vec3(p.mass[i] * g);
+      Vec3 tq = Vec3::Zero();
+      f += row_force_[i];
+      tq += row_torque_[i];
+      for (std::uint32_t q = col[i]; q < col[i + 1]; ++q) {
+        const std::uint32_t k = col_pairs[q];
+        if (touching_[k] == Touch::no) continue;  // its slots hold zeros
+        f -= pair_force_[k];
+        tq += pair_torque_second_[k];
+      }
+      for (std::size_t w = 0; w < nw; ++w) {
+        const Wall& wall = walls_[w];
+        // A mortar bond to the wall holds beyond touching (up to a radius of stretch). The law is
+        // looked up here only when some wall law bonds; otherwise once the sphere touches.
+        BondState* bond = !wall_bonds_.empty() && model_.law(p.material[i], wall.material).normal == NormalLaw::evcm
+                              ? &wall_bonds_[i * nw + w]
+                              : nullptr;
+        const bool bonded = bond != nullptr && bond->bonded;
+        WallTouch touch;
+        if (!touch_wall(wall, p.x[i], p.radius[i], bonded ? p.radius[i] : 0.0, touch) || (touch.overlap_m <= 0.0 && !bonded)) {
+          if (history_) wall_shear_[i * nw + w].setZero();
+          if (bonded) *bond = BondState{0, 1};  // stretched beyond a radius: broken
+          continue;
+        }
+        if (touch.overlap_m > 0.0) ++wall_contacts;
+        ContactState c;
+        c.normal = touch.normal;
+        c.overlap_m = touch.overlap_m;
+        too_deep = too_deep || c.overlap_m > p.radius[i];
+        const PairLaw& law = model_.law(p.material[i], wall.material);
+        const double l = p.radius[i] - (law.lever_radius ? 0.0 : 0.5 * c.overlap_m);
+        const Vec3 cp = p.x[i] + l * c.normal;
+        const Vec3 vw = wall_velocity_at(wall, cp);
+        c.v_rel = p.v[i] + p.omega[i].cross(l * c.normal) - vw;
+        c.omega_rel = p.omega[i] - wall.omega;
+        c.r_eff_m = p.radius[i];
+        c.m_eff_kg = p.inv_mass[i] > 0.0 ? p.mass[i] : 0.0;  // a prescribed particle does not respond
+        c.inv_inertia_sum = p.inv_inertia[i];
+        c.dt_s = dt;
+        c.energy = kEnergy;
+        Vec3 no_history = Vec3::Zero();
+        ContactForce cf;
+        bool bond_force = false;
+        double viscous_J = 0.0;
+        if (bond != nullptr) bond_force = evcm_step(law.evcm, c, evcm_side(i), EvcmSide{}, p.radius[i] - c.overlap_m, *bond, viscous_J, cf);
+        if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? wall_shear_[i * nw + w] : no_history);
+        const Vec3 fc = cf.force();
+        f += fc;
+        tq += l * c.normal.cross(fc) + cf.torque;
+        wf[w] -= fc;
+        wt[w] += (cp - wall.point).cross(-fc) - cf.torque;
+        if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
+      }
+      if constexpr (kEnergy) {
+        // A prescribed particle works on the others with the opposite of the contact forces on it:
+        // the trapezoid of the last step's force (still in p.force) and this one's, over its motion.
+        if (p.inv_mass[i] == 0.0 && force_time_s_ > time_s_) {
+          const Vec3 weight = p.mass[i] * g;
+          e.external_work -= 0.5 * ((f + p.force[i] - 2.0 * weight).dot(p.v[i]) + (tq + p.torque[i]).dot(p.omega[i])) * dt;
+        }
+      }
+      p.force[i] = f;
+      p.torque[i] = tq;
+    }
+    range_wall_contacts_[t] = wall_contacts;
+    if constexpr (kEnergy) {
+      if (part_[t] < part_[t + 1]) block_energy_[(part_[t + 1] - 1) / kBlock] += e;
+    }
+  return too_deep;
+}
+
+void System::compute_forces() {
+  if (options_.track_energy) {
+    forces<true>();
+  } else {
+    forces<false>();
+  }
+}
+
+template <bool kEnergy>
+void System::forces() {
+  Particles& p = particles_;
+  if constexpr (kEnergy) block_energy_.assign((p.size() + kBlock - 1) / kBlock, EnergyBalance{});
+  range_wall_contacts_.resize(std::max<std::size_t>(part_.size() - 1, 1));
+  // An overlap beyond a radius: the step is far too large.
+  bool too_deep = over_ranges(part_, [this](std::size_t r) { return unsigned(pair_range<kEnergy>(r)); }) != 0;
+  const std::size_t nw = walls_.size();
+  const bool has_clumps = p.has_clumps();
+  too_deep = (over_ranges(part_, [this](std::size_t r) { return unsigned(gather_range<kEnergy>(r)); }) != 0) || too_deep;
+  const std::size_t blocks = (p.size() + kBlock - 1) / kBlock;
+  if constexpr (kEnergy) {
+    // The elastic terms are those of this computation; the rest add up over time (in block order).
+    energy_.contact_elastic = 0.0;
+    energy_.bond_elastic = 0.0;
+    for (const EnergyBalance& e : block_energy_) energy_ += e;
+  }
+  for (std::size_t w = 0; w < nw; ++w) {
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+    for (std::size_t b = 0; b < blocks; ++b) {
+      f += block_wall_force_[b * nw + w];
+      tq += block_wall_torque_[b * nw + w];
+    }
+    Wall& wall = walls_[w];
+    if constexpr (kEnergy) {
+      // The wall's work on the particles over the step it just moved: the trapezoid of the force and
+      // torque the particles exert on it, last step's and this one's, over its motion (none at set-up).
+      if (force_time_s_ > time_s_) {
+        energy_.wall_work -= 0.5 * ((wall.force + f).dot(wall.velocity) + (wall.torque + tq).dot(wall.omega)) * options_.dt_s;
+      }
+    }
+    wall.force = f;
+    wall.torque = tq;
+  }
+  if (has_clumps) reduce_to_clumps();
+  if (too_deep) report_deep_overlap();
+}
+
+void System::reduce_to_clumps() {
+  const Particles& p = particles_;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    Vec3 f = clumps_.mass[c] * options_.gravity;
+    Vec3 tq = Vec3::Zero();
+    for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
+      const std::uint32_t i = member_slots_[k];
+      f += p.force[i];
+      tq += p.torque[i] + (p.x[i] - clumps_.x[c]).cross(p.force[i]);
+    }
+    clumps_.force[c] = f;
+    clumps_.torque[c] = tq;
+  }
+}
+
+void System::report_deep_overlap() const {
+  const Particles& p = particles_;
+  // The constructor's forces are those of the given positions; a step's come after it moved them
+  // (force_time_s_ is then a step ahead), so an overlap there is a blow-up, even in the first step.
+  const bool initial = force_time_s_ == time_s_;
+  const std::string why = initial ? std::string("at the start: the initial positions overlap by more than a radius; "
+                                                "place the spheres apart (or outside the walls)")
+                                  : fmt::format("at step {}: the run blew up; reduce the time step ({:.3g} s) below the critical "
+                                                "one (or the stiffness)",
+                                                step_ + 1, options_.dt_s);
+  const auto& first = neighbors_.first();
+  const auto& second = neighbors_.second();
+  for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
+    const auto a = first[k], b = second[k];
+    const double overlap = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).norm();
+    if (overlap > std::min(p.radius[a], p.radius[b])) {
+      throw InputError(fmt::format("particles {} and {} overlap by {:.3g} m, more than a radius, {}", p.id[a], p.id[b],
+                                   overlap, why));
+    }
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const Wall& w : walls_) {
+      WallTouch t;
+      if (touch_wall(w, p.x[i], p.radius[i], 0.0, t) && t.overlap_m > p.radius[i]) {
+        throw InputError(fmt::format("particle {} is {:.3g} m deep in wall '{}', more than its radius, {}", p.id[i],
+                                     t.overlap_m, w.name, why));
+      }
+    }
+  }
+}
+}  // namespace pavetwin::dem

@@ -1,0 +1,194 @@
+// The DEM system's neighbour-list upkeep: rebuilds that carry contact history and bonds to the new
+// pairs, Morton reordering, the threads' work split, and the clumps' member index.
+#include "dem/system.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include <omp.h>
+
+#include "dem/system_ranges.h"
+
+namespace pavetwin::dem {
+
+void System::rebuild() {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const bool reorder = options_.reorder_every_builds > 0 && neighbors_.builds() % options_.reorder_every_builds == 0;
+
+  // Keep the touching pairs' springs, in the slots the particles will have after reordering.
+  old_first_.clear();
+  old_second_.clear();
+  old_shear_.clear();
+  old_bonds_.clear();
+  if (history_) {
+    for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
+      const bool bond = evcm_ && (bonds_[k].bonded || bonds_[k].broken);
+      if (touching_[k] == Touch::no && !bond) continue;
+      old_first_.push_back(neighbors_.first()[k]);
+      old_second_.push_back(neighbors_.second()[k]);
+      old_shear_.push_back(shear_[k]);
+      if (evcm_) old_bonds_.push_back(bonds_[k]);
+    }
+  }
+  if (reorder && n > 1) {
+    const double cell = neighbors_.builds() > 0 ? neighbors_.cell_size() : 2.0 * p.radius[0];
+    NeighborList::morton_order(p.x, cell, order_, morton_code_);
+    p.permute(order_);
+    index_members();
+    inverse_.resize(n);
+    for (std::size_t s = 0; s < n; ++s) inverse_[order_[s]] = static_cast<std::uint32_t>(s);
+    for (std::size_t q = 0; q < old_first_.size(); ++q) {
+      std::uint32_t a = inverse_[old_first_[q]], b = inverse_[old_second_[q]];
+      if (a > b) {
+        std::swap(a, b);
+        old_shear_[q] = -old_shear_[q];  // the spring of b relative to a
+        if (evcm_) {
+          // Seen from the other side: tangential and bending states change sign; the normal and
+          // twisting ones (products of two flipped vectors) do not.
+          BondState& bs = old_bonds_[q];
+          bs.normal = -bs.normal;
+          bs.Fs = -bs.Fs;
+          bs.uks = -bs.uks;
+          bs.Mb = -bs.Mb;
+          bs.ukb = -bs.ukb;
+          bs.core_shear = -bs.core_shear;
+          bs.core_bend = -bs.core_bend;
+        }
+      }
+      old_first_[q] = a;
+      old_second_[q] = b;
+    }
+    if (history_ && !walls_.empty()) {
+      const std::size_t w = walls_.size();
+      wall_scratch_.resize(wall_shear_.size());
+      for (std::size_t s = 0; s < n; ++s) {
+        std::copy_n(wall_shear_.begin() + static_cast<long>(order_[s] * w), w, wall_scratch_.begin() + static_cast<long>(s * w));
+      }
+      wall_shear_.swap(wall_scratch_);
+      if (!wall_bonds_.empty()) {
+        wall_bond_scratch_.resize(wall_bonds_.size());
+        for (std::size_t s = 0; s < n; ++s) {
+          std::copy_n(wall_bonds_.begin() + static_cast<long>(order_[s] * w), w,
+                      wall_bond_scratch_.begin() + static_cast<long>(s * w));
+        }
+        wall_bonds_.swap(wall_bond_scratch_);
+      }
+    }
+  }
+
+  keep_pairs_.clear();
+  for (std::size_t q = 0; q < old_bonds_.size(); ++q) {
+    if (old_bonds_[q].bonded) keep_pairs_.emplace_back(old_first_[q], old_second_[q]);
+  }
+  neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_);
+  partition_work();
+  const std::size_t np = neighbors_.pair_count();
+  pair_force_.assign(np, Vec3::Zero());
+  pair_torque_second_.assign(np, Vec3::Zero());
+  row_force_.resize(particles_.size());
+  row_torque_.resize(particles_.size());
+  touching_.assign(np, Touch::no);
+  if (!history_) return;
+  shear_.assign(np, Vec3::Zero());
+  if (evcm_) {
+    bonds_.assign(np, BondState{});
+    bonded_.assign(np, Touch::no);
+  }
+
+  // Hand the kept springs to the new pairs: both lists sorted by (first, second).
+  old_sorted_.resize(old_first_.size());
+  std::iota(old_sorted_.begin(), old_sorted_.end(), 0u);
+  if (reorder) {
+    std::sort(old_sorted_.begin(), old_sorted_.end(), [this](std::uint32_t a, std::uint32_t b) {
+      return old_first_[a] != old_first_[b] ? old_first_[a] < old_first_[b] : old_second_[a] < old_second_[b];
+    });
+  }
+  const auto& first = neighbors_.first();
+  const auto& second = neighbors_.second();
+  std::size_t k = 0;
+  for (const std::uint32_t q : old_sorted_) {
+    while (k < np && (first[k] < old_first_[q] || (first[k] == old_first_[q] && second[k] < old_second_[q]))) ++k;
+    if (k < np && first[k] == old_first_[q] && second[k] == old_second_[q]) {
+      shear_[k] = old_shear_[q];
+      touching_[k] = Touch::yes;
+      if (evcm_) {
+        bonds_[k] = old_bonds_[q];
+        bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
+      }
+    }
+  }
+}
+
+void System::partition_work() {
+  // Thread t owns particles [part_[t], part_[t+1]) in the gather and the pairs whose first particle
+  // it owns in the pair pass, so each thread mostly reads what it wrote. The split balances the
+  // estimated work of each particle: its pairs (a touching one costs about five times a distance
+  // check), its gathers and its wall checks. Contacts cluster in space, hence in the Morton order.
+  const std::size_t n = particles_.size();
+  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
+  const auto& row = neighbors_.row_begin();
+  const auto& col = neighbors_.col_begin();
+  const auto& second = neighbors_.second();
+  const Particles& p = particles_;
+  work_.resize(n);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double w = 1.0 + 0.5 * static_cast<double>(walls_.size()) + static_cast<double>(col[i + 1] - col[i]);
+    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
+      const std::uint32_t j = second[k];
+      const double touch = p.radius[i] + p.radius[j];
+      w += (p.x[i] - p.x[j]).squaredNorm() < touch * touch ? 6.0 : 1.0;
+    }
+    work_[i] = w;
+    total += w;
+  }
+  part_.assign(static_cast<std::size_t>(threads) + 1, n);
+  part_[0] = 0;
+  double done = 0.0;
+  int t = 1;
+  for (std::size_t i = 0; i < n && t < threads; ++i) {
+    done += work_[i];
+    // Ranges start on block boundaries (kBlock), so that no block is shared by two threads.
+    if (done >= total * t / threads) part_[static_cast<std::size_t>(t++)] = std::min(n, (i + kBlock) / kBlock * kBlock);
+  }
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  block_wall_force_.resize(blocks * walls_.size());
+  block_wall_torque_.resize(blocks * walls_.size());
+}
+
+void System::index_members() {
+  const Particles& p = particles_;
+  member_slots_.clear();
+  if (!p.has_clumps()) {
+    member_begin_.clear();
+    return;
+  }
+  member_begin_.assign(clumps_.size() + 1, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.clump[i] >= 0) ++member_begin_[static_cast<std::size_t>(p.clump[i]) + 1];
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) member_begin_[c + 1] += member_begin_[c];
+  member_slots_.resize(member_begin_.back());
+  member_fill_.assign(member_begin_.begin(), member_begin_.end() - 1);
+  auto& fill = member_fill_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.clump[i] >= 0) member_slots_[fill[static_cast<std::size_t>(p.clump[i])]++] = static_cast<std::uint32_t>(i);
+  }
+}
+
+void System::update_members() {
+  Particles& p = particles_;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    const Mat3 R = clumps_.q[c].toRotationMatrix();
+    const Vec3 w = clumps_.omega(c);
+    for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
+      const std::uint32_t i = member_slots_[k];
+      const Vec3 arm = R * p.body_offset[i];
+      p.x[i] = clumps_.x[c] + arm;
+      p.v[i] = clumps_.v[c] + w.cross(arm);
+      p.omega[i] = w;
+    }
+  }
+}
+}  // namespace pavetwin::dem

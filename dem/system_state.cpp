@@ -1,0 +1,181 @@
+// The DEM system's checkpoint: the whole dynamic state as bytes and back, bit for bit.
+#include "dem/system.h"
+
+#include <fmt/format.h>
+
+#include "common/errors.h"
+#include "dem/binary_io.h"
+
+namespace pavetwin::dem {
+
+namespace {
+constexpr std::uint32_t kStateVersion = 9;
+}
+
+std::string System::save_state() const {
+  BinaryWriter w;
+  w.put(kStateVersion);
+  w.put<std::uint64_t>(particles_.size());
+  w.put<std::uint64_t>(walls_.size());
+  w.put(options_.dt_s);
+  w.put(time_s_);
+  w.put(step_);
+  const Particles& p = particles_;
+  w.put(p.x);
+  w.put(p.v);
+  w.put(p.omega);
+  w.put(p.force);
+  w.put(p.torque);
+  w.put(p.radius);
+  w.put(p.mass);
+  w.put(p.inv_mass);
+  w.put(p.inv_inertia);
+  w.put(p.material);
+  w.put(p.id);
+  w.put(p.clump);
+  w.put(p.load);
+  w.put(p.body_offset);
+  w.put<std::uint64_t>(clumps_.size());
+  w.put(clumps_.x);
+  w.put(clumps_.v);
+  w.put(clumps_.L);
+  w.put(clumps_.force);
+  w.put(clumps_.torque);
+  for (const Quat& q : clumps_.q) {
+    w.put(Vec3(q.x(), q.y(), q.z()));
+    w.put(q.w());
+  }
+  for (const Wall& wall : walls_) {
+    w.put(wall.point);
+    w.put(wall.axis);
+    w.put(wall.velocity);
+    w.put(wall.omega);
+    w.put(wall.servo);
+    w.put(wall.servo_target_N);
+    w.put(wall.servo_gain_m_per_Ns);
+    w.put(wall.servo_max_speed_m_s);
+    w.put(wall.servo_integral_time_s);
+    w.put(wall.servo_integral_Ns);
+    w.put(wall.force);
+    w.put(wall.torque);
+    w.put(wall.gyrating);
+    w.put(wall.gyration_up);
+    w.put(wall.gyration_ref);
+    for (const double v : {wall.gyration_tilt_rad, wall.gyration_rate_rad_s, wall.gyration_phase_rad}) w.put(v);
+    w.put(wall.floating);
+    w.put(wall.float_axis);
+    w.put(wall.float_mass_kg);
+    w.put(wall.float_load_N);
+    w.put(wall.path_time_s);
+  }
+  neighbors_.save(w);
+  w.put(shear_);
+  w.put(wall_shear_);
+  w.put(touching_);
+  for (const auto* bonds : {&bonds_, &wall_bonds_}) {
+    w.put<std::uint64_t>(bonds->size());
+    for (const BondState& b : *bonds) {
+      w.put(b.bonded);
+      w.put(b.broken);
+      for (const double v : {b.length_m, b.Fn, b.ukn, b.Mt, b.ukt, b.core_twist}) w.put(v);
+      for (const Vec3& v : {b.normal, b.Fs, b.uks, b.Mb, b.ukb, b.core_shear, b.core_bend}) w.put(v);
+    }
+  }
+  w.put(particles_.core_radius);
+  for (const double v : {energy_.contact_elastic, energy_.bond_elastic, energy_.damping, energy_.friction, energy_.rolling,
+                         energy_.bond_viscosity, energy_.wall_work, energy_.external_work}) {
+    w.put(v);
+  }
+  return w.bytes();
+}
+
+void System::restore_state(std::string_view bytes, const std::string& name) {
+  BinaryReader r(bytes, name);
+  if (r.get<std::uint32_t>() != kStateVersion) throw InputError(fmt::format("{}: checkpoint of another version", name));
+  const auto n = r.get<std::uint64_t>();
+  const auto nw = r.get<std::uint64_t>();
+  const double dt = r.get<double>();
+  if (n != particles_.size() || nw != walls_.size() || dt != options_.dt_s) {
+    throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, {} walls, step {} s; this scene has {}, {}, {} s); "
+                                 "delete it or use the scene it was written for",
+                                 name, n, nw, dt, particles_.size(), walls_.size(), options_.dt_s));
+  }
+  time_s_ = r.get<double>();
+  step_ = r.get<long long>();
+  Particles& p = particles_;
+  r.get(p.x);
+  r.get(p.v);
+  r.get(p.omega);
+  r.get(p.force);
+  r.get(p.torque);
+  r.get(p.radius);
+  r.get(p.mass);
+  r.get(p.inv_mass);
+  r.get(p.inv_inertia);
+  r.get(p.material);
+  r.get(p.id);
+  r.get(p.clump);
+  r.get(p.load);
+  r.get(p.body_offset);
+  if (r.get<std::uint64_t>() != clumps_.size()) throw InputError(fmt::format("{}: checkpoint of another scene (clumps)", name));
+  r.get(clumps_.x);
+  r.get(clumps_.v);
+  r.get(clumps_.L);
+  r.get(clumps_.force);
+  r.get(clumps_.torque);
+  for (Quat& q : clumps_.q) {
+    const Vec3 xyz = r.get<Vec3>();
+    q = Quat(r.get<double>(), xyz.x(), xyz.y(), xyz.z());
+  }
+  index_members();
+  for (Wall& wall : walls_) {
+    wall.point = r.get<Vec3>();
+    wall.axis = r.get<Vec3>();
+    wall.velocity = r.get<Vec3>();
+    wall.omega = r.get<Vec3>();
+    wall.servo = r.get<bool>();
+    wall.servo_target_N = r.get<double>();
+    wall.servo_gain_m_per_Ns = r.get<double>();
+    wall.servo_max_speed_m_s = r.get<double>();
+    wall.servo_integral_time_s = r.get<double>();
+    wall.servo_integral_Ns = r.get<double>();
+    wall.force = r.get<Vec3>();
+    wall.torque = r.get<Vec3>();
+    wall.gyrating = r.get<bool>();
+    wall.gyration_up = r.get<Vec3>();
+    wall.gyration_ref = r.get<Vec3>();
+    for (double* v : {&wall.gyration_tilt_rad, &wall.gyration_rate_rad_s, &wall.gyration_phase_rad}) *v = r.get<double>();
+    wall.floating = r.get<bool>();
+    wall.float_axis = r.get<Vec3>();
+    wall.float_mass_kg = r.get<double>();
+    wall.float_load_N = r.get<double>();
+    wall.path_time_s = r.get<double>();
+  }
+  neighbors_.restore(r);
+  r.get(shear_);
+  r.get(wall_shear_);
+  r.get(touching_);
+  for (auto* bonds : {&bonds_, &wall_bonds_}) {
+    bonds->resize(r.get<std::uint64_t>());
+    for (BondState& b : *bonds) {
+      b.bonded = r.get<std::uint8_t>();
+      b.broken = r.get<std::uint8_t>();
+      for (double* v : {&b.length_m, &b.Fn, &b.ukn, &b.Mt, &b.ukt, &b.core_twist}) *v = r.get<double>();
+      for (Vec3* v : {&b.normal, &b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear, &b.core_bend}) *v = r.get<Vec3>();
+    }
+  }
+  bonded_.resize(bonds_.size());
+  for (std::size_t k = 0; k < bonds_.size(); ++k) bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
+  r.get(particles_.core_radius);
+  for (double* v : {&energy_.contact_elastic, &energy_.bond_elastic, &energy_.damping, &energy_.friction, &energy_.rolling,
+                    &energy_.bond_viscosity, &energy_.wall_work, &energy_.external_work}) {
+    *v = r.get<double>();
+  }
+  if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
+  const std::size_t np = neighbors_.pair_count();
+  pair_force_.assign(np, Vec3::Zero());  // the next force pass fills those of touching pairs
+  pair_torque_second_.assign(np, Vec3::Zero());
+  row_force_.resize(particles_.size());
+  row_torque_.resize(particles_.size());
+}
+}  // namespace pavetwin::dem
