@@ -14,7 +14,7 @@
 namespace pavetwin::dem {
 
 std::size_t NeighborList::bytes() const {
-  std::size_t b = held_bytes(first_) + held_bytes(second_) + held_bytes(row_begin_) + held_bytes(col_begin_) + held_bytes(col_pairs_) +
+  std::size_t b = held_bytes(first_) + held_bytes(second_) + held_bytes(row_begin_) + held_bytes(col_begin_) + held_bytes(col_pairs_) + held_bytes(pair_col_) +
                   held_bytes(x_at_build_) + held_bytes(cell_of_) + held_bytes(cell_start_) + held_bytes(cell_items_) + held_bytes(fill_) +
                   held_bytes(sorted_reach_);
   for (const auto& t : thread_pairs_) b += held_bytes(t);
@@ -199,6 +199,12 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
     auto& fill = fill_;
     for (std::size_t k = 0; k < total; ++k) col_pairs_[fill[second_[k]]++] = static_cast<std::uint32_t>(k);
   }
+  index_columns();
+}
+
+void NeighborList::index_columns() {
+  pair_col_.resize(col_pairs_.size());
+  for (std::size_t q = 0; q < col_pairs_.size(); ++q) pair_col_[col_pairs_[q]] = static_cast<std::uint32_t>(q);
 }
 
 void NeighborList::morton_order(std::span<const Vec3> x, double cell_m, std::vector<std::uint32_t>& order,
@@ -238,6 +244,7 @@ void NeighborList::restore(BinaryReader& r) {
   r.get(row_begin_);
   r.get(col_begin_);
   r.get(col_pairs_);
+  index_columns();
   r.get(x_at_build_);
   cell_m_ = r.get<double>();
   skin_m_ = r.get<double>();

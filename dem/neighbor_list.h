@@ -44,6 +44,8 @@ class NeighborList {
   // Pairs with second == b: col_pairs()[col_begin()[b] .. col_begin()[b+1]).
   const std::vector<std::uint32_t>& col_begin() const { return col_begin_; }
   const std::vector<std::uint32_t>& col_pairs() const { return col_pairs_; }
+  // The inverse: pair k is at col_slot()[k] of the column order (col_pairs()[col_slot()[k]] == k).
+  const std::vector<std::uint32_t>& col_slot() const { return pair_col_; }
   double cell_size() const { return cell_m_; }
   // Checkpoint support: the list exactly as built, so a restart continues bit for bit.
   void save(class BinaryWriter& w) const;
@@ -53,7 +55,8 @@ class NeighborList {
 
  private:
   std::vector<std::uint32_t> first_, second_;
-  std::vector<std::uint32_t> row_begin_, col_begin_, col_pairs_;
+  std::vector<std::uint32_t> row_begin_, col_begin_, col_pairs_, pair_col_;
+  void index_columns();
   std::vector<Vec3> x_at_build_;
   // Grid scratch, kept between builds so a rebuild does not allocate once sizes settle.
   std::vector<std::uint32_t> cell_of_, cell_start_, cell_items_, fill_;

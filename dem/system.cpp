@@ -195,7 +195,7 @@ System::Memory System::memory() const {
              held_bytes(clumps_.L) + held_bytes(clumps_.force) + held_bytes(clumps_.torque) + held_bytes(clumps_.mass) +
              held_bytes(clumps_.inertia) + held_bytes(clumps_.id) + held_bytes(member_begin_) + held_bytes(member_slots_) + held_bytes(member_fill_);
   m.neighbour_list = neighbors_.bytes() + held_bytes(old_first_) + held_bytes(old_second_) + held_bytes(old_sorted_) + held_bytes(touching_);
-  m.pair_forces = held_bytes(pair_force_) + held_bytes(pair_torque_second_) + held_bytes(row_force_) + held_bytes(row_torque_) +
+  m.pair_forces = held_bytes(col_force_) + held_bytes(col_torque_) + held_bytes(row_force_) + held_bytes(row_torque_) +
                   held_bytes(wall_scratch_) + held_bytes(block_wall_force_) + held_bytes(block_wall_torque_);
   m.tangential_history = held_bytes(shear_) + held_bytes(wall_shear_) + held_bytes(old_shear_);
   m.bonds = held_bytes(bonds_) + held_bytes(bonded_) + held_bytes(wall_bonds_) + held_bytes(old_bonds_) + held_bytes(keep_pairs_);
@@ -263,12 +263,13 @@ System::PairReading System::pair_reading(std::int64_t ida, std::int64_t idb) con
   for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
     if (neighbors_.second()[k] != b) continue;
     const Vec3 n = d.normalized();
-    const Vec3& f = pair_force_[k];
+    const std::uint32_t q = neighbors_.col_slot()[k];
+    const Vec3 f = -col_force_[q];  // on a
     out.normal_force_N = -f.dot(n);
     out.tangential_force_N = (f - f.dot(n) * n).norm();
-    // The couple on a beyond the force's moment: pair_torque_second_ = l_b n x f - couple.
+    // The couple on a beyond the force's moment: col_torque_ = l_b n x f - couple.
     const double lb = p.radius[b] - (model_.law(p.material[a], p.material[b]).lever_radius ? 0.0 : 0.5 * out.overlap_m);
-    const Vec3 couple = lb * n.cross(f) - pair_torque_second_[k];
+    const Vec3 couple = lb * n.cross(f) - col_torque_[q];
     out.torsion_moment_Nm = sign * couple.dot(n);
     out.bending_moment_Nm = (couple - couple.dot(n) * n).norm();
     break;

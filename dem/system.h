@@ -1,11 +1,13 @@
 // The DEM system: particles, walls and the contact model, advanced in time by velocity Verlet.
 //
 // One step: half kick, drift, wall motion, neighbour-list check (rebuild, with Morton reordering
-// every few rebuilds), forces, half kick. Forces are computed per pair into the pair's own slot and
-// then gathered per particle in a fixed order, so the result does not depend on the number of OpenMP
-// threads and no atomics are needed; wall totals (and energy terms) are summed per fixed block of
-// particle slots, the blocks in order, so they do not depend on it either. Contact history (tangential springs) lives in the pair
-// table and follows pairs across rebuilds and reorderings; it exists only when a law needs it.
+// every few rebuilds), forces, half kick. The pair pass sums each row's forces on its first particle
+// and writes those on the second into the pair's slot, in column order; the gather adds each
+// particle's column in a fixed order, so the result does not depend on the number of OpenMP threads
+// and no atomics are needed; wall totals (and energy terms) are summed per fixed block of particle
+// slots, the blocks in order, so they do not depend on it either. Contact history (tangential
+// springs) lives in the pair table and follows pairs across rebuilds and reorderings; it exists only
+// when a law needs it.
 // Nothing is allocated in the time loop once the neighbour list has reached its size.
 #pragma once
 
@@ -170,8 +172,11 @@ class System {
   std::vector<BondState> wall_bond_scratch_;  // reordering scratch
   std::vector<BondState> old_bonds_;    // rebuild scratch
   std::vector<std::pair<std::uint32_t, std::uint32_t>> keep_pairs_;  // bonded pairs the list must keep
-  std::vector<Vec3> pair_force_;         // on `first` [N] (`second` gets the opposite)
-  std::vector<Vec3> pair_torque_second_; // on `second` [N m]
+  // Each pair's force [N] and torque [N m] on its `second`, in the column order of the list
+  // (neighbors_.col_slot()), so that each particle's gather reads them in one run; the force on
+  // `first` is the opposite, summed in the pair pass (row_force_).
+  std::vector<Vec3> col_force_;
+  std::vector<Vec3> col_torque_;
   std::vector<Vec3> row_force_, row_torque_;  // per particle: sums over the pairs it is `first` of
   std::vector<Vec3> shear_;             // per pair, when history_
   std::vector<Vec3> wall_shear_;        // per particle x wall, when history_

@@ -66,6 +66,7 @@ template <bool kEnergy>
   Particles& p = particles_;
   const auto& second = neighbors_.second();
   const auto& row = neighbors_.row_begin();
+  const auto& col_slot = neighbors_.col_slot();
   const double dt = options_.dt_s;
   EnergyBalance e;  // of the block in progress
     for (std::size_t a = part_[r]; a < part_[r + 1]; ++a) {
@@ -91,8 +92,8 @@ template <bool kEnergy>
         if (dist2 >= touch * touch && !bonded) {
           // Apart: the slots are cleared once, when the pair separates, and then left alone.
           if (touching_[k] != Touch::no) {
-            pair_force_[k].setZero();
-            pair_torque_second_[k].setZero();
+            col_force_[col_slot[k]].setZero();
+            col_torque_[col_slot[k]].setZero();
             touching_[k] = Touch::no;
             if (history_) shear_[k].setZero();
           }
@@ -131,8 +132,8 @@ template <bool kEnergy>
         const Vec3 nxf = c.normal.cross(f);
         f_a += f;
         t_a += la * nxf + cf.torque;
-        pair_force_[k] = f;
-        pair_torque_second_[k] = lb * nxf - cf.torque;
+        col_force_[col_slot[k]] = -f;
+        col_torque_[col_slot[k]] = lb * nxf - cf.torque;
         if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
       }
       row_force_[a] = f_a;
@@ -151,7 +152,6 @@ template <bool kEnergy>
   Particles& p = particles_;
   const std::size_t nw = walls_.size();
   const auto& col = neighbors_.col_begin();
-  const auto& col_pairs = neighbors_.col_pairs();
   const Vec3 g = options_.gravity;
   const bool has_clumps = p.has_clumps();
   const double dt = options_.dt_s;
@@ -182,10 +182,8 @@ template <bool kEnergy>
       f += row_force_[i];
       tq += row_torque_[i];
       for (std::uint32_t q = col[i]; q < col[i + 1]; ++q) {
-        const std::uint32_t k = col_pairs[q];
-        if (touching_[k] == Touch::no) continue;  // its slots hold zeros
-        f -= pair_force_[k];
-        tq += pair_torque_second_[k];
+        f += col_force_[q];
+        tq += col_torque_[q];
       }
       for (std::size_t w = 0; w < nw; ++w) {
         const Wall& wall = walls_[w];

@@ -84,8 +84,8 @@ void System::rebuild() {
   neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_);
   partition_work();
   const std::size_t np = neighbors_.pair_count();
-  pair_force_.assign(np, Vec3::Zero());
-  pair_torque_second_.assign(np, Vec3::Zero());
+  col_force_.assign(np, Vec3::Zero());
+  col_torque_.assign(np, Vec3::Zero());
   row_force_.resize(particles_.size());
   row_torque_.resize(particles_.size());
   touching_.assign(np, Touch::no);

@@ -173,8 +173,8 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   }
   if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
   const std::size_t np = neighbors_.pair_count();
-  pair_force_.assign(np, Vec3::Zero());  // the next force pass fills those of touching pairs
-  pair_torque_second_.assign(np, Vec3::Zero());
+  col_force_.assign(np, Vec3::Zero());  // the next force pass fills those of touching pairs
+  col_torque_.assign(np, Vec3::Zero());
   row_force_.resize(particles_.size());
   row_torque_.resize(particles_.size());
 }

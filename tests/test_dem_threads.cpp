@@ -1,0 +1,134 @@
+// The engine's parallel contract: a run gives byte-identical outputs on any thread count (bundled
+// scenes above the one-thread size: the Hertz pour, the roller, the EVCM gyratory), and the step loop
+// allocates nothing once the neighbour list has reached its size (counted by replacing the global
+// operator new of this test binary).
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include "dem_fixtures.h"
+#include "temp_dir.h"
+#include "common/config.h"
+#include "dem/scene.h"
+#include "dem/simulation.h"
+
+using namespace pavetwin;
+using namespace pavetwin::dem;
+
+namespace {
+std::atomic<long long> g_allocations{0};
+}  // namespace
+
+// Every allocation of this binary goes through these (replaceable functions, [new.delete]).
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs a bundled scene (its text with `edit` applied) with every stage cut to `steps` steps, a
+// history row every 100 steps and no snapshots, on `threads` threads; returns its history and final packing.
+std::string run_short(const std::string& scene_name, int threads, long long steps, const std::string& from = "",
+                      const std::string& to = "") {
+  const auto file = std::filesystem::path(PAVETWIN_TEST_DATA_DIR) / "scenes" / (scene_name + ".yaml");
+  std::string text = read_text(file);
+  if (!from.empty()) {
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  }
+  const auto doc = config::Document::parse(text, file.string());
+  Scene scene = read_scene(doc);
+  const double length = static_cast<double>(steps) * scene.options.dt_s;
+  for (Stage& s : scene.stages) {
+    s.duration_s = length;
+    if (s.settle) s.settle->max_time_s = length;
+  }
+  scene.output.history_every_s = 0.0;
+  scene.output.snapshot_every_s = 0.0;
+  scene.output.checkpoint_every_s = 0.0;
+  const auto dir = test::fresh_dir("threads_" + scene_name + "_" + std::to_string(threads));
+  RunOptions ro;
+  ro.progress = false;
+  ro.output_folder = dir;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  run_scene(scene, doc, ro);
+  omp_set_num_threads(before);
+  return read_text(dir / "history.csv") + read_text(dir / "particles_final.csv");
+}
+
+}  // namespace
+
+TEST_CASE("threads: bundled scenes give byte-identical histories and packings on 1 and 2 threads", "[dem][threads]") {
+  // The lab pour (3054 Hertz spheres), the roller (1707 spheres, a floating drum moving under its
+  // own force), the paper-size gyratory with bonds forming from the start (EVCM bonds, the servo
+  // ram, the gyrating mould).
+  struct Case {
+    std::string scene, from, to;
+    long long steps;
+  };
+  for (const Case& c : {Case{"lab_pour", "", "", 1500}, Case{"roller_small", "", "", 1500},
+                        Case{"gyratory_lab", "bond_start: 0.5 s", "bond_start: 0 s", 1000}}) {
+    INFO(c.scene);
+    const std::string one = run_short(c.scene, 1, c.steps, c.from, c.to);
+    const std::string two = run_short(c.scene, 2, c.steps, c.from, c.to);
+    CHECK(one.size() > 1000);
+    CHECK(one == two);
+  }
+}
+
+TEST_CASE("threads: the step loop allocates nothing once the neighbour list has its size", "[dem][threads]") {
+  // Hertz-Mindlin with friction and rolling resistance, gravity, a servo lid pressing the packing,
+  // reordering every other rebuild and a small skin (frequent rebuilds), on 2 threads.
+  InteractionSpec spec;
+  spec.restitution = 0.3;
+  spec.friction = 0.7;
+  spec.rolling = "constant_torque";
+  spec.rolling_friction = 0.01;
+  Particles p;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      for (int k = 0; k < 8; ++k) p.add(Vec3(0.0045 + 0.009 * i, 0.0045 + 0.009 * j, 0.0045 + 0.009 * k), 0.004 + 0.0002 * ((i + j + k) % 3), 2500, 0);
+    }
+  }
+  SystemOptions o = test::options(2e-6, true);
+  o.reorder_every_builds = 2;
+  o.skin_m = 2e-4;
+  auto walls = test::box_walls(0.09);
+  Wall& lid = walls[5];
+  lid.servo = true;
+  lid.servo_target_N = 50.0;
+  lid.servo_gain_m_per_Ns = 0.02;
+  lid.servo_max_speed_m_s = 1.0;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(2);
+  System s(test::model_with(spec), p, walls, o);
+  s.run(16000);  // the lid has come down and the packing has settled
+  const long long builds = s.neighbors().builds();
+  const long long allocations = g_allocations.load();
+  s.run(4000);
+  const long long during = g_allocations.load() - allocations;
+  omp_set_num_threads(before);
+  CHECK(s.neighbors().builds() > builds + 5);  // the list was rebuilt (and reordered) meanwhile
+  CHECK(during == 0);
+}
