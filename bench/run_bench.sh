@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
-# Throughput of pavetwin against LIGGGHTS 3.8 on the shared settled beds (shared/bench), same physics,
-# time step and skin; 1 and 2 threads (pavetwin: OpenMP threads; LIGGGHTS: MPI ranks). The engines
-# run alternately, REPEATS times each, and the best time of each is kept (the host's speed drifts).
-# Usage: bench/run_bench.sh [lab|field|all] [REPEATS]     (from the repository root, after a build)
+# Throughput of pavetwin on 1 and 2 threads (OpenMP), against a reference measured in the same run:
+# - lab, field: the shared settled beds (shared/bench) against LIGGGHTS 3.8 (MPI ranks), same
+#   physics, time step and skin;
+# - evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml) for 5000 steps from a
+#   checkpoint at t = 0.6 s (bonds formed at 0.5 s, ram seating), against pavetwin's own Hertz-Mindlin
+#   lab bed (LIGGGHTS has no Burgers bonds); the checkpoint is made first (about 2 minutes).
+# The engines run alternately, REPEATS times each; the best and the worst of each are kept (the host's
+# speed drifts).
+# Usage: bench/run_bench.sh [lab|field|evcm|all] [REPEATS]     (from the repository root, after a build)
 # Writes bench/results/throughput.md and .csv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,44 +22,65 @@ cp bench/liggghts/*.in "$work/"
 python3 bench/liggghts/bed_to_data.py "$shared/bench/lab_bed_3054.csv" "$work/lab_bed.data" -0.08 0.08 -0.08 0.08 -0.001 0.2
 python3 bench/liggghts/bed_to_data.py "$shared/bench/field_bed_60321.csv" "$work/field_bed.data" -0.001 0.601 -0.001 0.401 -0.001 0.3
 
-pavetwin_rate() {  # scene threads -> particle-steps/s
+rate_of() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_s'])" "$1/summary.json"; }
+pavetwin_rate() {  # bench-scene threads -> particle-steps/s
   ./build/apps/pavetwin -q simulate "bench/$1.yaml" --threads "$2" --out "$work/out_$1" >/dev/null
-  python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_s'])" "$work/out_$1/summary.json"
+  rate_of "$work/out_$1"
 }
 liggghts_rate() {  # scene threads steps -> particle-steps/s
   local log
   log=$(cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$2" liggghts -in "$1.in" -var steps "$3" -log none -echo none 2>&1)
   echo "$log" | awk '/^Loop time of/ {print $9 * $12 / $4}'
 }
+evcm_rate() {  # threads -> particle-steps/s of the bonded gyratory from the t = 0.6 s checkpoint
+  rm -rf "$work/evcm_run" && cp -r "$work/evcm_start" "$work/evcm_run"
+  ./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --threads "$1" --out "$work/evcm_run" --resume --max-steps 5000 >/dev/null
+  rate_of "$work/evcm_run"
+}
 
-echo "scene,threads,pavetwin_particle_steps_per_s,liggghts_particle_steps_per_s,ratio" > bench/results/throughput.csv
-for scene in lab_bed field_bed; do
-  [[ "$which" == all || "$scene" == "${which}_bed" ]] || continue
-  steps=$([[ $scene == lab_bed ]] && echo 5000 || echo 1000)
+csv=bench/results/throughput.csv
+echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio" > "$csv"
+for scene in lab_bed field_bed gyratory_lab_evcm; do
+  case "$scene" in
+    lab_bed) [[ "$which" == all || "$which" == lab ]] || continue ;;
+    field_bed) [[ "$which" == all || "$which" == field ]] || continue ;;
+    gyratory_lab_evcm)
+      [[ "$which" == all || "$which" == evcm ]] || continue
+      ./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --out "$work/evcm_start" --max-steps 430000 >/dev/null ;;
+  esac
+  steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
   for threads in 1 2; do
-    best_p=0; best_l=0
+    ps=(); rs=()
     for ((i = 0; i < repeats; i++)); do
-      p=$(pavetwin_rate "$scene" "$threads"); l=$(liggghts_rate "$scene" "$threads" "$steps")
-      best_p=$(python3 -c "print(max($best_p, $p))"); best_l=$(python3 -c "print(max($best_l, $l))")
+      if [[ $scene == gyratory_lab_evcm ]]; then
+        ps+=("$(evcm_rate "$threads")"); rs+=("$(pavetwin_rate lab_bed "$threads")"); reference="pavetwin Hertz-Mindlin lab bed"
+      else
+        ps+=("$(pavetwin_rate "$scene" "$threads")"); rs+=("$(liggghts_rate "$scene" "$threads" "$steps")"); reference="LIGGGHTS 3.8"
+      fi
     done
-    ratio=$(python3 -c "print(round($best_p / $best_l, 3))")
-    echo "$scene,$threads,$best_p,$best_l,$ratio" | tee -a bench/results/throughput.csv
+    python3 - "$scene" "$threads" "$reference" "${ps[*]}" "${rs[*]}" <<'PY' | tee -a "$csv"
+import sys
+scene, threads, ref, ps, rs = sys.argv[1], sys.argv[2], sys.argv[3], list(map(float, sys.argv[4].split())), list(map(float, sys.argv[5].split()))
+print(f"{scene},{threads},{max(ps):.4g},{min(ps):.4g},{ref},{max(rs):.4g},{min(rs):.4g},{max(ps) / max(rs):.3f}")
+PY
   done
 done
-python3 - <<'PY'
-import csv
+python3 - "$repeats" <<'PY'
+import csv, sys
 rows = list(csv.DictReader(open("bench/results/throughput.csv")))
-out = ["# Throughput: pavetwin against LIGGGHTS 3.8", "",
-       "Command: `bench/run_bench.sh all 3` (best of 3 alternating runs each). Particle-steps per second of the",
-       "time loop, same physics, time step (5e-6 s) and skin (1 mm) from the shared settled beds.", "",
-       "| scene | threads | pavetwin [particle-steps/s] | LIGGGHTS [particle-steps/s] | pavetwin / LIGGGHTS |",
-       "|---|---|---|---|---|"]
+out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin rate", "",
+       f"Command: `bash bench/run_bench.sh all {sys.argv[1]}` (alternating runs; best and worst of {sys.argv[1]}). Particle-steps",
+       "per second of the time loop. Beds: same physics, time step (5e-6 s) and skin (1 mm) from the shared",
+       "settled beds. EVCM: `data/scenes/gyratory_lab.yaml` (3054 spheres, bonded since 0.5 s, ram seating) for",
+       "5000 steps from its t = 0.6 s checkpoint, against the Hertz-Mindlin lab bed in the same run.", "",
+       "| scene | threads | pavetwin best (worst) | reference | reference best (worst) | ratio of the bests |",
+       "|---|---|---|---|---|---|"]
 for r in rows:
-    out.append(f"| {r['scene']} | {r['threads']} | {float(r['pavetwin_particle_steps_per_s']):.3g} | "
-               f"{float(r['liggghts_particle_steps_per_s']):.3g} | {r['ratio']} |")
+    out.append(f"| {r['scene']} | {r['threads']} | {float(r['pavetwin_best']):.3g} ({float(r['pavetwin_worst']):.3g}) | "
+               f"{r['reference']} | {float(r['reference_best']):.3g} ({float(r['reference_worst']):.3g}) | {r['ratio']} |")
 scale = {}
 for r in rows:
-    scale.setdefault(r["scene"], {})[r["threads"]] = float(r["pavetwin_particle_steps_per_s"])
+    scale.setdefault(r["scene"], {})[r["threads"]] = float(r["pavetwin_best"])
 out.append("")
 for s, v in scale.items():
     if "1" in v and "2" in v:
