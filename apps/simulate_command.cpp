@@ -109,6 +109,8 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   j["speedup"] = {{"stiffness_scale", scene.speedup.stiffness_scale},
                   {"density_scale", scene.speedup.density_scale},
                   {"time_compression", scene.speedup.time_compression},
+                  {"fines_mass_scale", scene.speedup.fines_mass_scale},
+                  {"fines_below_m", scene.speedup.fines_below_m},
                   {"materials", scene.speedup.materials},
                   {"description", scene.speedup.describe()}};
   if (scene.gyratory || scene.roller) {

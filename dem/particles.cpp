@@ -61,6 +61,7 @@ void Particles::permute(const std::vector<std::uint32_t>& order) {
   apply(inv_mass, order, sd);
   apply(inv_inertia, order, sd);
   apply(core_radius, order, sd);
+  apply(weight_mass, order, sd);
   auto& s16 = scratch_u16_;
   apply(material, order, s16);
   auto& s64 = scratch_i64_;

@@ -17,7 +17,7 @@ struct Particles {
   std::vector<Vec3> force;        // total force of the current step [N]
   std::vector<Vec3> torque;       // total torque of the current step [N m]
   std::vector<double> radius;     // contact radius [m]
-  std::vector<double> mass;       // [kg]
+  std::vector<double> mass;       // inertial mass [kg]
   std::vector<double> inv_mass;   // [1/kg]
   std::vector<double> inv_inertia;  // 1 / (2/5 m r^2) [1/(kg m^2)]
   std::vector<std::uint16_t> material;
@@ -28,6 +28,9 @@ struct Particles {
   // Clump membership; both empty when the scene has no clumps (free spheres cost nothing extra).
   std::vector<std::int32_t> clump;   // index of the clump, -1 for a free sphere
   std::vector<Vec3> body_offset;     // centre in the clump's body frame [m]
+  // Gravitational mass [kg] where a speed-up made the inertia differ from it (fines_mass_scale);
+  // empty otherwise (the weight is then mass x g).
+  std::vector<double> weight_mass;
   // Index of the external load acting on the particle (-1: none); empty when the scene has no loads.
   std::vector<std::int32_t> load;
 
@@ -37,6 +40,7 @@ struct Particles {
                   const Vec3& velocity = Vec3::Zero());
   bool has_clumps() const { return !clump.empty(); }
   double core(std::size_t i) const { return core_radius.empty() ? radius[i] : core_radius[i]; }
+  double gravity_mass(std::size_t i) const { return weight_mass.empty() ? mass[i] : weight_mass[i]; }
   // Sets the core radius of particle i (creating the array on first use).
   void set_core(std::size_t i, double core_m);
   // Prescribes particle i's motion: it keeps its velocity and angular velocity whatever the forces

@@ -7,6 +7,11 @@
 // The scaled materials are those listed in `materials` (default: all). Wall-only materials (steel,
 // base course) are best left out: walls have no mass and no step limit, and a particle-wall
 // contact is never stiffer than the scaled particle's side allows.
+// - fines_mass_scale k with fines_below D: the spheres whose aggregate (core) diameter is below D
+//   get k times their mass and moment of inertia, their weights kept (Particles::weight_mass), so
+//   the fines (Table 5's 5.6-2 mm band, half the lab sample's spheres and the lightest) no longer set
+//   the time step alone: their Rayleigh and contact steps grow as sqrt(k). Only inertia changes: the
+//   fines respond k times slower to the same force (cost measured by `pavetwin tradeoff`).
 // - time_compression c: loading runs c times faster (stage durations / c, wall and servo speeds,
 //   gyration and rolling rates x c) and every viscosity of the mortar / c, so each Deborah number
 //   (relaxation time over loading time) is kept. Settling under gravity is not compressed.
@@ -20,6 +25,7 @@
 
 #include "common/config.h"
 #include "dem/laws/bond.h"
+#include "dem/particles.h"
 
 namespace pavetwin::dem {
 
@@ -27,13 +33,15 @@ struct SpeedUp {
   double stiffness_scale = 1.0;
   double density_scale = 1.0;
   double time_compression = 1.0;
+  double fines_mass_scale = 1.0;
+  double fines_below_m = 0.0;          // aggregate diameter below which fines_mass_scale applies
   std::vector<std::string> materials;  // names of the scaled materials; empty: all
 
   bool scales(const std::string& material) const {
     return materials.empty() || std::find(materials.begin(), materials.end(), material) != materials.end();
   }
 
-  bool any() const { return stiffness_scale != 1.0 || density_scale != 1.0 || time_compression != 1.0; }
+  bool any() const { return stiffness_scale != 1.0 || density_scale != 1.0 || time_compression != 1.0 || fines_mass_scale != 1.0; }
   // The Burgers constants of the compressed time: viscosities / c.
   BurgersMaterial compress(BurgersMaterial m) const {
     m.eta1_Pa_s /= time_compression;
@@ -44,8 +52,14 @@ struct SpeedUp {
   std::string describe() const;
 };
 
-// Reads the optional `speedup:` section (all three keys optional, each > 0).
+// Reads the optional `speedup:` section (every key optional, each > 0; fines_mass_scale >= 1 needs
+// fines_below).
 SpeedUp read_speedup(const config::Section& root);
+
+// Applies fines_mass_scale to the free spheres (not clump members) of the scaled materials whose
+// core diameter is below fines_below: mass and inertia x k, the physical mass kept as their weight.
+// Returns how many spheres it scaled.
+std::size_t scale_fines(const SpeedUp& s, const std::vector<std::string>& material_names, Particles& p);
 
 // Inertial number I = shear_rate d sqrt(rho / P) [-] of grains of diameter d [m] and density rho
 // [kg/m^3] sheared at `shear_rate` [1/s] under the pressure P [Pa].

@@ -188,7 +188,7 @@ System::Memory System::memory() const {
   const Particles& p = particles_;
   Memory m;
   m.particles = held_bytes(p.x) + held_bytes(p.v) + held_bytes(p.omega) + held_bytes(p.force) + held_bytes(p.torque) + held_bytes(p.radius) +
-                held_bytes(p.mass) + held_bytes(p.inv_mass) + held_bytes(p.inv_inertia) + held_bytes(p.material) + held_bytes(p.id) +
+                held_bytes(p.mass) + held_bytes(p.weight_mass) + held_bytes(p.inv_mass) + held_bytes(p.inv_inertia) + held_bytes(p.material) + held_bytes(p.id) +
                 held_bytes(order_) + held_bytes(inverse_) + held_bytes(morton_code_) + held_bytes(part_) + held_bytes(work_);
   m.coats = held_bytes(p.core_radius);
   m.clumps = held_bytes(p.clump) + held_bytes(p.body_offset) + held_bytes(clumps_.x) + held_bytes(clumps_.v) + held_bytes(clumps_.q) +
@@ -225,7 +225,7 @@ EnergyBalance System::energy() const {
     if ((p.has_clumps() && p.clump[i] >= 0) || p.inv_mass[i] == 0.0) continue;
     e.kinetic += 0.5 * p.mass[i] * p.v[i].squaredNorm();
     e.rotational += 0.5 * p.omega[i].squaredNorm() / p.inv_inertia[i];
-    e.potential -= p.mass[i] * options_.gravity.dot(p.x[i]);
+    e.potential -= p.gravity_mass(i) * options_.gravity.dot(p.x[i]);
   }
   for (std::size_t c = 0; c < clumps_.size(); ++c) {
     e.kinetic += 0.5 * clumps_.mass[c] * clumps_.v[c].squaredNorm();

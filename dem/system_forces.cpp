@@ -177,7 +177,7 @@ template <bool kEnergy>
         }
       }
       // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
-      Vec3 f = has_clumps && p.clump[i] >= 0 ? Vec3::Zero() : Vec3(p.mass[i] * g);
+      Vec3 f = has_clumps && p.clump[i] >= 0 ? Vec3::Zero() : Vec3(p.gravity_mass(i) * g);
       Vec3 tq = Vec3::Zero();
       f += row_force_[i];
       tq += row_torque_[i];
@@ -232,7 +232,7 @@ template <bool kEnergy>
         // A prescribed particle works on the others with the opposite of the contact forces on it:
         // the trapezoid of the last step's force (still in p.force) and this one's, over its motion.
         if (p.inv_mass[i] == 0.0 && force_time_s_ > time_s_) {
-          const Vec3 weight = p.mass[i] * g;
+          const Vec3 weight = p.gravity_mass(i) * g;
           e.external_work -= 0.5 * ((f + p.force[i] - 2.0 * weight).dot(p.v[i]) + (tq + p.torque[i]).dot(p.omega[i])) * dt;
         }
       }

@@ -9,7 +9,7 @@
 namespace pavetwin::dem {
 
 namespace {
-constexpr std::uint32_t kStateVersion = 9;
+constexpr std::uint32_t kStateVersion = 10;
 }
 
 std::string System::save_state() const {
@@ -28,6 +28,7 @@ std::string System::save_state() const {
   w.put(p.torque);
   w.put(p.radius);
   w.put(p.mass);
+  w.put(p.weight_mass);
   w.put(p.inv_mass);
   w.put(p.inv_inertia);
   w.put(p.material);
@@ -110,6 +111,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   r.get(p.torque);
   r.get(p.radius);
   r.get(p.mass);
+  r.get(p.weight_mass);
   r.get(p.inv_mass);
   r.get(p.inv_inertia);
   r.get(p.material);

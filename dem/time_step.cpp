@@ -67,7 +67,9 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
   // Per particle material: the smallest sphere (its radius and the density of its material), the
   // lightest contact mass and its sphere's radius, and whether any sphere has a mortar coat.
   const std::size_t nm = mats.size();
-  std::vector<double> rmin(nm, std::numeric_limits<double>::infinity()), rho(nm, 0.0);
+  // rmin: the sphere of the shortest Rayleigh step r sqrt(rho), the inertia of mass-scaled fines included.
+  std::vector<double> rmin(nm, std::numeric_limits<double>::infinity()), rho(nm, 0.0), rkey(nm, std::numeric_limits<double>::infinity());
+  std::vector<double> fines_factor(nm, 1.0);
   std::vector<double> mmin(nm, std::numeric_limits<double>::infinity()), r_of_mmin(nm, 0.0);
   std::vector<bool> coated(nm, false);
   double rmax = 0.0;
@@ -77,10 +79,15 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
     if (p.prescribed(i)) continue;  // a prescribed sphere does not respond: its partners set the step
     coated[m] = coated[m] || p.core(i) < p.radius[i] || mats[m].mortar_core;
     const double own = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
-    if (p.radius[i] < rmin[m]) {
+    // Above 1 for the fines of fines_mass_scale (exactly 1 otherwise).
+    const double scaled = p.mass[i] / p.gravity_mass(i);
+    const double key = scaled == 1.0 ? p.radius[i] : p.radius[i] * std::sqrt(scaled);
+    if (key < rkey[m]) {
+      rkey[m] = key;
       rmin[m] = p.radius[i];
+      fines_factor[m] = scaled;
       // The material's density (a clump's spheres carry the whole body's mass, not their own).
-      rho[m] = mats[m].density_kg_m3 > 0.0 ? mats[m].density_kg_m3 : p.mass[i] / own;
+      rho[m] = mats[m].density_kg_m3 > 0.0 ? mats[m].density_kg_m3 * scaled : p.mass[i] / own;
     }
     const double mc = contact_mass(p, clumps, i);
     if (mc < mmin[m]) {
@@ -113,7 +120,11 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
       if (wall_only[b]) ratio *= std::numbers::sqrt2;
       const double stiffer = ratio < 1.0 ? std::sqrt(ratio) : 1.0;
       const double dt = rayleigh_time_step(rmin[a], rho[a], mats[a]) * stiffer * clump_factor[a];
-      std::string why = fmt::format("Rayleigh step of the smallest '{}' sphere (r = {:.3g} mm)", mats[a].name, rmin[a] * 1e3);
+      std::string why = p.weight_mass.empty()
+                            ? fmt::format("Rayleigh step of the smallest '{}' sphere (r = {:.3g} mm)", mats[a].name, rmin[a] * 1e3)
+                            : fmt::format("Rayleigh step of the '{}' sphere with the shortest one (r = {:.3g} mm, its mass x {:g} by "
+                                          "fines_mass_scale)",
+                                          mats[a].name, rmin[a] * 1e3, fines_factor[a]);
       if (stiffer < 1.0) why += fmt::format(" against the stiffer '{}' (x {:.3g})", mats[b].name, stiffer);
       if (clump_factor[a] < 1.0) why += fmt::format(", a clump member's contact mass (x {:.3g})", clump_factor[a]);
       return {dt, why};

@@ -15,6 +15,7 @@ add_executable(pavetwin_tests
   test_dem_laws.cpp
   test_dem_conservation.cpp
   test_dem_threads.cpp
+  test_dem_fines.cpp
   test_dem_packing.cpp
   test_dem_scene.cpp
   test_dem_scene_inputs.cpp
