@@ -40,7 +40,7 @@ SpeedUp read_speedup(const config::Section& root) {
     s.stiffness_scale = sec->number_or("stiffness_scale", 1.0, config::Range::positive());
     s.density_scale = sec->number_or("density_scale", 1.0, config::Range::positive());
     s.time_compression = sec->number_or("time_compression", 1.0, config::Range::positive());
-    s.fines_mass_scale = sec->number_or("fines_mass_scale", 1.0, config::Range{1.0, 1e6, true, true});
+    s.fines_mass_scale = sec->number_or("fines_mass_scale", 1.0, config::Range{1.0, 1e6, false, false});
     s.fines_below_m = sec->quantity_or("fines_below", units::dims::length, "0 mm", config::Range::non_negative());
     if (s.fines_mass_scale != 1.0 && s.fines_below_m <= 0.0) {
       sec->fail("fines_below", "is required with fines_mass_scale: the aggregate diameter below which spheres count as fines, e.g. 5.6 mm");

@@ -44,6 +44,28 @@ inline std::vector<dem::Wall> box_walls(double L, bool open_top = false) {
   return walls;
 }
 
+// Restitution 0.3, friction 0.7 and constant-torque rolling resistance 0.01 (the bench beds' law).
+inline dem::InteractionSpec frictional_rolling() {
+  dem::InteractionSpec s;
+  s.restitution = 0.3;
+  s.friction = 0.7;
+  s.rolling = "constant_torque";
+  s.rolling_friction = 0.01;
+  return s;
+}
+
+// box_walls(L) with its lid (walls[5]) under force control: it comes down until the packing pushes
+// back with 50 N (a wall that moves under its own total, as the gyratory's ram and the roller's drum).
+inline std::vector<dem::Wall> servo_lid_box(double L) {
+  std::vector<dem::Wall> walls = box_walls(L);
+  dem::Wall& lid = walls[5];
+  lid.servo = true;
+  lid.servo_target_N = 50.0;
+  lid.servo_gain_m_per_Ns = 0.02;
+  lid.servo_max_speed_m_s = 1.0;
+  return walls;
+}
+
 inline dem::SystemOptions options(double dt, bool gravity = false) {
   dem::SystemOptions o;
   o.dt_s = dt;

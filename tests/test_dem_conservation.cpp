@@ -106,11 +106,6 @@ TEST_CASE("conservation: the same run on 1, 2 and 3 threads gives identical part
   // A lid under force control (a wall that moves under its own total, as the gyratory's ram and the
   // roller's drum do) presses the packing: its total is summed per fixed block of particles, so its
   // motion, the particles and the energy terms are bit for bit the same on any thread count.
-  InteractionSpec spec;
-  spec.restitution = 0.3;
-  spec.friction = 0.7;
-  spec.rolling = "constant_torque";
-  spec.rolling_friction = 0.01;
   struct Result {
     Particles particles;
     Vec3 lid;
@@ -120,13 +115,7 @@ TEST_CASE("conservation: the same run on 1, 2 and 3 threads gives identical part
     omp_set_num_threads(threads);
     dem::SystemOptions o = test::options(2e-6, true);
     o.reorder_every_builds = 2;
-    auto walls = test::box_walls(0.09);
-    Wall& lid = walls[5];
-    lid.servo = true;
-    lid.servo_target_N = 50.0;
-    lid.servo_gain_m_per_Ns = 0.02;
-    lid.servo_max_speed_m_s = 1.0;
-    System s(test::model_with(spec), lattice(9, 0.09, 0.004, 0.5, 3), walls, o);
+    System s(test::model_with(test::frictional_rolling()), lattice(9, 0.09, 0.004, 0.5, 3), test::servo_lid_box(0.09), o);
     s.run(3000);
     return Result{s.particles(), s.walls()[5].point, s.energy()};
   };

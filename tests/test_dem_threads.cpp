@@ -100,11 +100,6 @@ TEST_CASE("threads: bundled scenes give byte-identical histories and packings on
 TEST_CASE("threads: the step loop allocates nothing once the neighbour list has its size", "[dem][threads]") {
   // Hertz-Mindlin with friction and rolling resistance, gravity, a servo lid pressing the packing,
   // reordering every other rebuild and a small skin (frequent rebuilds), on 2 threads.
-  InteractionSpec spec;
-  spec.restitution = 0.3;
-  spec.friction = 0.7;
-  spec.rolling = "constant_torque";
-  spec.rolling_friction = 0.01;
   Particles p;
   for (int i = 0; i < 10; ++i) {
     for (int j = 0; j < 10; ++j) {
@@ -114,15 +109,9 @@ TEST_CASE("threads: the step loop allocates nothing once the neighbour list has 
   SystemOptions o = test::options(2e-6, true);
   o.reorder_every_builds = 2;
   o.skin_m = 2e-4;
-  auto walls = test::box_walls(0.09);
-  Wall& lid = walls[5];
-  lid.servo = true;
-  lid.servo_target_N = 50.0;
-  lid.servo_gain_m_per_Ns = 0.02;
-  lid.servo_max_speed_m_s = 1.0;
   const int before = omp_get_max_threads();
   omp_set_num_threads(2);
-  System s(test::model_with(spec), p, walls, o);
+  System s(test::model_with(test::frictional_rolling()), p, test::servo_lid_box(0.09), o);
   s.run(16000);  // the lid has come down and the packing has settled
   const long long builds = s.neighbors().builds();
   const long long allocations = g_allocations.load();
