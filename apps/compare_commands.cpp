@@ -448,6 +448,7 @@ int run_report(const ReportArgs& a) {
                             {"speedup.stiffness_scale", sp["stiffness_scale"].get<double>(), dims::none},
                             {"speedup.density_scale", sp["density_scale"].get<double>(), dims::none},
                             {"time.step_fraction", simsum["time_step_fraction_of_critical"].get<double>(), dims::none}};
+    if (sp.contains("fines_mass_scale")) knobs.push_back({"speedup.fines_mass_scale", sp["fines_mass_scale"].get<double>(), dims::none});
     if (simsum.contains("fines_cutoff_m")) knobs.push_back({"particles.table5.fines_cutoff", simsum["fines_cutoff_m"].get<double>(), dims::length});
     for (const auto& [knob, value, dim] : knobs) {
       // The curve over several seeds when there is one (its errors are between means, with the packings' spread).

@@ -103,3 +103,9 @@ TEST_CASE("fines: a scale without its size, or with no sphere below it, is refus
              Contains("no sphere") && Contains("fines_below"));
   CHECK_THAT(error_of(column("speedup: {fines_mass_scale: 0.5, fines_below: 5 mm}")), Contains("fines_mass_scale"));
 }
+
+TEST_CASE("fines: a scale of 1 (a tradeoff's reference) with its size scales nothing", "[dem][speedup]") {
+  const Scene s = scene_of(column("speedup: {fines_mass_scale: 1, fines_below: 5 mm}"));
+  CHECK(s.particles.weight_mass.empty());
+  CHECK_FALSE(s.speedup.any());
+}
