@@ -4,10 +4,13 @@
 #   physics, time step and skin;
 # - evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml) for 5000 steps from a
 #   checkpoint at t = 0.6 s (bonds formed at 0.5 s, ram seating), against pavetwin's own Hertz-Mindlin
-#   lab bed (LIGGGHTS has no Burgers bonds); the checkpoint is made first (about 2 minutes).
+#   lab bed (LIGGGHTS has no Burgers bonds); the checkpoint is made first (about 2 minutes);
+# - clump: bench/clump_bed.yaml (700 two-sphere clumps and 1200 spheres in the lab mould) for 5000
+#   steps from its t = 0.3 s checkpoint, against the same Hertz-Mindlin lab bed (LIGGGHTS-PUBLIC has
+#   no multisphere).
 # The engines run alternately, REPEATS times each; the best and the worst of each are kept (the host's
 # speed drifts).
-# Usage: bench/run_bench.sh [lab|field|evcm|all] [REPEATS]     (from the repository root, after a build)
+# Usage: bench/run_bench.sh [lab|field|evcm|clump|all] [REPEATS]     (from the repository root, after a build)
 # Writes bench/results/throughput.md and .csv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,28 +35,38 @@ liggghts_rate() {  # scene threads steps -> particle-steps/s
   log=$(cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$2" liggghts -in "$1.in" -var steps "$3" -log none -echo none 2>&1)
   echo "$log" | awk '/^Loop time of/ {print $9 * $12 / $4}'
 }
-evcm_rate() {  # threads -> particle-steps/s of the bonded gyratory from the t = 0.6 s checkpoint
-  rm -rf "$work/evcm_run" && cp -r "$work/evcm_start" "$work/evcm_run"
-  ./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --threads "$1" --out "$work/evcm_run" --resume --max-steps 5000 >/dev/null
-  rate_of "$work/evcm_run"
+resumed_rate() {  # scene-file start-folder threads -> particle-steps/s of 5000 steps from the folder's checkpoint
+  rm -rf "$work/resumed" && cp -r "$2" "$work/resumed"
+  ./build/apps/pavetwin -q simulate "$1" --threads "$3" --out "$work/resumed" --resume --max-steps 5000 >/dev/null
+  rate_of "$work/resumed"
 }
 
 csv=bench/results/throughput.csv
-echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio" > "$csv"
-for scene in lab_bed field_bed gyratory_lab_evcm; do
+[[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q pavetwin_best || echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio" > "$csv"
+for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
   case "$scene" in
     lab_bed) [[ "$which" == all || "$which" == lab ]] || continue ;;
     field_bed) [[ "$which" == all || "$which" == field ]] || continue ;;
     gyratory_lab_evcm)
       [[ "$which" == all || "$which" == evcm ]] || continue
       ./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --out "$work/evcm_start" --max-steps 430000 >/dev/null ;;
+    clump_bed)
+      [[ "$which" == all || "$which" == clump ]] || continue
+      ./build/apps/pavetwin -q simulate bench/clump_bed.yaml --out "$work/clump_start" --max-steps 36600 >/dev/null ;;
   esac
+  grep -v "^$scene," "$csv" > "$work/rows.csv" || true
+  cp "$work/rows.csv" "$csv"
   steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
   for threads in 1 2; do
     ps=(); rs=()
     for ((i = 0; i < repeats; i++)); do
-      if [[ $scene == gyratory_lab_evcm ]]; then
-        ps+=("$(evcm_rate "$threads")"); rs+=("$(pavetwin_rate lab_bed "$threads")"); reference="pavetwin Hertz-Mindlin lab bed"
+      if [[ $scene == gyratory_lab_evcm || $scene == clump_bed ]]; then
+        if [[ $scene == clump_bed ]]; then
+          ps+=("$(resumed_rate bench/clump_bed.yaml "$work/clump_start" "$threads")")
+        else
+          ps+=("$(resumed_rate data/scenes/gyratory_lab.yaml "$work/evcm_start" "$threads")")
+        fi
+        rs+=("$(pavetwin_rate lab_bed "$threads")"); reference="pavetwin Hertz-Mindlin lab bed"
       else
         ps+=("$(pavetwin_rate "$scene" "$threads")"); rs+=("$(liggghts_rate "$scene" "$threads" "$steps")"); reference="LIGGGHTS 3.8"
       fi
@@ -72,7 +85,9 @@ out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin ra
        f"Command: `bash bench/run_bench.sh all {sys.argv[1]}` (alternating runs; best and worst of {sys.argv[1]}). Particle-steps",
        "per second of the time loop. Beds: same physics, time step (5e-6 s) and skin (1 mm) from the shared",
        "settled beds. EVCM: `data/scenes/gyratory_lab.yaml` (3054 spheres, bonded since 0.5 s, ram seating) for",
-       "5000 steps from its t = 0.6 s checkpoint, against the Hertz-Mindlin lab bed in the same run.", "",
+       "5000 steps from its t = 0.6 s checkpoint, against the Hertz-Mindlin lab bed in the same run. Clumps:",
+       "`bench/clump_bed.yaml` (700 two-sphere clumps, 1200 spheres) for 5000 steps from its t = 0.3 s checkpoint.",
+       "A single scene's rerun (`run_bench.sh clump 3`) replaces its own rows only.", "",
        "| scene | threads | pavetwin best (worst) | reference | reference best (worst) | ratio of the bests |",
        "|---|---|---|---|---|---|"]
 for r in rows:

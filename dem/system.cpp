@@ -102,13 +102,13 @@ void System::step() {
   const bool has_clumps = p.has_clumps();
   bool rebuild_needed = x_ref.size() != p.size();
   // Clumps first: half kick, drift, free rotation; then their spheres follow.
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+  over_items(clumps_.size(), [&](std::size_t c) {
     clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
     clumps_.L[c] += half * clumps_.torque[c];
     clumps_.x[c] += dt * clumps_.v[c];
     rotate_free(clumps_.q[c], clumps_.L[c], clumps_.inertia[c], dt);
-  }
-  if (has_clumps) update_members();
+    update_members_of(c);
+  });
   // External loads at the step's start (the first kick) and end (the second).
   const bool has_loads = !p.load.empty();
   if (has_loads) {
@@ -175,11 +175,11 @@ void System::step() {
     kick(t);
     return 0u;
   });
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+  over_items(clumps_.size(), [&](std::size_t c) {
     clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
     clumps_.L[c] += half * clumps_.torque[c];
-  }
-  if (has_clumps) update_members();
+    update_members_of(c);
+  });
   time_s_ += dt;
   ++step_;
 }

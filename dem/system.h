@@ -143,6 +143,7 @@ class System {
   // reduction of member forces into body forces and torques.
   void index_members();
   void update_members();
+  void update_members_of(std::size_t clump);
   void reduce_to_clumps();
   // The forces at the current positions (with the energy terms when options_.track_energy).
   void compute_forces();

@@ -294,7 +294,7 @@ void System::forces() {
 
 void System::reduce_to_clumps() {
   const Particles& p = particles_;
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+  over_items(clumps_.size(), [&](std::size_t c) {
     Vec3 f = clumps_.mass[c] * options_.gravity;
     Vec3 tq = Vec3::Zero();
     for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
@@ -304,7 +304,7 @@ void System::reduce_to_clumps() {
     }
     clumps_.force[c] = f;
     clumps_.torque[c] = tq;
-  }
+  });
 }
 
 void System::report_deep_overlap() const {

@@ -34,4 +34,17 @@ unsigned over_ranges(const std::vector<std::size_t>& part, Body&& body) {
   return flags;
 }
 
+// Runs body(c) for every item c in [0, n) (clumps), split statically over the OpenMP threads above
+// kParallelMin items; each item writes only its own state, so the result does not depend on the
+// thread count.
+template <class Body>
+void over_items(std::size_t n, Body&& body) {
+  if (n > kParallelMin) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < n; ++c) body(c);
+  } else {
+    for (std::size_t c = 0; c < n; ++c) body(c);
+  }
+}
+
 }  // namespace pavetwin::dem

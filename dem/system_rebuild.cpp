@@ -178,17 +178,19 @@ void System::index_members() {
 }
 
 void System::update_members() {
+  over_items(clumps_.size(), [this](std::size_t c) { update_members_of(c); });
+}
+
+void System::update_members_of(std::size_t c) {
   Particles& p = particles_;
-  for (std::size_t c = 0; c < clumps_.size(); ++c) {
-    const Mat3 R = clumps_.q[c].toRotationMatrix();
-    const Vec3 w = clumps_.omega(c);
-    for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
-      const std::uint32_t i = member_slots_[k];
-      const Vec3 arm = R * p.body_offset[i];
-      p.x[i] = clumps_.x[c] + arm;
-      p.v[i] = clumps_.v[c] + w.cross(arm);
-      p.omega[i] = w;
-    }
+  const Mat3 R = clumps_.q[c].toRotationMatrix();
+  const Vec3 w = clumps_.omega(c);
+  for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
+    const std::uint32_t i = member_slots_[k];
+    const Vec3 arm = R * p.body_offset[i];
+    p.x[i] = clumps_.x[c] + arm;
+    p.v[i] = clumps_.v[c] + w.cross(arm);
+    p.omega[i] = w;
   }
 }
 }  // namespace pavetwin::dem

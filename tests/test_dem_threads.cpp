@@ -1,5 +1,5 @@
 // The engine's parallel contract: a run gives byte-identical outputs on any thread count (bundled
-// scenes above the one-thread size: the Hertz pour, the roller, the EVCM gyratory), and the step loop
+// scenes above the one-thread size: the Hertz pour, the roller, the EVCM gyratory, a clump bed), and the step loop
 // allocates nothing once the neighbour list has reached its size (counted by replacing the global
 // operator new of this test binary).
 #include <atomic>
@@ -49,7 +49,9 @@ std::string read_text(const std::filesystem::path& path) {
 // history row every 100 steps and no snapshots, on `threads` threads; returns its history and final packing.
 std::string run_short(const std::string& scene_name, int threads, long long steps, const std::string& from = "",
                       const std::string& to = "") {
-  const auto file = std::filesystem::path(PAVETWIN_TEST_DATA_DIR) / "scenes" / (scene_name + ".yaml");
+  // A bundled scene by name, or a bench scene by its path from the repository ("bench/...").
+  const std::filesystem::path data(PAVETWIN_TEST_DATA_DIR);
+  const auto file = scene_name.starts_with("bench/") ? data / ".." / (scene_name + ".yaml") : data / "scenes" / (scene_name + ".yaml");
   std::string text = read_text(file);
   if (!from.empty()) {
     const auto at = text.find(from);
@@ -66,7 +68,7 @@ std::string run_short(const std::string& scene_name, int threads, long long step
   scene.output.history_every_s = 0.0;
   scene.output.snapshot_every_s = 0.0;
   scene.output.checkpoint_every_s = 0.0;
-  const auto dir = test::fresh_dir("threads_" + scene_name + "_" + std::to_string(threads));
+  const auto dir = test::fresh_dir("threads_" + file.stem().string() + "_" + std::to_string(threads));
   RunOptions ro;
   ro.progress = false;
   ro.output_folder = dir;
@@ -82,13 +84,15 @@ std::string run_short(const std::string& scene_name, int threads, long long step
 TEST_CASE("threads: bundled scenes give byte-identical histories and packings on 1 and 2 threads", "[dem][threads]") {
   // The lab pour (3054 Hertz spheres), the roller (1707 spheres, a floating drum moving under its
   // own force), the paper-size gyratory with bonds forming from the start (EVCM bonds, the servo
-  // ram, the gyrating mould).
+  // ram, the gyrating mould), the clump bench bed (700 clumps: their kicks, rotations and force
+  // reductions split over threads).
   struct Case {
     std::string scene, from, to;
     long long steps;
   };
   for (const Case& c : {Case{"lab_pour", "", "", 1500}, Case{"roller_small", "", "", 1500},
-                        Case{"gyratory_lab", "bond_start: 0.5 s", "bond_start: 0 s", 1000}}) {
+                        Case{"gyratory_lab", "bond_start: 0.5 s", "bond_start: 0 s", 1000},
+                        Case{"bench/clump_bed", "", "", 1500}}) {
     INFO(c.scene);
     const std::string one = run_short(c.scene, 1, c.steps, c.from, c.to);
     const std::string two = run_short(c.scene, 2, c.steps, c.from, c.to);
