@@ -556,14 +556,10 @@ Scene read_scene(const config::Document& doc) {
   // Bond strengths at the scene's temperature (their decay from strength_temperature, Fig. 7).
   if (sc.temperature_K) sc.model.update_mortar(mortar, *sc.temperature_K);
   read_particles(root, sc.model, base, sc.particles, sc.clumps, sc.fines_cutoff_m);
-  {
-    std::vector<std::string> names;
-    for (const Material& m : sc.model.materials()) names.push_back(m.name);
-    if (sc.speedup.fines_mass_scale != 1.0 && scale_fines(sc.speedup, names, sc.particles) == 0) {
-      root.section("speedup").fail("fines_below", fmt::format("no sphere of a scaled material has an aggregate diameter below {:g} mm; "
-                                                              "lower fines_mass_scale to 1 or raise fines_below",
-                                                              sc.speedup.fines_below_m * 1e3));
-    }
+  if (sc.speedup.fines_mass_scale != 1.0 && scale_fines(sc.speedup, sc.model.materials(), sc.particles) == 0) {
+    root.section("speedup").fail("fines_below", fmt::format("no sphere of a scaled material has an aggregate diameter below {:g} mm; "
+                                                            "lower fines_mass_scale to 1 or raise fines_below",
+                                                            sc.speedup.fines_below_m * 1e3));
   }
   sc.walls = read_walls(root, sc.model, compress);
   check_pairs_covered(root, sc.model, sc.particles, sc.walls);

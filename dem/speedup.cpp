@@ -20,11 +20,11 @@ std::string SpeedUp::describe() const {
                                   : std::string());
 }
 
-std::size_t scale_fines(const SpeedUp& s, const std::vector<std::string>& material_names, Particles& p) {
+std::size_t scale_fines(const SpeedUp& s, const std::vector<Material>& materials, Particles& p) {
   if (s.fines_mass_scale == 1.0) return 0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if ((p.has_clumps() && p.clump[i] >= 0) || !s.scales(material_names[p.material[i]]) || 2.0 * p.core(i) >= s.fines_below_m) continue;
+    if ((p.has_clumps() && p.clump[i] >= 0) || !s.scales(materials[p.material[i]].name) || 2.0 * p.core(i) >= s.fines_below_m) continue;
     if (p.weight_mass.empty()) p.weight_mass = p.mass;
     p.mass[i] *= s.fines_mass_scale;
     p.inv_mass[i] /= s.fines_mass_scale;

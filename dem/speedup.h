@@ -25,6 +25,7 @@
 
 #include "common/config.h"
 #include "dem/laws/bond.h"
+#include "dem/material.h"
 #include "dem/particles.h"
 
 namespace pavetwin::dem {
@@ -59,7 +60,7 @@ SpeedUp read_speedup(const config::Section& root);
 // Applies fines_mass_scale to the free spheres (not clump members) of the scaled materials whose
 // core diameter is below fines_below: mass and inertia x k, the physical mass kept as their weight.
 // Returns how many spheres it scaled.
-std::size_t scale_fines(const SpeedUp& s, const std::vector<std::string>& material_names, Particles& p);
+std::size_t scale_fines(const SpeedUp& s, const std::vector<Material>& materials, Particles& p);
 
 // Inertial number I = shear_rate d sqrt(rho / P) [-] of grains of diameter d [m] and density rho
 // [kg/m^3] sheared at `shear_rate` [1/s] under the pressure P [Pa].

@@ -81,7 +81,7 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
     const double own = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
     // Above 1 for the fines of fines_mass_scale (exactly 1 otherwise).
     const double scaled = p.mass[i] / p.gravity_mass(i);
-    const double key = scaled == 1.0 ? p.radius[i] : p.radius[i] * std::sqrt(scaled);
+    const double key = p.radius[i] * std::sqrt(scaled);  // sqrt(1) = 1 exactly: unscaled spheres keep r
     if (key < rkey[m]) {
       rkey[m] = key;
       rmin[m] = p.radius[i];

@@ -87,15 +87,30 @@ struct BondStresses {
   double shear_Pa = 0.0;
 };
 
+// The section's factors of those stresses: 1/A_b, R_b/I, R_b/J [1/m^2, 1/m^3] (the step loop derives
+// them from L_b without dividing: dem/laws/evcm.h).
+struct BondSection {
+  double inv_area = 0.0;
+  double r_over_I = 0.0;
+  double r_over_J = 0.0;
+};
+
+inline BondSection bond_section(const BondGeometry& g) { return {1.0 / g.area_m2, g.radius_m / g.I_m4, g.radius_m / g.J_m4}; }
+
 // `normal_tension_N` > 0 pulls the particles together (the bond in tension), < 0 compresses it.
+inline BondStresses bond_stresses(const BondSection& k, double normal_tension_N, double shear_N, double bending_Nm,
+                                  double twisting_Nm) {
+  const double bend = std::abs(bending_Nm) * k.r_over_I;
+  BondStresses s;
+  s.tensile_Pa = std::max(normal_tension_N, 0.0) * k.inv_area + bend;
+  s.compressive_Pa = std::max(-normal_tension_N, 0.0) * k.inv_area + bend;
+  s.shear_Pa = std::abs(shear_N) * k.inv_area + std::abs(twisting_Nm) * k.r_over_J;
+  return s;
+}
+
 inline BondStresses bond_stresses(const BondGeometry& g, double normal_tension_N, double shear_N, double bending_Nm,
                                   double twisting_Nm) {
-  const double bend = std::abs(bending_Nm) * g.radius_m / g.I_m4;
-  BondStresses s;
-  s.tensile_Pa = std::max(normal_tension_N, 0.0) / g.area_m2 + bend;
-  s.compressive_Pa = std::max(-normal_tension_N, 0.0) / g.area_m2 + bend;
-  s.shear_Pa = std::abs(shear_N) / g.area_m2 + std::abs(twisting_Nm) * g.radius_m / g.J_m4;
-  return s;
+  return bond_stresses(bond_section(g), normal_tension_N, shear_N, bending_Nm, twisting_Nm);
 }
 
 struct BondStrength {

@@ -33,7 +33,6 @@ namespace pavetwin::dem {
 // and for mortar-aggregate ones (eq. 25's E_eq). Prepared by bond_units() when the step or the
 // temperature changes (ContactModel::prepare_bonds, update_mortar).
 struct BondUnits {
-  double dt_s = 0.0;
   BurgersStep coated, mortar_aggregate;             // unit updates [per m of geometric factor]
   double K_m_coated_Pa = 0.0, K_m_mortar_aggregate_Pa = 0.0, K_k_Pa = 0.0;
   double to_shear = 0.0, to_torsion = 0.0;          // 1/(2(1+nu)), 1/(1+nu)
@@ -42,7 +41,6 @@ struct BondUnits {
 
 inline BondUnits bond_units(const BurgersMaterial& m, double maxwell_E_eq_Pa, double dt_s) {
   BondUnits u;
-  u.dt_s = dt_s;
   u.coated = burgers_step({m.E1_Pa, m.eta1_Pa_s, m.E2_Pa, m.eta2_Pa_s}, dt_s);
   u.mortar_aggregate = burgers_step({maxwell_E_eq_Pa, m.eta1_Pa_s, m.E2_Pa, m.eta2_Pa_s}, dt_s);
   u.K_m_coated_Pa = m.E1_Pa;
@@ -117,7 +115,8 @@ inline void turn_with_normal(BondState& b, const Vec3& n) {
 
 // One step of a bonded pair; returns the force and couple on A and whether the bond broke (then
 // the state is cleared to an unbonded one). `dissipated` gains the Burgers dashpots' energy, and
-// out.stored_energy_J the springs', when c.energy. p.units must be of the step c.dt_s.
+// out.stored_energy_J the springs', when c.energy. p.units must be of the step c.dt_s (prepared by
+// ContactModel::prepare_bonds).
 inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, const EvcmPair& pair, BondState& b,
                                 double& dissipated, bool& broke) {
   ContactForce out;
@@ -191,15 +190,12 @@ inline ContactForce evcm_bonded(const EvcmParams& p, const ContactState& c, cons
     b.core_twist = 0.0;
   }
 
-  // Breakage (eq. 31-32, bond_stresses): tension is -F_n; 1/A_b = 1/(L_b axial), R_b/I = 1/(2 bend),
-  // R_b/J = 1/(4 bend).
+  // Breakage (eq. 31-32): tension is -F_n; the section's factors from L_b: 1/A_b = 1/(L_b axial),
+  // R_b/I = 1/(2 bend), R_b/J = 1/(4 bend).
   broke = false;
   if (pair.mortar_bond) {
-    const double bending = b.Mb.norm() * 0.5 * inv_bend;
-    const double inv_area = inv_axial * inv_L;
-    broke = std::max(-b.Fn, 0.0) * inv_area + bending >= p.strength.tensile_Pa ||
-            std::max(b.Fn, 0.0) * inv_area + bending >= p.strength.compressive_Pa ||
-            b.Fs.norm() * inv_area + std::abs(b.Mt) * 0.25 * inv_bend >= p.strength.shear_Pa;
+    const BondSection section{inv_axial * inv_L, 0.5 * inv_bend, 0.25 * inv_bend};
+    broke = bond_breaks(bond_stresses(section, -b.Fn, b.Fs.norm(), b.Mb.norm(), b.Mt), p.strength);
   }
   if (broke) {
     const std::uint8_t was_broken = 1;
