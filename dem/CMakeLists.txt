@@ -10,11 +10,13 @@ add_library(twin_dem
   insertion.cpp
   laws/restitution.cpp
   material.cpp
+  mixture.cpp
   mortar_temperature.cpp
   neighbor_list.cpp
   packing_voids.cpp
   sample_sizes.cpp
   scene.cpp
+  scene_particles.cpp
   speedup.cpp
   simulation.cpp
   particles.cpp

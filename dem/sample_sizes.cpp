@@ -1,4 +1,4 @@
-// Table 5 band sizes with exact counts and volumes.
+// Band sizes with exact counts and volumes (Table 5 or a mixture's).
 #include "dem/sample_sizes.h"
 
 #include <cmath>
@@ -20,14 +20,22 @@ double volume_of(const std::vector<double>& d) {
 
 }  // namespace
 
-SampleSizes sample_sizes(const paper::ParticleTable& table, const SampleSpec& spec) {
+BandTable table5_bands(const paper::ParticleTable& table, Sample sample) {
+  const bool lab = sample == Sample::lab;
+  BandTable out{{}, lab ? table.lab_mortar_m3 : table.field_mortar_m3};
+  for (const auto& b : table.bands) {
+    out.bands.push_back({b.upper_m, b.lower_m, lab ? b.lab_volume_m3 : b.field_volume_m3,
+                         lab ? b.lab_coated_volume_m3 : b.field_coated_volume_m3, lab ? b.lab_count : b.field_count});
+  }
+  return out;
+}
+
+SampleSizes sample_sizes(const BandTable& table, const SampleSpec& spec) {
   SampleSizes out;
   double coarse = 0.0;
-  out.mortar_m3 = spec.sample == Sample::lab ? table.lab_mortar_m3 : table.field_mortar_m3;
-  auto is_fines = [&](const paper::ParticleBand& b) { return b.upper_m <= spec.fines_cutoff_m * (1.0 + 1e-9); };
-  for (const auto& b : table.bands) {
-    (is_fines(b) ? out.mortar_m3 : coarse) += spec.sample == Sample::lab ? b.lab_volume_m3 : b.field_volume_m3;
-  }
+  out.mortar_m3 = table.mortar_m3;
+  auto is_fines = [&](const BandTarget& b) { return b.upper_m <= spec.fines_cutoff_m * (1.0 + 1e-9); };
+  for (const auto& b : table.bands) (is_fines(b) ? out.mortar_m3 : coarse) += b.volume_m3;
   if (!(coarse > 0.0)) {
     throw InputError(fmt::format("fines cut-off {} mm leaves no particle band; lower it", spec.fines_cutoff_m * 1e3));
   }
@@ -44,11 +52,10 @@ SampleSizes sample_sizes(const paper::ParticleTable& table, const SampleSpec& sp
     BandSample s;
     s.lower_m = b.lower_m;
     s.upper_m = b.upper_m;
-    const long printed = spec.sample == Sample::lab ? b.lab_count : b.field_count;
-    s.table_count = std::lround(static_cast<double>(printed) * spec.fraction);
-    const double kept = printed > 0 ? static_cast<double>(s.table_count) / static_cast<double>(printed) : 0.0;
-    s.table_volume_m3 = kept * (spec.sample == Sample::lab ? b.lab_volume_m3 : b.field_volume_m3);
-    s.table_coated_volume_m3 = kept * (spec.sample == Sample::lab ? b.lab_coated_volume_m3 : b.field_coated_volume_m3);
+    s.table_count = std::lround(static_cast<double>(b.count) * spec.fraction);
+    const double kept = b.count > 0 ? static_cast<double>(s.table_count) / static_cast<double>(b.count) : 0.0;
+    s.table_volume_m3 = kept * b.volume_m3;
+    s.table_coated_volume_m3 = kept * b.coated_volume_m3;
     std::vector<double> u(static_cast<std::size_t>(s.table_count));
     for (auto& x : u) x = uniform(rng);
     auto draw = [&](double p) {
@@ -59,7 +66,7 @@ SampleSizes sample_sizes(const paper::ParticleTable& table, const SampleSpec& sp
     // The drawn volume falls as p grows; bracket p on a log scale and bisect.
     double lo = std::log(1e-3), hi = std::log(1e3);
     if (volume_of(draw(std::exp(lo))) < s.table_volume_m3 || volume_of(draw(std::exp(hi))) > s.table_volume_m3) {
-      throw InputError(fmt::format("Table 5 band {:.1f}-{:.1f} mm: {} spheres cannot hold {:.4g} cm^3 with diameters "
+      throw InputError(fmt::format("band {:.1f}-{:.1f} mm: {} spheres cannot hold {:.4g} cm^3 with diameters "
                                    "inside the band",
                                    b.upper_m * 1e3, b.lower_m * 1e3, s.table_count, s.table_volume_m3 * 1e6));
     }

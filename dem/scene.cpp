@@ -15,15 +15,13 @@
 #include "common/csv_table.h"
 #include "common/errors.h"
 #include "dem/cooling.h"
-#include "dem/sample_sizes.h"
+#include "dem/scene_read.h"
 #include "dem/time_step.h"
 
 namespace pavetwin::dem {
 namespace dims = units::dims;
 using config::Range;
 using config::Section;
-
-namespace {
 
 Vec3 read_vec3(const Section& s, std::string_view key, const units::Dimension& dim) {
   const auto v = s.quantity_list(key, dim);
@@ -35,6 +33,17 @@ std::optional<Vec3> read_optional_vec3(const Section& s, std::string_view key, c
   if (!s.has(key)) return std::nullopt;
   return read_vec3(s, key, dim);
 }
+
+std::uint16_t material_at(const ContactModel& model, const Section& s, std::string_view key) {
+  const std::string name = s.string(key);
+  try {
+    return model.material_index(name);
+  } catch (const InputError& e) {
+    s.fail(key, e.what());
+  }
+}
+
+namespace {
 
 Vec3 read_direction(const Section& s, std::string_view key) {
   const Vec3 v = read_vec3(s, key, dims::none);
@@ -67,15 +76,6 @@ std::vector<Material> read_materials(const Section& root, const SpeedUp& speedup
     }
   }
   return out;
-}
-
-std::uint16_t material_at(const ContactModel& model, const Section& s, std::string_view key) {
-  const std::string name = s.string(key);
-  try {
-    return model.material_index(name);
-  } catch (const InputError& e) {
-    s.fail(key, e.what());
-  }
 }
 
 void read_interactions(const Section& root, ContactModel& model, const BurgersMaterial& mortar, double temperature_K) {
@@ -124,201 +124,6 @@ void check_pairs_covered(const Section& root, const ContactModel& model, const P
         root.fail("interactions", fmt::format("no interaction between '{}' and '{}'; add an entry with between: [{}, {}]",
                                               model.materials()[a].name, model.materials()[b].name,
                                               model.materials()[a].name, model.materials()[b].name));
-      }
-    }
-  }
-}
-
-InsertionRegion read_region(const Section& s) {
-  static constexpr std::array<std::string_view, 2> kShapes{"box", "cylinder"};
-  InsertionRegion r;
-  const std::string shape = s.choice("shape", kShapes);
-  if (shape == "box") {
-    r.shape = InsertionRegion::Shape::box;
-    r.lo = read_vec3(s, "min", dims::length);
-    r.hi = read_vec3(s, "max", dims::length);
-    if ((r.hi - r.lo).minCoeff() <= 0.0) s.fail("max", "must exceed min in x, y and z");
-  } else {
-    r.shape = InsertionRegion::Shape::cylinder;
-    r.centre = read_vec3(s, "centre", dims::length);
-    r.radius_m = s.quantity("radius", dims::length, Range::positive());
-    r.lo = Vec3(0, 0, s.quantity("bottom", dims::length));
-    r.hi = Vec3(0, 0, s.quantity("top", dims::length));
-    if (r.hi.z() <= r.lo.z()) s.fail("top", "must be above bottom");
-  }
-  return r;
-}
-
-// A uniformly distributed random orientation (Shoemake's method).
-Quat random_orientation(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double u1 = u(rng), u2 = 2.0 * std::numbers::pi * u(rng), u3 = 2.0 * std::numbers::pi * u(rng);
-  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
-  return Quat(a * std::sin(u2), a * std::cos(u2), b * std::sin(u3), b * std::cos(u3)).normalized();
-}
-
-// The templates a section's `template` key names (a file or a library; none without the key), kept
-// alive in `store`.
-std::vector<const ClumpTemplate*> templates_of(const Section& s, const std::filesystem::path& base,
-                                               std::vector<std::unique_ptr<ClumpTemplate>>& store) {
-  std::vector<const ClumpTemplate*> out;
-  if (!s.has("template")) return out;
-  std::filesystem::path file = s.string("template");
-  if (file.is_relative()) file = base / file;
-  try {
-    for (auto& t : load_clump_templates(file)) {
-      store.push_back(std::make_unique<ClumpTemplate>(std::move(t)));
-      out.push_back(store.back().get());
-    }
-  } catch (const InputError& e) {
-    s.fail("template", e.what());
-  }
-  return out;
-}
-
-void read_particles(const Section& root, const ContactModel& model, const std::filesystem::path& base, Particles& out,
-                    Clumps& clumps, std::optional<double>& fines_cutoff_m) {
-  const Section ps = root.section("particles");
-  if (ps.has("file")) {
-    // The material of the spheres, unless the file names one per row.
-    const std::optional<std::uint16_t> mat =
-        ps.has("material") ? std::optional<std::uint16_t>(material_at(model, ps, "material")) : std::nullopt;
-    std::filesystem::path file = ps.string("file");
-    if (file.is_relative()) file = base / file;
-    try {
-      read_particle_file(file, mat, model, out);
-    } catch (const InputError& e) {
-      ps.fail("file", e.what());
-    }
-    // The file's radii are the coated ones; the cores are radius / lambda.
-    const double coat = ps.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
-    if (coat != 1.0) {
-      for (std::size_t i = 0; i < out.size(); ++i) out.set_core(i, out.radius[i] / coat);
-    }
-    return;
-  }
-  // Spheres listed one by one (benchmarks, small set-ups): centre, radius, material and optionally
-  // velocity, angular velocity and motion.
-  if (ps.has("spheres")) {
-    for (const auto& sp : ps.sections("spheres")) {
-      const auto mat = material_at(model, sp, "material");
-      const double r = sp.quantity("radius", dims::length, Range::positive());
-      const std::size_t slot = out.add(read_vec3(sp, "centre", dims::length), r, model.materials()[mat].density_kg_m3, mat,
-                                       read_optional_vec3(sp, "velocity", dims::velocity).value_or(Vec3::Zero()));
-      out.omega[slot] = read_optional_vec3(sp, "angular_velocity", dims::angular_velocity).value_or(Vec3::Zero());
-      static constexpr std::array<std::string_view, 3> kMotions{"free", "fixed", "prescribed"};
-      const std::string motion = sp.choice_or("motion", kMotions, "free");
-      if (motion == "fixed") {
-        out.v[slot].setZero();
-        out.omega[slot].setZero();
-      }
-      if (motion != "free") out.prescribe(slot);
-      const double coat = sp.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
-      if (coat != 1.0) out.set_core(slot, r / coat);
-    }
-    if (out.size() == 0) ps.fail("spheres", "lists no sphere");
-    if (ps.has("groups") || ps.has("table5")) ps.fail("spheres", "give spheres, file, table5 or groups, one of them");
-    return;
-  }
-  const auto groups = ps.sections("groups");
-  const auto table5 = ps.optional_section("table5");
-  if (groups.empty() && !table5) {
-    ps.fail("groups", "give 'file' (a CSV of spheres), 'spheres' (a list), 'table5' (the paper's sample) or 'groups' (sizes to insert)");
-  }
-  const InsertionRegion region = read_region(ps.section("region"));
-  const auto seed = static_cast<std::uint64_t>(ps.integer_or("seed", 1, Range::at_least(0)));
-  std::mt19937_64 rng(seed);
-  // Each body: a sphere of the drawn diameter, or a clump template scaled to the drawn
-  // volume-equivalent diameter and inserted by its bounding sphere.
-  std::vector<double> radii;
-  std::vector<std::uint16_t> mats;
-  std::vector<const ClumpTemplate*> shapes;
-  std::vector<double> scales;
-  std::vector<double> coats;  // lambda of each body (spheres only)
-  std::vector<Vec3> velocities, spins;  // initial, of each body
-  std::vector<bool> prescribed;         // its motion kept whatever the forces
-  std::vector<std::unique_ptr<ClumpTemplate>> templates;
-  if (table5) {
-    // The paper's sample (Table 5): exact counts and volumes per band, coated by lambda.
-    static constexpr std::array<std::string_view, 2> kSamples{"lab", "field"};
-    SampleSpec spec;
-    spec.sample = table5->choice("sample", kSamples) == "lab" ? Sample::lab : Sample::field;
-    spec.coat_factor = table5->optional_quantity("coat_factor", dims::none, Range{1.0, 2.0, false, false});
-    spec.seed = seed;
-    spec.fraction = table5->number_or("fraction", 1.0, Range{0.0, 1.0, true, true});
-    spec.fines_cutoff_m = table5->quantity_or("fines_cutoff", dims::length, "0 mm", Range::non_negative());
-    fines_cutoff_m = spec.fines_cutoff_m;
-    const auto mat = material_at(model, *table5, "material");
-    const SampleSizes sizes = sample_sizes(paper::load_tables(paper::data_dir() / "paper").particles, spec);
-    // Spheres, or grains of a template library (a scan's, `pavetwin reconstruct`): each body one of its
-    // templates, its volume-equivalent diameter the band's, coated by the same lambda.
-    const std::vector<const ClumpTemplate*> library = templates_of(*table5, base, templates);
-    std::uniform_int_distribution<std::size_t> pick(0, library.empty() ? 0 : library.size() - 1);
-    for (const double r : sizes.coated_radii_m()) {
-      const ClumpTemplate* shape = library.empty() ? nullptr : library[pick(rng)];
-      const double scale = shape ? 2.0 * r / sizes.coat_factor / shape->equivalent_diameter() : 1.0;
-      radii.push_back(shape ? shape->scaled(scale).coated(sizes.coat_factor).bounding_radius() : r);
-      mats.push_back(mat);
-      shapes.push_back(shape);
-      scales.push_back(scale);
-      coats.push_back(sizes.coat_factor);
-      velocities.push_back(Vec3::Zero());
-      spins.push_back(Vec3::Zero());
-      prescribed.push_back(false);
-    }
-  }
-  for (const auto& g : groups) {
-    const auto count = g.integer("count", Range::at_least(0));
-    const double dmin = g.quantity("min_diameter", dims::length, Range::positive());
-    const double dmax = g.quantity_or("max_diameter", dims::length, fmt::format("{} m", dmin), Range::positive());
-    if (dmax < dmin) g.fail("max_diameter", "must not be below min_diameter");
-    const auto mat = material_at(model, g, "material");
-    const Vec3 velocity = read_optional_vec3(g, "velocity", dims::velocity).value_or(Vec3::Zero());
-    const Vec3 spin = read_optional_vec3(g, "angular_velocity", dims::angular_velocity).value_or(Vec3::Zero());
-    static constexpr std::array<std::string_view, 3> kMotions{"free", "fixed", "prescribed"};
-    const std::string motion = g.choice_or("motion", kMotions, "free");
-    // Mortar coat: the sphere's radius is lambda x the drawn (core) radius.
-    const double coat = g.number_or("coat_factor", 1.0, Range{1.0, 2.0, false, false});
-    // A template file, or a library of them (each body draws one, uniformly).
-    const std::vector<const ClumpTemplate*> library = templates_of(g, base, templates);
-    if (!library.empty() && (motion != "free" || spin != Vec3::Zero())) {
-      g.fail("motion", "clumps are free bodies here: give them a velocity only (no angular_velocity or motion)");
-    }
-    std::uniform_real_distribution<double> u(dmin, dmax);
-    std::uniform_int_distribution<std::size_t> pick(0, library.empty() ? 0 : library.size() - 1);
-    for (long long i = 0; i < count; ++i) {
-      const double d = u(rng);
-      const ClumpTemplate* shape = library.empty() ? nullptr : library.size() == 1 ? library[0] : library[pick(rng)];
-      const double scale = shape ? d / shape->equivalent_diameter() : 1.0;
-      radii.push_back(shape ? scale * shape->bounding_radius() : 0.5 * d * coat);
-      coats.push_back(shape ? 1.0 : coat);
-      mats.push_back(mat);
-      shapes.push_back(shape);
-      scales.push_back(scale);
-      velocities.push_back(motion == "fixed" ? Vec3::Zero() : velocity);
-      spins.push_back(motion == "fixed" ? Vec3::Zero() : spin);
-      prescribed.push_back(motion != "free");
-    }
-  }
-  std::vector<Vec3> centres;
-  try {
-    centres = insert_random(region, radii, seed);
-  } catch (const InputError& e) {
-    ps.fail("region", e.what());
-  }
-  for (std::size_t i = 0; i < radii.size(); ++i) {
-    const double density = model.materials()[mats[i]].density_kg_m3;
-    if (shapes[i] == nullptr) {
-      const std::size_t slot = out.add(centres[i], radii[i], density, mats[i], velocities[i]);
-      out.omega[slot] = spins[i];
-      if (prescribed[i]) out.prescribe(slot);
-      if (coats[i] != 1.0) out.set_core(slot, radii[i] / coats[i]);
-    } else {
-      const std::size_t first = out.size();
-      add_clump(out, clumps, shapes[i]->scaled(scales[i]).coated(coats[i]), centres[i], random_orientation(rng), density, mats[i],
-                velocities[i]);
-      if (coats[i] != 1.0) {
-        for (std::size_t slot = first; slot < out.size(); ++slot) out.set_core(slot, out.radius[slot] / coats[i]);
       }
     }
   }
@@ -555,7 +360,7 @@ Scene read_scene(const config::Document& doc) {
   read_interactions(root, sc.model, mortar, sc.temperature_K.value_or(293.15));
   // Bond strengths at the scene's temperature (their decay from strength_temperature, Fig. 7).
   if (sc.temperature_K) sc.model.update_mortar(mortar, *sc.temperature_K);
-  read_particles(root, sc.model, base, sc.particles, sc.clumps, sc.fines_cutoff_m);
+  read_particles(root, base, sc);
   if (sc.speedup.fines_mass_scale != 1.0 && scale_fines(sc.speedup, sc.model.materials(), sc.particles) == 0) {
     root.section("speedup").fail("fines_below", fmt::format("no sphere of a scaled material has an aggregate diameter below {:g} mm; "
                                                             "lower fines_mass_scale to 1 or raise fines_below",

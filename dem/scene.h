@@ -59,6 +59,25 @@ struct OutputSettings {
   std::vector<std::int64_t> track;  // particle ids whose position, velocity and spin go into the history
 };
 
+// The digital sample a scene's particles were drawn from (a Table 5 sample or a user's mix), kept
+// for the run's summary and report.
+struct SampleBand {
+  double upper_m, lower_m;
+  long count;
+  double share;              // of the particles' aggregate volume [-]
+  std::size_t templates;     // library templates the band's grains were drawn from; 0: spheres
+  bool templates_in_band;    // they fall in the band (false: none did, the nearest sizes were taken)
+};
+struct SampleInfo {
+  std::string source;        // "Table 5 lab", or the mix's name
+  std::string mix_file;      // empty for Table 5
+  double coat_factor;
+  double fines_cutoff_m;     // the speed-up's cut-off (0: none)
+  std::string template_file; // empty: spheres
+  std::string template_pick; // "by_size" or "any"
+  std::vector<SampleBand> bands;
+};
+
 struct Scene {
   std::string name;
   std::filesystem::path file;
@@ -70,7 +89,8 @@ struct Scene {
   bool force_time_step = false;
   std::optional<double> step_fraction;  // time step as a fraction of the critical one
   SpeedUp speedup;
-  std::optional<double> fines_cutoff_m;  // a Table 5 sample's cut-off (bands at or below it in the mortar)
+  std::optional<double> fines_cutoff_m;  // a sample's cut-off (bands at or below it in the mortar)
+  std::optional<SampleInfo> sample;      // when the particles are a Table 5 sample or a mix's
   std::optional<GyratorySpec> gyratory;
   std::optional<RollerSpec> roller;
   std::vector<Stage> stages;

@@ -28,6 +28,7 @@ add_executable(pavetwin_tests
   test_burgers_fit.cpp
   test_dem_extremes.cpp
   test_sample_sizes.cpp
+  test_mixture.cpp
   test_evcm_plate.cpp
   test_cooling.cpp
   test_compaction.cpp

@@ -94,6 +94,27 @@ TEST_CASE("cli: tables writes the derived sizes", "[cli]") {
   if (f) std::fclose(f);
 }
 
+TEST_CASE("cli: generate --mix derives a user's mixture's sample, and names a bad file's key", "[cli][mix]") {
+  const std::string out = "/tmp/pavetwin_test_cli_mix";
+  const auto r = run("generate --mix " + std::string(PAVETWIN_TEST_DATA_DIR) + "/mixes/paper_pa.yaml --out " + out);
+  INFO(r.output);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Contains("porous asphalt") && Contains("air void 25.0 %"));
+  std::FILE* f = std::fopen((out + "/report.json").c_str(), "r");
+  CHECK(f != nullptr);
+  if (f) std::fclose(f);
+  const std::string bad = "/tmp/pavetwin_test_cli_mix_bad.yaml";
+  if (std::FILE* w = std::fopen(bad.c_str(), "w")) {
+    std::fputs("format: pavetwin-mix/1\ngradation: [{sieve: 16 mm, passing: 100 %}, {sieve: 8 mm, passing: 50 %}]\n"
+               "aggregate_density: 2650 kg/m^3\nbinder: {content: 5 %, density: 1030}\nparticles_from: 8 mm\n"
+               "specimen: {mould_diameter: 100 mm, mass: 1 kg}\n", w);
+    std::fclose(w);
+  }
+  const auto e = run("generate --mix " + bad);
+  CHECK(e.code == 1);
+  CHECK_THAT(e.output, Contains("binder.density") && Contains("kg/m^3"));
+}
+
 TEST_CASE("cli: fit-burgers on the bundled synthetic DSR curves prints Table 2", "[cli]") {
   const std::string out = "/tmp/pavetwin_test_cli_fit";
   const auto r = run(std::string("-q fit-burgers ") + PAVETWIN_TEST_DATA_DIR + "/dsr/synthetic_table2.csv --out " + out);

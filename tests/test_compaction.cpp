@@ -134,11 +134,11 @@ TEST_CASE("voids: voxel union of spheres converges to the exact volume, overlaps
 TEST_CASE("sample: a fraction of Table 5 and a fines cut-off keep the coated volume", "[compaction]") {
   const auto tables = paper::load_tables(paper::data_dir() / "paper");
   SampleSpec full;
-  const SampleSizes a = sample_sizes(tables.particles, full);
+  const SampleSizes a = sample_sizes(table5_bands(tables.particles, Sample::lab), full);
   SampleSpec quarter;
   quarter.fraction = 0.25;
   quarter.fines_cutoff_m = 5.6e-3;
-  const SampleSizes b = sample_sizes(tables.particles, quarter);
+  const SampleSizes b = sample_sizes(table5_bands(tables.particles, Sample::lab), quarter);
   REQUIRE(b.bands.size() == 4);  // the 5.6-2.0 mm band went into the mortar
   CHECK(b.bands[1].diameters_m.size() == 26);   // 104 / 4
   CHECK(b.bands[0].diameters_m.size() == 1);    // 3 / 4 rounds to 1
@@ -150,7 +150,7 @@ TEST_CASE("sample: a fraction of Table 5 and a fines cut-off keep the coated vol
   CHECK(a.bands.size() == 5);
   SampleSpec bad;
   bad.fines_cutoff_m = 0.03;
-  CHECK_THROWS_WITH(sample_sizes(tables.particles, bad), Contains("leaves no particle band"));
+  CHECK_THROWS_WITH(sample_sizes(table5_bands(tables.particles, Sample::lab), bad), Contains("leaves no particle band"));
 }
 
 TEST_CASE("speed-up: stiffness, density and time compression are applied where the scene says", "[compaction]") {

@@ -24,8 +24,7 @@ const paper::ParticleTable& table5() {
 TEST_CASE("sample: the lab sample has Table 5's counts and volumes per band", "[sample]") {
   for (const Sample which : {Sample::lab, Sample::field}) {
     SampleSpec spec;
-    spec.sample = which;
-    const SampleSizes s = sample_sizes(table5(), spec);
+    const SampleSizes s = sample_sizes(table5_bands(table5(), which), spec);
     REQUIRE(s.bands.size() == 5);
     long total = 0;
     for (const auto& b : s.bands) {
@@ -46,11 +45,11 @@ TEST_CASE("sample: the lab sample has Table 5's counts and volumes per band", "[
 
 TEST_CASE("sample: the loose lab sample is 33 % air at 61.23 mm, the text's lambda gives a little more", "[sample]") {
   const double mould = std::numbers::pi * 0.075 * 0.075 * 0.06123;
-  const SampleSizes derived = sample_sizes(table5(), SampleSpec{});
+  const SampleSizes derived = sample_sizes(table5_bands(table5(), Sample::lab), SampleSpec{});
   CHECK(1.0 - derived.coated_volume_m3() / mould == Approx(0.33).margin(0.01));
   SampleSpec text;
   text.coat_factor = 1.08736;
-  const SampleSizes s = sample_sizes(table5(), text);
+  const SampleSizes s = sample_sizes(table5_bands(table5(), Sample::lab), text);
   CHECK(s.coat_factor == 1.08736);
   CHECK(1.0 - s.coated_volume_m3() / mould == Approx(0.342).margin(0.002));
   CHECK(s.coated_radii_m().size() == 3054);
