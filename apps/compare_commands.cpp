@@ -64,6 +64,16 @@ nlohmann::json metrics_json(const compare::ProfileMetrics& m) {
 
 std::string pct(double v) { return fmt::format("{:.2f} %", 100 * v); }
 
+// The segmentation's core in words (summary.json's "core": a circle or cylinder in pixels, or none).
+std::string describe_core(const nlohmann::json& core) {
+  const std::string mode = core.value("mode", "none");
+  if (mode == "none" || !core.contains("r_px")) return "none: the whole frame is the specimen";
+  std::string s = fmt::format("{}: centre ({:.1f}, {:.1f}) px, radius {:.1f} px", mode, core["cx_px"].get<double>(), core["cy_px"].get<double>(),
+                              core["r_px"].get<double>());
+  if (core.value("inset_px", 0.0) > 0) s += fmt::format(", inset {:.1f} px", core["inset_px"].get<double>());
+  return s;
+}
+
 }  // namespace
 
 int run_compare(const CompareArgs& a) {
@@ -129,6 +139,52 @@ int run_compare(const CompareArgs& a) {
              lab.string(), sim.string(), pct(m_exact.mean_lab), pct(m_exact.mean_sim), pct(m_virtual.mean_sim), pct(m_exact.bias),
              pct(m_exact.rmse), m_exact.correlation);
   return 0;
+}
+
+// The digital sample: where its sizes came from (Table 5 or a mix), whether its bodies are spheres or
+// the scan's grains (and which templates each band drew), and the scan's gradation beside the
+// sample's (grains/gradation.csv, shares of the coarse volume per band).
+void add_sample_section(compare::HtmlReport& r, const nlohmann::json& sample, const std::string& grains) {
+  r.heading("The digital sample");
+  const bool templates = sample["shapes"] == "templates";
+  r.paragraph(fmt::format("Sizes from {}{}, coat factor {:.4f}{}. Bodies: {}.", sample["source"].get<std::string>(),
+                          sample["mix_file"].get<std::string>().empty() ? "" : " (" + sample["mix_file"].get<std::string>() + ")",
+                          sample["coat_factor"].get<double>(),
+                          sample["fines_cutoff_m"].get<double>() > 0
+                              ? fmt::format("; bands up to {:g} mm cut into the mortar (a speed-up)", sample["fines_cutoff_m"].get<double>() * 1e3)
+                              : "",
+                          templates ? fmt::format("clumps of the grains in {} (picked {}), each scaled to its drawn size and randomly "
+                                                  "oriented",
+                                                  sample["template_file"].get<std::string>(), sample["template_pick"].get<std::string>())
+                                    : "coated spheres"));
+  std::map<std::pair<long, long>, std::pair<double, long>> ct;  // band in um -> CT share, grains
+  if (!grains.empty() && std::filesystem::exists(std::filesystem::path(grains) / "gradation.csv")) {
+    const CsvTable g = CsvTable::load(std::filesystem::path(grains) / "gradation.csv");
+    for (std::size_t i = 0; i < g.rows(); ++i) {
+      ct[{std::lround(g.number(i, "upper", dims::length) * 1e6), std::lround(g.number(i, "lower", dims::length) * 1e6)}] = {
+          g.number(i, "ct_share_of_coarse", dims::none), static_cast<long>(g.number(i, "ct_grains", dims::none))};
+    }
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& b : sample["bands"]) {
+    const double up = b["upper_mm"].get<double>(), lo = b["lower_mm"].get<double>();
+    const auto it = ct.find({std::lround(up * 1e3), std::lround(lo * 1e3)});
+    std::vector<std::string> row{fmt::format("{:g}-{:g}", up, lo), fmt::format("{}", b["count"].get<long>()),
+                                 pct(b["share_of_particle_volume"].get<double>()),
+                                 it == ct.end() ? "-" : fmt::format("{} ({} grains)", pct(it->second.first), it->second.second)};
+    if (templates) {
+      row.push_back(fmt::format("{} {}", b["templates"].get<long>(), b["templates_in_band"].get<bool>() ? "of this size" : "nearest in size (none scanned in the band)"));
+    }
+    rows.push_back(row);
+  }
+  std::vector<std::string> head{"band [mm]", "bodies", "share of the sample's aggregate", "share in the scan (CT grains)"};
+  if (templates) head.push_back("templates drawn from");
+  r.table(head, rows);
+  if (!ct.empty()) {
+    r.paragraph("The scan's share is of the volume of its labelled grains of 2 mm and up, banded by volume-equivalent diameter (the "
+                "sample's share is over its own bands, which leave out any cut into the mortar); a small scan misses the largest sizes, "
+                "and touching grains that labelling did not split count as one larger grain.");
+  }
 }
 
 // The scan's grains as sphere clusters: the library's quality, and what the sphere budget costs on
@@ -276,7 +332,7 @@ int run_scan_report(const ReportArgs& a) {
   std::vector<std::vector<std::string>> settings{{"thresholds", labsum["thresholds"].dump()},
                                                  {"Otsu's own thresholds", labsum["otsu_thresholds"].dump()},
                                                  {"phase peaks", labsum["phase_peaks"].dump()},
-                                                 {"core", labsum["core"].dump()},
+                                                 {"core", describe_core(labsum["core"])},
                                                  {"denoising", labsum["denoise"].get<std::string>()}};
   if (labsum.contains("threshold_rules")) {
     std::vector<std::string> rules;
@@ -410,6 +466,7 @@ int run_report(const ReportArgs& a) {
     r.table({"temperature [C]", "gyrations to the target height"}, rows);
     r.paragraph("The paper: 5.3 times the gyrations from 150 to 100 C, 2.0 from 150 to 125 C, 2.7 from 125 to 100 C.");
   }
+  if (simsum.contains("sample")) add_sample_section(r, simsum["sample"], a.grains);
   if (!a.reconstruct.empty()) add_reconstruction_section(r, a.reconstruct);
   r.heading("CT slice and virtual slice at mid-height");
   std::vector<std::pair<std::filesystem::path, std::string>> pics;
@@ -430,7 +487,7 @@ int run_report(const ReportArgs& a) {
       {"mortar constants extrapolated", simsum["temperature_extrapolated"].get<bool>() ? "YES" : "no"},
       {"inertial number", simsum.contains("inertial_number") ? fmt::format("{:.2g}", simsum["inertial_number"].get<double>()) : "-"},
       {"lab thresholds", labsum["thresholds"].dump()},
-      {"lab core", labsum["core"].dump()},
+      {"lab core", describe_core(labsum["core"])},
       {"virtual scan voxel", fmt::format("{:.3g} mm", metrics["virtual_scan_voxel_m"].get<double>() * 1e3)}};
   for (const auto& n : a.notes) settings.push_back({"note", n});
   r.table({"setting", "value"}, settings);
@@ -512,6 +569,7 @@ void add_compare_commands(CLI::App& app, Outcome& outcome) {
   rep->add_option("--out", r->out, "the HTML file to write");
   rep->add_option("--lab-curve", r->lab_curve, "CSV of the lab compaction: gyration, height [mm]");
   rep->add_option("--temperature-study", r->temperature_study, "CSV of gyrations per temperature (bench/compaction)");
+  rep->add_option("--grains", r->grains, "output folder of `pavetwin grains` on the scan (its gradation beside the sample's)");
   rep->add_option("--reconstruct", r->reconstruct, "output folder of `pavetwin reconstruct` on the scan's labels (library.csv)");
   rep->callback([r, &outcome] { outcome.exit_code = run_report(*r); });
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -22,6 +23,8 @@
 #include "dem/insertion.h"
 #include "imaging/grains.h"
 #include "imaging/phantom.h"
+#include "imaging/phantom_packing.h"
+#include "reconstruct/shapes.h"
 #include "imaging/slice_stack.h"
 #include "imaging/uncertainty.h"
 #include "imaging/void_profile.h"
@@ -342,30 +345,73 @@ int run_phantom(const PhantomArgs& a) {
   o.surface_m = a.surface_mm * 1e-3;
   o.surface_amplitude_m = a.surface_amplitude_mm * 1e-3;
   o.seed = a.seed;
-  // A random packing in the specimen (dem's insertion of the cores without overlap; the coats may
-  // overlap, as mortar bridges do).
+  // A random packing in the specimen (dem's insertion of the cores' bounding spheres without overlap;
+  // the coats may overlap, as mortar bridges do). Irregular grains alternate rounded and crushed
+  // shapes, each of its own seed, scaled to the drawn volume-equivalent diameter.
   std::mt19937_64 rng(a.seed);
   std::uniform_real_distribution<double> u(a.dmin_mm, a.dmax_mm);
-  std::vector<double> radii;
-  for (int i = 0; i < a.count; ++i) radii.push_back(0.5e-3 * u(rng));
-  dem::InsertionRegion region;
-  region.shape = dem::InsertionRegion::Shape::cylinder;
-  region.centre = dem::Vec3(0.5 * o.width * o.voxel_m, 0.5 * o.height * o.voxel_m, 0.0);
-  region.radius_m = o.core_radius_m;
-  region.lo = dem::Vec3(0, 0, 0);
-  region.hi = dem::Vec3(0, 0, o.depth * o.voxel_m);
-  const auto centres = dem::insert_random(region, radii, a.seed);
+  const bool irregular = a.grains == "irregular";
+  std::vector<double> radii, equivalent;
+  std::vector<reconstruct::Shape> shapes;
+  std::vector<double> shape_max;  // the shape's largest radius (its radial function / this is in (0, 1])
+  for (int i = 0; i < a.count; ++i) {
+    const double r_eq = 0.5e-3 * u(rng);
+    equivalent.push_back(2.0 * r_eq);
+    if (!irregular) {
+      radii.push_back(r_eq);
+      continue;
+    }
+    const unsigned seed = static_cast<unsigned>(a.seed * 100003ULL + static_cast<unsigned long long>(i));
+    shapes.push_back(i % 2 ? reconstruct::crushed_shape(1.0, seed) : reconstruct::rounded_shape(1.0, seed));
+    // Largest radius and volume (4 pi / 3) <rho^3> over a Fibonacci lattice of directions.
+    double rmax = 0.0, mean_cube = 0.0;
+    constexpr int kDirections = 4000;
+    for (int k = 0; k < kDirections; ++k) {
+      const double z = 1.0 - (2.0 * k + 1.0) / kDirections, s = std::sqrt(1.0 - z * z), phi = k * std::numbers::pi * (3.0 - std::sqrt(5.0));
+      const double rho = shapes.back().radial({s * std::cos(phi), s * std::sin(phi), z});
+      rmax = std::max(rmax, rho);
+      mean_cube += rho * rho * rho / kDirections;
+    }
+    shape_max.push_back(rmax);
+    radii.push_back(r_eq * rmax / std::cbrt(mean_cube));  // the bounding radius of a grain of the drawn volume
+  }
+  std::vector<std::array<double, 3>> centres;
+  if (irregular) {
+    std::vector<imaging::StarGrain> grains;
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+      grains.push_back({radii[i], [shape = shapes[i], rmax = shape_max[i]](double x, double y, double z) { return shape.radial({x, y, z}) / rmax; }});
+    }
+    centres = imaging::pack_star_grains(grains, {0.5 * o.width * o.voxel_m, 0.5 * o.height * o.voxel_m, o.core_radius_m, 0.0, o.depth * o.voxel_m},
+                                        a.seed);
+  } else {
+    dem::InsertionRegion region;
+    region.shape = dem::InsertionRegion::Shape::cylinder;
+    region.centre = dem::Vec3(0.5 * o.width * o.voxel_m, 0.5 * o.height * o.voxel_m, 0.0);
+    region.radius_m = o.core_radius_m;
+    region.lo = dem::Vec3(0, 0, 0);
+    region.hi = dem::Vec3(0, 0, o.depth * o.voxel_m);
+    for (const auto& c : dem::insert_random(region, radii, a.seed)) centres.push_back({c.x(), c.y(), c.z()});
+  }
   std::vector<imaging::PhantomSphere> spheres;
   std::string csv = "x [mm],y [mm],z [mm],radius [mm],core_radius [mm]\n";
+  std::string truth = "grain,x [mm],y [mm],z [mm],shape,equivalent_diameter [mm],bounding_core_radius [mm],coat_factor\n";
   for (std::size_t i = 0; i < radii.size(); ++i) {
-    spheres.push_back({centres[i].x(), centres[i].y(), centres[i].z(), radii[i] * a.coat, radii[i]});
-    csv += fmt::format("{:.5f},{:.5f},{:.5f},{:.5f},{:.5f}\n", centres[i].x() * 1e3, centres[i].y() * 1e3, centres[i].z() * 1e3,
-                       radii[i] * a.coat * 1e3, radii[i] * 1e3);
+    const auto& c = centres[i];
+    imaging::PhantomSphere s{c[0], c[1], c[2], radii[i] * a.coat, radii[i], {}};
+    if (irregular) {
+      s.shape = [shape = shapes[i], rmax = shape_max[i]](double x, double y, double z) { return shape.radial({x, y, z}) / rmax; };
+    }
+    spheres.push_back(s);
+    csv += fmt::format("{:.5f},{:.5f},{:.5f},{:.5f},{:.5f}\n", c[0] * 1e3, c[1] * 1e3, c[2] * 1e3, radii[i] * a.coat * 1e3, radii[i] * 1e3);
+    truth += fmt::format("{},{:.5f},{:.5f},{:.5f},\"{}\",{:.5f},{:.5f},{}\n", i, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3,
+                         irregular ? shapes[i].name : "sphere", equivalent[i] * 1e3, radii[i] * 1e3, a.coat);
   }
   const imaging::PhantomTruth t = imaging::write_phantom(spheres, o, a.out);
-  write_file_atomically(std::filesystem::path(a.out) / "spheres.csv", csv);
-  fmt::print("{}: {} slices of {}x{} px at {} mm, {} spheres; true air void {:.2f} % (truth.csv)\n", a.out, o.depth, o.width,
-             o.height, o.voxel_m * 1e3, spheres.size(), 100 * t.total_void);
+  if (!irregular) write_file_atomically(std::filesystem::path(a.out) / "spheres.csv", csv);
+  write_file_atomically(std::filesystem::path(a.out) / "grains_truth.csv", truth);
+  fmt::print("{}: {} slices of {}x{} px at {} mm, {} {}; true air void {:.2f} % (truth.csv, grains_truth.csv)\n", a.out, o.depth,
+             o.width, o.height, o.voxel_m * 1e3, spheres.size(), irregular ? "irregular grains (rounded and crushed)" : "spheres",
+             100 * t.total_void);
   return 0;
 }
 
@@ -426,11 +472,14 @@ void add_imaging_commands(CLI::App& app, Outcome& outcome) {
   gr->callback([gs, &outcome] { outcome.exit_code = run_grains(*gs); });
 
   auto p = std::make_shared<PhantomArgs>();
-  CLI::App* ph = app.add_subcommand("phantom", "write a synthetic CT stack of a coated-sphere packing with its exact voids");
+  CLI::App* ph = app.add_subcommand("phantom", "write a synthetic CT stack of coated grains (spheres or irregular) with its exact voids");
   ph->add_option("--out", p->out, "output folder (slices, truth.csv, spheres.csv)");
   ph->add_option("--size", p->size, "WIDTH HEIGHT DEPTH in voxels")->expected(3);
   ph->add_option("--voxel", p->voxel, "voxel size with its unit");
-  ph->add_option("--count", p->count, "spheres");
+  ph->add_option("--count", p->count, "grains");
+  ph->add_option("--grains", p->grains, "spheres, or irregular (rounded and crushed grains, their shapes in grains_truth.csv)")
+      ->check(CLI::IsMember({"spheres", "irregular"}))
+      ->capture_default_str();
   ph->add_option("--min-diameter", p->dmin_mm, "aggregate core diameter range [mm]");
   ph->add_option("--max-diameter", p->dmax_mm, "[mm]");
   ph->add_option("--coat", p->coat, "mortar coat factor (coat radius / core radius)");

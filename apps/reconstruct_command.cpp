@@ -5,6 +5,7 @@
 // Meshes and shapes write quality.csv (one row per method and budget) and a template per row; a label
 // image writes a library (one method, one budget). Thin over reconstruct/.
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -69,11 +70,13 @@ reconstruct::Shape make_shape(const std::string& spec, double size_m) {
   if (name == "sphere") return reconstruct::sphere_shape(h);
   if (name == "ellipsoid") return reconstruct::ellipsoid_shape(h, 0.5 * h, 0.5 * h);
   if (name == "cube") return reconstruct::cube_shape(size_m);
+  if (name == "octahedron") return reconstruct::octahedron_shape(h);
+  if (name == "torus") return reconstruct::torus_shape(0.7 * h, 0.3 * h);
   if (name == "capsule") return reconstruct::capsule_shape(0.5 * h, 0.5 * h);
   if (name == "dumbbell") return reconstruct::dumbbell_shape(0.6 * h, 0.4 * h);
   if (name == "rounded") return reconstruct::rounded_shape(h / 1.3, seed);
   if (name == "crushed") return reconstruct::crushed_shape(h / 1.05, seed);
-  throw InputError(fmt::format("--shape: unknown shape '{}': use sphere, ellipsoid (2:1:1), cube, capsule, dumbbell, rounded[:SEED] or crushed[:SEED]", name));
+  throw InputError(fmt::format("--shape: unknown shape '{}': use sphere, ellipsoid (2:1:1), cube, octahedron, torus (ring 0.7, tube 0.3 of the half size), capsule, dumbbell, rounded[:SEED] or crushed[:SEED]", name));
 }
 
 bool is_label_image(const std::string& path) { return path.size() > 4 && path.substr(path.size() - 4) == ".vti"; }
@@ -128,8 +131,20 @@ int run_single(const ReconstructArgs& a, const std::vector<int>& budgets, const 
   } else {
     surface = rc::read_mesh(a.input);
     for (const auto& n : surface.notes) spdlog::warn("{}: {}", a.input, n);
+    // The file's coordinates in the unit given (STL and friends carry none).
+    const double unit_m = units::parse_quantity("1 " + a.mesh_units, units::dims::length);
+    for (auto& v : surface.vertices_m)
+      for (double& c : v) c *= unit_m;
     mass = rc::mesh_mass_properties(surface);  // from the surface itself, not from its voxels
     grain = rc::voxelize_mesh(surface, a.voxels_across);
+    // Aggregate grains are from about 0.06 mm (filler) to a few hundred mm (ballast): outside that,
+    // the unit is the likelier mistake.
+    const double d = std::cbrt(6.0 * mass.volume_m3 / std::numbers::pi);
+    if (d < 0.05e-3 || d > 0.3) {
+      spdlog::warn("{}: a grain {:.4g} mm across (volume-equivalent), implausible for aggregate (0.05-300 mm): are its coordinates in "
+                   "another unit than {}? give --mesh-units (mm, cm, um, m)",
+                   a.input, d * 1e3, a.mesh_units);
+    }
   }
   std::filesystem::create_directories(std::filesystem::path(a.out) / "templates");
   std::string csv = "source,method,budget,spheres,dice,volume_ratio,exact_volume_ratio,outside_fraction,mean_surface_deviation_per_diameter,"
@@ -175,13 +190,16 @@ void add_reconstruct_command(CLI::App& app, Outcome& outcome) {
   auto a = std::make_shared<ReconstructArgs>();
   CLI::App* sub = app.add_subcommand("reconstruct", "grains -> clusters of overlapping spheres (clump templates) with a measured shape error");
   sub->add_option("input", a->input, "label image from `pavetwin grains` (labels.vti), or a closed mesh (STL, OBJ, OFF, PLY)");
-  sub->add_option("--shape", a->shape, "a control shape instead: sphere, ellipsoid, cube, capsule, dumbbell, rounded[:SEED], crushed[:SEED]");
+  sub->add_option("--shape", a->shape, "a control shape instead: sphere, ellipsoid, cube, octahedron, torus, capsule, dumbbell, rounded[:SEED], crushed[:SEED]");
   sub->add_option("--size", a->size, "largest dimension of a --shape, with its unit")->capture_default_str();
   sub->add_option("--spheres", a->spheres, "sphere budget N, or several for meshes and shapes (20,50,200)")->capture_default_str();
   sub->add_option("--method", a->method, "greedy (distance ridge), medial (CGAL Voronoi poles), euclidean (plain baseline), or all")->capture_default_str();
   sub->add_option("--target-dice", a->target_dice, "stop adding spheres once the Dice overlap reaches this (0: use the budget)")->capture_default_str();
   sub->add_option("--min-radius", a->min_radius_voxels, "smallest sphere kept [voxels]")->capture_default_str();
   sub->add_option("--voxels-across", a->voxels_across, "voxels across a mesh or shape's largest dimension")->capture_default_str();
+  sub->add_option("--mesh-units", a->mesh_units, "the unit of a mesh's coordinates (m, mm, cm, um): STL, OBJ, OFF and PLY carry none")
+      ->check(CLI::IsMember({"m", "mm", "cm", "um"}))
+      ->capture_default_str();
   sub->add_option("--min-voxels", a->min_voxels, "labels: smaller grains are left out")->capture_default_str();
   sub->add_option("--max-grains", a->max_grains, "labels: only the largest this many grains (0: all)")->capture_default_str();
   sub->add_flag("--keep-cut", a->keep_cut, "labels: also grains cut by the image's edge");

@@ -69,6 +69,10 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
     ph.seed = static_cast<unsigned long long>(p.integer_or("seed", 1, Range::at_least(0)));
     ph.count = static_cast<int>(p.integer_or("count", 600, Range::closed(1, 1e7)));
     ph.noise = p.number_or("noise", 8.0, Range::non_negative());
+    ph.coat = p.number_or("coat", 1.25, Range{1.0, 2.0, false, false});
+    // A project's phantom stands for a scan of real aggregate: irregular grains unless it says spheres.
+    static constexpr std::array<std::string_view, 2> kGrains{"irregular", "spheres"};
+    ph.grains = p.choice_or("grains", kGrains, "irregular");
     ph.out = (out / "scan").string();
     seg.stack = ph.out;
     seg.glob = "slice_*.tif";
@@ -102,6 +106,9 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
   SimulateOptions so;
   so.scene = resolve(sim.string("scene")).string();
   so.threads = a.threads;
+  // The scan's reconstructed grains as the sample's clumps (by size), or the scene's own particles.
+  static constexpr std::array<std::string_view, 2> kSimGrains{"scan", "scene"};
+  const bool scan_grains = sim.choice_or("grains", kSimGrains, "scene") == "scan";
   CompareArgs ca;
   ca.bins = seg.bins;
   ca.voxel = fmt::format("{} m", cmp.quantity_or("voxel", dims::length, "0.25 mm", Range::positive()));
@@ -117,6 +124,10 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
     rec->target_dice = r->number_or("target_dice", 0.0, Range{0.0, 1.0, true, false});
     rec->input = (out / "grains" / "labels.vti").string();
     rec->out = (out / "reconstruct").string();
+  }
+  if (scan_grains) {
+    if (!rec) sim.fail("grains", "the scan's grains need a reconstruct section in the project (it builds their template library)");
+    so.grains = (std::filesystem::path(rec->out) / "library.json").string();
   }
   doc.finish();
   doc.write_resolved(out / (name + ".resolved.yaml"));
@@ -142,8 +153,14 @@ int run_project(const RunArgs& a, const GlobalOptions& global) {
   ra.out = (out / "report.html").string();
   ra.title = fmt::format("pavetwin: {}", name);
   ra.lab_curve = lab_curve;
-  if (phantom) ra.notes.push_back("The lab scan is a phantom (a synthetic CT of a random coated-sphere packing), not a real asphalt core.");
+  if (phantom) {
+    ra.notes.push_back(ph.grains == "irregular"
+                           ? "The lab scan is a phantom (a synthetic CT of randomly packed coated grains, rounded and crushed; their true shapes "
+                             "in scan/grains_truth.csv), not a real asphalt core."
+                           : "The lab scan is a phantom (a synthetic CT of a random coated-sphere packing), not a real asphalt core.");
+  }
   if (rec) ra.reconstruct = rec->out;
+  ra.grains = gr.out;
   run_report(ra);
   fmt::print("run '{}': report {}\n", name, ra.out);
   return 0;

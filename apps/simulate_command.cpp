@@ -64,12 +64,34 @@ nlohmann::json mortar_summary(const dem::Scene& scene) {
   return nullptr;
 }
 
+// The digital sample (Table 5 or a mix, spheres or a library's grains), per band.
+nlohmann::json sample_summary(const dem::SampleInfo& s) {
+  nlohmann::json j = {{"source", s.source},
+                      {"mix_file", s.mix_file},
+                      {"coat_factor", s.coat_factor},
+                      {"fines_cutoff_m", s.fines_cutoff_m},
+                      {"shapes", s.template_file.empty() ? "spheres" : "templates"},
+                      {"template_file", s.template_file},
+                      {"template_pick", s.template_pick}};
+  for (const auto& b : s.bands) {
+    j["bands"].push_back({{"upper_mm", b.upper_m * 1e3},
+                          {"lower_mm", b.lower_m * 1e3},
+                          {"count", b.count},
+                          {"share_of_particle_volume", b.share},
+                          {"templates", b.templates},
+                          {"templates_in_band", b.templates_in_band}});
+  }
+  return j;
+}
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const auto doc = config::Document::load(opt.scene);
-  const dem::Scene scene = dem::read_scene(doc);
+  dem::SceneOverrides overrides;
+  overrides.sample_grains = opt.grains;
+  const dem::Scene scene = dem::read_scene(doc, overrides);
   dem::RunOptions ro;
   ro.resume = opt.resume;
   ro.progress = !global.quiet;
@@ -106,6 +128,7 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   j["finished"] = s.finished;
   // Speed-ups bought (PHYSICS.md §9), repeated in every output of the run.
   if (scene.fines_cutoff_m) j["fines_cutoff_m"] = *scene.fines_cutoff_m;
+  if (scene.sample) j["sample"] = sample_summary(*scene.sample);
   j["speedup"] = {{"stiffness_scale", scene.speedup.stiffness_scale},
                   {"density_scale", scene.speedup.density_scale},
                   {"time_compression", scene.speedup.time_compression},
@@ -152,6 +175,9 @@ void add_simulate_command(CLI::App& app, const GlobalOptions& global, Outcome& o
   sub->add_option("--out", opt->out, "output folder (default: the scene's output.folder)");
   sub->add_flag("--resume", opt->resume, "continue from the output folder's checkpoint.bin");
   sub->add_option("--threads", opt->threads, "OpenMP threads (default: all cores)");
+  sub->add_option("--grains", opt->grains, "a template library (pavetwin reconstruct's library.json) whose grains make the scene's "
+                                           "Table 5 or mix sample, by size")
+      ->check(CLI::ExistingFile);
   sub->add_option("--max-steps", opt->max_steps, "stop after this many steps without a final checkpoint (for tests)");
   sub->callback([opt, &global, &outcome] { outcome.exit_code = run_simulate(*opt, global); });
 }

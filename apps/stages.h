@@ -33,6 +33,7 @@ int run_grains(const SegmentArgs& a);
 
 struct PhantomArgs {
   std::string out = "out/phantom", voxel = "0.5 mm";
+  std::string grains = "spheres";  // or "irregular": crushed and rounded grains (reconstruct/shapes.h)
   std::vector<int> size{200, 200, 60};
   int count = 600, bits = 8, subsamples = 3;
   double dmin_mm = 3.0, dmax_mm = 8.0, coat = 1.25, noise = 8.0, blur = 0.7, beam = 0.0, ring_gap_mm = 0.0;
@@ -48,6 +49,7 @@ struct SimulateOptions {
   bool resume = false;
   int threads = 0;
   long long max_steps = 0;
+  std::string grains;  // a template library for the scene's sample (dem::SceneOverrides::sample_grains)
 };
 int run_simulate(const SimulateOptions& opt, const GlobalOptions& global);
 
@@ -60,6 +62,7 @@ int run_compare(const CompareArgs& a);
 // `pavetwin reconstruct`: a label image to a template library, or a mesh / control shape to templates.
 struct ReconstructArgs {
   std::string input, shape, spheres = "20", method = "greedy", size = "10 mm", out = "out/reconstruct";
+  std::string mesh_units = "m";  // the unit of a mesh's coordinates
   double target_dice = 0, min_radius_voxels = 1.0;
   int voxels_across = 100, max_grains = 0;
   long min_voxels = 27;
@@ -72,6 +75,7 @@ struct ReportArgs {
   std::string lab_curve;          // optional CSV: gyration, height [mm] of the lab compaction
   std::string temperature_study;  // optional CSV: temperature [C], gyrations (bench/compaction)
   std::string reconstruct;         // optional: output folder of `pavetwin reconstruct` on the scan's grains
+  std::string grains;              // optional: output folder of `pavetwin grains` on the scan (gradation.csv)
   std::vector<std::string> notes;  // extra lines for the settings section
 };
 int run_report(const ReportArgs& a);

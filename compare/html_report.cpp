@@ -80,7 +80,11 @@ std::string svg_chart(const Chart& c, int W, int H) {
   const double h0 = c.swap_axes ? y0 : x0, h1 = c.swap_axes ? y1 : x1, v0 = c.swap_axes ? x0 : y0, v1 = c.swap_axes ? x1 : y1;
   auto px = [&](double h) { return ml + (h - h0) / (h1 - h0) * (W - ml - mr); };
   auto py = [&](double v) { return H - mb - (v - v0) / (v1 - v0) * (H - mt - mb); };
-  std::string s = fmt::format(R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {} {}" width="{}" height="{}" role="img">)", W, H, W, H);
+  // The legend sits below the chart, a row per series, so that no name runs over the data or out of
+  // the picture however long it is.
+  const int total_h = H + 16 * static_cast<int>(c.series.size()) + 6;
+  std::string s = fmt::format(R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {} {}" width="{}" height="{}" role="img">)", W, total_h, W,
+                              total_h);
   s += fmt::format(R"(<text x="{}" y="20" font-size="15" font-weight="bold">{}</text>)", ml, escape(c.title));
   s += fmt::format(R"(<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#888"/>)", ml, mt, W - ml - mr, H - mt - mb);
   const bool log_h = c.log_x && !c.swap_axes, log_v = c.log_x && c.swap_axes;
@@ -114,10 +118,9 @@ std::string svg_chart(const Chart& c, int W, int H) {
     for (std::size_t i = 0; i < se.x.size(); ++i) pts += point(i, se.y[i]) + " ";
     s += fmt::format(R"(<polyline points="{}" fill="none" stroke="{}" stroke-width="2"{}/>)", pts, se.colour,
                      se.dashed ? R"( stroke-dasharray="6 4")" : "");
-    const double ly = mt + 16 + 16 * legend++;
+    const double ly = H + 10 + 16 * legend++;
     s += fmt::format(R"(<line x1="{0}" y1="{1}" x2="{2}" y2="{1}" stroke="{3}" stroke-width="2"{4}/><text x="{5}" y="{6}" font-size="12">{7}</text>)",
-                     W - mr - 190, ly, W - mr - 165, se.colour, se.dashed ? R"( stroke-dasharray="6 4")" : "", W - mr - 160, ly + 4,
-                     escape(se.name));
+                     ml, ly, ml + 25, se.colour, se.dashed ? R"( stroke-dasharray="6 4")" : "", ml + 30, ly + 4, escape(se.name));
   }
   return s + "</svg>";
 }

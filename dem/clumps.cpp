@@ -32,7 +32,8 @@ ClumpTemplate ClumpTemplate::scaled(double f) const {
 
 ClumpTemplate ClumpTemplate::coated(double lambda) const {
   ClumpTemplate t = *this;
-  for (auto& r : t.radii_m) r *= lambda;
+  const double film = coat_thickness_m(lambda);
+  for (auto& r : t.radii_m) r += film;
   t.volume_m3 *= lambda * lambda * lambda;
   t.inertia_per_density_m5 *= std::pow(lambda, 5);
   return t;

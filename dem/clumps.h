@@ -32,10 +32,13 @@ struct ClumpTemplate {
   double equivalent_diameter() const;
   // The template scaled by a length factor (volume x f^3, inertia x f^5).
   ClumpTemplate scaled(double factor) const;
-  // The grain coated with mortar as a sphere is (PHYSICS.md §1): every sphere's radius x lambda about
-  // its own centre; the volume and moments those of the grain scaled by lambda (x lambda^3, x lambda^5),
-  // the coat taken at the grain's density as for coated spheres.
+  // The grain coated with mortar (PHYSICS.md §1): a film of the thickness a sphere of the grain's
+  // equivalent diameter gets from lambda, t = (lambda - 1) d_eq / 2, added to every member sphere's
+  // radius (the union dilated by t, so small member spheres are not coated less than large ones); the
+  // volume and moments those of the grain scaled by lambda (x lambda^3, x lambda^5), the coat taken at
+  // the grain's density as for coated spheres. Member cores are the radii less t.
   ClumpTemplate coated(double lambda) const;
+  double coat_thickness_m(double lambda) const { return (lambda - 1.0) * 0.5 * equivalent_diameter(); }
 };
 
 // Reads a template file (JSON, format "pavetwin-clump-template/1", docs/formats.md); errors name the

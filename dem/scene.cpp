@@ -323,7 +323,7 @@ void read_particle_file(const std::filesystem::path& file, std::optional<std::ui
   if (t.rows() == 0) throw InputError(fmt::format("{}: no spheres in the file", t.name()));
 }
 
-Scene read_scene(const config::Document& doc) {
+Scene read_scene(const config::Document& doc, const SceneOverrides& overrides) {
   const Section root = doc.root();
   Scene sc;
   sc.file = doc.name();
@@ -360,7 +360,11 @@ Scene read_scene(const config::Document& doc) {
   read_interactions(root, sc.model, mortar, sc.temperature_K.value_or(293.15));
   // Bond strengths at the scene's temperature (their decay from strength_temperature, Fig. 7).
   if (sc.temperature_K) sc.model.update_mortar(mortar, *sc.temperature_K);
-  read_particles(root, base, sc);
+  read_particles(root, base, overrides, sc);
+  if (!overrides.sample_grains.empty() && !sc.sample) {
+    root.section("particles").fail("table5", "grains from a library were asked for, but the particles are no Table 5 or mix sample: "
+                                             "give the scene's particles a table5 or mix section");
+  }
   if (sc.speedup.fines_mass_scale != 1.0 && scale_fines(sc.speedup, sc.model.materials(), sc.particles) == 0) {
     root.section("speedup").fail("fines_below", fmt::format("no sphere of a scaled material has an aggregate diameter below {:g} mm; "
                                                             "lower fines_mass_scale to 1 or raise fines_below",

@@ -102,9 +102,16 @@ struct Scene {
   bool temperature_extrapolated = false;  // some stage runs outside the table (warned in outputs)
 };
 
+// What a caller may set in place of the scene file's own keys.
+struct SceneOverrides {
+  // A template library (a scan's grains, `pavetwin reconstruct`) for the scene's Table 5 or mix
+  // sample, in place of its `template` key (`simulate --grains`, a project's `simulate.grains`).
+  std::filesystem::path sample_grains;
+};
+
 // Reads and validates a scene; relative paths in it are resolved against the scene's folder.
 // The Document is kept by the caller to write the resolved file next to the outputs.
-Scene read_scene(const config::Document& doc);
+Scene read_scene(const config::Document& doc, const SceneOverrides& overrides = {});
 
 // Reads spheres from a CSV with columns x, y, z, radius (units in brackets, or the `_m` suffix of
 // the shared benchmark beds) and, optionally, vx, vy, vz [velocity], wx, wy, wz [angular velocity],

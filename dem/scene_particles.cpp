@@ -68,11 +68,12 @@ std::filesystem::path path_at(const Section& s, std::string_view key, const std:
 // The templates a section's `template` key names (a file or a library; none without the key), kept
 // alive in `store`.
 std::vector<const ClumpTemplate*> templates_of(const Section& s, const std::filesystem::path& base,
-                                               std::vector<std::unique_ptr<ClumpTemplate>>& store) {
+                                               std::vector<std::unique_ptr<ClumpTemplate>>& store,
+                                               const std::filesystem::path& instead = {}) {
   std::vector<const ClumpTemplate*> out;
-  if (!s.has("template")) return out;
+  if (!s.has("template") && instead.empty()) return out;
   try {
-    for (auto& t : load_clump_templates(path_at(s, "template", base))) {
+    for (auto& t : load_clump_templates(instead.empty() ? path_at(s, "template", base) : instead)) {
       store.push_back(std::make_unique<ClumpTemplate>(std::move(t)));
       out.push_back(store.back().get());
     }
@@ -152,8 +153,8 @@ BandTable read_sample_bands(const Section& s, bool mix, const std::filesystem::p
 }
 
 // The bodies of a Table 5 or mix sample: exact counts and volumes per band, coated by lambda.
-void add_sample(const Section& s, bool mix, const std::filesystem::path& base, std::uint64_t seed, std::mt19937_64& rng,
-                Scene& sc, std::vector<Body>& bodies, std::vector<std::unique_ptr<ClumpTemplate>>& store) {
+void add_sample(const Section& s, bool mix, const std::filesystem::path& base, const std::filesystem::path& grains, std::uint64_t seed,
+                std::mt19937_64& rng, Scene& sc, std::vector<Body>& bodies, std::vector<std::unique_ptr<ClumpTemplate>>& store) {
   SampleInfo info;
   const BandTable table = read_sample_bands(s, mix, base, info);
   SampleSpec spec;
@@ -177,10 +178,10 @@ void add_sample(const Section& s, bool mix, const std::filesystem::path& base, s
     info.bands.push_back({b.upper_m, b.lower_m, static_cast<long>(b.diameters_m.size()), b.volume_m3 / total_m3, 0, false});
   }
   // Spheres, or grains of a template library (a scan's, `pavetwin reconstruct`).
-  const std::vector<const ClumpTemplate*> library = templates_of(s, base, store);
+  const std::vector<const ClumpTemplate*> library = templates_of(s, base, store, grains);
   static constexpr std::array<std::string_view, 2> kPicks{"by_size", "any"};
   if (!library.empty()) {
-    info.template_file = path_at(s, "template", base).string();
+    info.template_file = grains.empty() ? path_at(s, "template", base).string() : grains.string();
     info.template_pick = s.choice_or("template_pick", kPicks, "by_size");
   } else if (s.has("template_pick")) {
     s.fail("template_pick", "picks among a library's templates: name one with template");
@@ -266,7 +267,7 @@ void read_sphere_list(const Section& ps, const ContactModel& model, Particles& o
 
 }  // namespace
 
-void read_particles(const Section& root, const std::filesystem::path& base, Scene& sc) {
+void read_particles(const Section& root, const std::filesystem::path& base, const SceneOverrides& overrides, Scene& sc) {
   const ContactModel& model = sc.model;
   Particles& out = sc.particles;
   const Section ps = root.section("particles");
@@ -302,8 +303,8 @@ void read_particles(const Section& root, const std::filesystem::path& base, Scen
   std::mt19937_64 rng(seed);
   std::vector<Body> bodies;
   std::vector<std::unique_ptr<ClumpTemplate>> templates;
-  if (const auto t5 = ps.optional_section("table5")) add_sample(*t5, false, base, seed, rng, sc, bodies, templates);
-  if (const auto mix = ps.optional_section("mix")) add_sample(*mix, true, base, seed, rng, sc, bodies, templates);
+  if (const auto t5 = ps.optional_section("table5")) add_sample(*t5, false, base, overrides.sample_grains, seed, rng, sc, bodies, templates);
+  if (const auto mix = ps.optional_section("mix")) add_sample(*mix, true, base, overrides.sample_grains, seed, rng, sc, bodies, templates);
   for (const auto& g : ps.sections("groups")) add_group(g, base, rng, model, bodies, templates);
   std::vector<double> radii;
   for (const auto& b : bodies) radii.push_back(b.radius);
@@ -323,10 +324,11 @@ void read_particles(const Section& root, const std::filesystem::path& base, Scen
       if (b.coat != 1.0) out.set_core(slot, b.radius / b.coat);
     } else {
       const std::size_t first = out.size();
-      add_clump(out, sc.clumps, b.shape->scaled(b.scale).coated(b.coat), centres[i], random_orientation(rng), density, b.material,
-                b.velocity);
+      const ClumpTemplate grain = b.shape->scaled(b.scale);
+      add_clump(out, sc.clumps, grain.coated(b.coat), centres[i], random_orientation(rng), density, b.material, b.velocity);
       if (b.coat != 1.0) {
-        for (std::size_t slot = first; slot < out.size(); ++slot) out.set_core(slot, out.radius[slot] / b.coat);
+        const double film = grain.coat_thickness_m(b.coat);
+        for (std::size_t slot = first; slot < out.size(); ++slot) out.set_core(slot, out.radius[slot] - film);
       }
     }
   }

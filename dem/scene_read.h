@@ -19,7 +19,7 @@ std::uint16_t material_at(const ContactModel& model, const config::Section& s, s
 
 // The scene's `particles` section: a file, a list, a Table 5 sample, a mix's sample or groups of
 // sizes, inserted at random in its region (spheres, or clumps of templates). Sets sc.particles,
-// sc.clumps, sc.fines_cutoff_m and sc.sample.
-void read_particles(const config::Section& root, const std::filesystem::path& base, Scene& sc);
+// sc.clumps, sc.fines_cutoff_m and sc.sample; a sample's grains come from overrides.sample_grains when set.
+void read_particles(const config::Section& root, const std::filesystem::path& base, const SceneOverrides& overrides, Scene& sc);
 
 }  // namespace pavetwin::dem

@@ -19,6 +19,7 @@ add_library(twin_imaging
   grains.cpp
   labels_vti.cpp
   phantom.cpp
+  phantom_packing.cpp
   slice_stack.cpp
   thresholds.cpp
   uncertainty.cpp

@@ -62,7 +62,16 @@ PhantomTruth write_phantom(const std::vector<PhantomSphere>& spheres, const Phan
             const double dx = (i + 0.5) * h - s->x_m;
             const double d2 = dx * dx + dy * dy;
             auto& p = phase[static_cast<std::size_t>(j) * W + i];
-            if (ra2 > 0 && d2 <= ra2) {
+            if (s->shape) {
+              const double l = std::sqrt(d2 + dz * dz);
+              if (l > s->radius_m) continue;
+              const double f = l > 0 ? s->shape(dx / l, dy / l, dz / l) : 1.0;
+              if (l <= s->core_m * f) {
+                p = 2;
+              } else if (l <= s->radius_m * f && p == 0) {
+                p = 1;
+              }
+            } else if (ra2 > 0 && d2 <= ra2) {
               p = 2;
             } else if (d2 <= rc * rc && p == 0) {
               p = 1;

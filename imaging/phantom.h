@@ -1,4 +1,4 @@
-// Synthetic CT stacks of a sphere packing with known phases: the ground truth for the imaging tests
+// Synthetic CT stacks of a packing of coated grains (spheres, or star-shaped irregular grains) with known phases: the ground truth for the imaging tests
 // and a sample stack until a real asphalt scan ships. Each sphere is an aggregate core of radius
 // `core_m` inside a mortar coat of radius `radius_m`; everything else inside the specimen cylinder
 // is air void; outside it is air (and, optionally, a container ring separated by an air gap).
@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 namespace pavetwin::imaging {
@@ -23,6 +24,10 @@ struct PhantomSphere {
   double x_m, y_m, z_m;
   double radius_m;  // the coat (mortar) radius
   double core_m;    // the aggregate core radius (<= radius_m)
+  // An irregular grain instead of a sphere: its radius along a unit direction (ux, uy, uz) as a
+  // fraction in (0, 1] of the radii above, so the core is |d| <= core_m f(u) and the coat the grain
+  // dilated about its centre, |d| <= radius_m f(u). Empty: a sphere.
+  std::function<double(double, double, double)> shape;
 };
 
 struct PhantomOptions {

@@ -10,6 +10,7 @@ add_library(twin_reconstruct
   grain_library.cpp
   medial_axis.cpp
   mesh_mass_properties.cpp
+  row_overlap.cpp
   shapes.cpp
   sphere_cluster.cpp
   surface_mesh_cgal.cpp

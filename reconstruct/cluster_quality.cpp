@@ -8,6 +8,7 @@
 
 #include "common/errors.h"
 #include "reconstruct/ball_cover.h"
+#include "reconstruct/row_overlap.h"
 
 namespace pavetwin::reconstruct {
 
@@ -82,7 +83,7 @@ ClusterQuality measure_quality(const VoxelGrain& grain_in, const MassProperties&
     b.r = c.radii_m[i] / g.voxel_m;
     cover.add(b);
   }
-  q.dice = cover.dice();
+  q.dice = row_overlap(surface ? row_truth(*surface, 0.5 * grain_in.voxel_m) : row_truth(grain_in), c.centres_m, c.radii_m).dice();
   q.outside_fraction = cover.union_voxels() > 0 ? 1.0 - static_cast<double>(cover.overlap_voxels()) / static_cast<double>(cover.union_voxels()) : 0.0;
   const MassProperties cm = cluster_mass_properties(c, 0.5 * g.voxel_m);
   q.volume_ratio = cm.volume_m3 / gm.volume_m3;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -42,6 +43,22 @@ Shape cube_shape(double e) {
   return {fmt::format("cube {:.4g}", e), [h](const Vec3d& p) { return std::abs(p[0]) <= h && std::abs(p[1]) <= h && std::abs(p[2]) <= h; }, {h, h, h}, e * e * e};
 }
 
+Shape octahedron_shape(double a) {
+  return {fmt::format("octahedron {:.4g}", a), [a](const Vec3d& p) { return std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) <= a; }, {a, a, a},
+          4.0 / 3.0 * a * a * a};
+}
+
+Shape torus_shape(double R, double r) {
+  if (!(r < R)) throw InputError(fmt::format("torus: the tube radius {} must be below the ring radius {}", r, R));
+  return {fmt::format("torus R={:.4g} r={:.4g}", R, r),
+          [R, r](const Vec3d& p) {
+            const double q = std::sqrt(p[0] * p[0] + p[1] * p[1]) - R;
+            return q * q + p[2] * p[2] <= r * r;
+          },
+          {R + r, R + r, r},
+          2.0 * kPi * kPi * R * r * r};
+}
+
 Shape capsule_shape(double r, double l) {
   return {fmt::format("capsule r={:.4g} half-length={:.4g}", r, l),
           [r, l](const Vec3d& p) {
@@ -74,17 +91,20 @@ Shape rounded_shape(double radius, unsigned seed) {
   for (int k = 0; k < 6; ++k) waves.push_back({random_unit(rng), f(rng), phase(rng), w(rng)});
   double rmax = radius;
   for (const auto& wv : waves) rmax += radius * wv.w;
+  auto radial = [radius, waves](const Vec3d& u) {
+    double r = 1.0;
+    for (const auto& wv : waves) r += wv.w * std::cos(wv.f * dot(u, wv.d) * kPi + wv.phi);
+    return radius * r;
+  };
   return {fmt::format("rounded R={:.4g} seed={}", radius, seed),
-          [radius, waves](const Vec3d& p) {
+          [radial](const Vec3d& p) {
             const double l = std::sqrt(dot(p, p));
             if (l == 0) return true;
-            const Vec3d u{p[0] / l, p[1] / l, p[2] / l};
-            double r = 1.0;
-            for (const auto& wv : waves) r += wv.w * std::cos(wv.f * dot(u, wv.d) * kPi + wv.phi);
-            return l <= radius * r;
+            return l <= radial({p[0] / l, p[1] / l, p[2] / l});
           },
           {rmax, rmax, rmax},
-          0.0};
+          0.0,
+          radial};
 }
 
 Shape crushed_shape(double radius, unsigned seed, int faces) {
@@ -104,6 +124,15 @@ Shape crushed_shape(double radius, unsigned seed, int faces) {
       n[static_cast<std::size_t>(k)] = s;
       planes.push_back({n, 1.05 * ax[static_cast<std::size_t>(k)]});
     }
+  // The polyhedron holds the origin; along u it ends at the nearest plane it faces.
+  auto radial = [planes](const Vec3d& u) {
+    double r = std::numeric_limits<double>::infinity();
+    for (const auto& [n, h] : planes) {
+      const double c = dot(n, u);
+      if (c > 0) r = std::min(r, h / c);
+    }
+    return r;
+  };
   return {fmt::format("crushed R={:.4g} seed={} faces={}", radius, seed, faces),
           [planes](const Vec3d& p) {
             for (const auto& [n, h] : planes)
@@ -111,7 +140,8 @@ Shape crushed_shape(double radius, unsigned seed, int faces) {
             return true;
           },
           {1.05 * ax[0], 1.05 * ax[1], 1.05 * ax[2]},
-          0.0};
+          0.0,
+          radial};
 }
 
 VoxelGrain voxelize(const Shape& s, int voxels_across, int margin, double unit_m) {

@@ -1,5 +1,5 @@
-// Analytic grain shapes for controls, tests and benches: the sphere, ellipsoid, cube, capsule and
-// two-sphere dumbbell with their exact volumes, and two families of irregular grains drawn from a
+// Analytic grain shapes for controls, tests and benches: the sphere, ellipsoid, cube, octahedron,
+// torus, capsule and two-sphere dumbbell with their exact volumes, and two families of irregular grains drawn from a
 // seed: smooth star-shaped "rounded" pebbles and convex "crushed" polyhedra (random planes tangent
 // to a 1 : 0.8 : 0.6 ellipsoid, like crushed aggregate). Each is voxelised at a chosen number of
 // voxels across its largest dimension (a voxel is inside when its centre is), with a margin.
@@ -17,11 +17,16 @@ struct Shape {
   std::function<bool(const Vec3d&)> inside;  // point in shape units, centred near the origin
   Vec3d half_extent{};                       // a box about the origin that holds the shape
   double exact_volume = 0;                   // 0 when there is no closed form
+  // For a shape star-shaped about the origin (the rounded and crushed grains): its radius along a
+  // unit direction, in shape units; empty otherwise. (A phantom scan draws grains by it.)
+  std::function<double(const Vec3d&)> radial;
 };
 
 Shape sphere_shape(double radius);
 Shape ellipsoid_shape(double a, double b, double c);
 Shape cube_shape(double edge);
+Shape octahedron_shape(double half_diagonal);                     // |x| + |y| + |z| <= a
+Shape torus_shape(double ring_radius, double tube_radius);        // about z
 Shape capsule_shape(double radius, double half_length);          // cylinder of 2 half_length with hemispherical caps, along z
 Shape dumbbell_shape(double radius, double half_distance);        // two spheres whose centres are 2 half_distance apart, along z
 Shape rounded_shape(double radius, unsigned seed);                // smooth star-shaped pebble, mean radius `radius`

@@ -14,7 +14,9 @@
 #include "common/errors.h"
 #include "imaging/grains.h"
 #include "reconstruct/ball_cover.h"
+#include "reconstruct/cluster_quality.h"
 #include "reconstruct/medial_axis.h"
+#include "reconstruct/row_overlap.h"
 
 namespace pavetwin::reconstruct {
 namespace {
@@ -82,9 +84,11 @@ bool climb(BallCover& cover, Ball& b, double h) {
   return moved;
 }
 
-// Refines the balls in steps of 1, 1/2 and 1/4 voxel until no move raises the overlap (or `rounds` sweeps).
-void refine(BallCover& cover, std::span<Ball> balls, int rounds) {
-  for (double h : {1.0, 0.5, 0.25}) {
+// Refines the balls by hill climbing, from a step of a fiftieth of the grain's size (at least a voxel)
+// halving down to a quarter voxel, until no move raises the overlap (or `rounds` sweeps per step):
+// steps relative to the grain reach as far on a fine grid as on a coarse one.
+void refine(BallCover& cover, std::span<Ball> balls, int rounds, double size_voxels) {
+  for (double h = std::max(1.0, size_voxels / 50.0); h >= std::max(0.25, size_voxels / 200.0) - 1e-9; h *= 0.5) {
     for (int round = 0; round < rounds; ++round) {
       bool moved = false;
       for (Ball& b : balls) moved = climb(cover, b, h) || moved;
@@ -105,7 +109,7 @@ int gain_stride(double r) { return std::max(1, static_cast<int>(r / 5.0)); }
 // Lazy greedy set cover: a ball's gain only falls as the cover grows, so a stale gain bounds the
 // present one and only the top of the queue is recomputed (estimated on a lattice; the winner's exact
 // gain decides).
-std::vector<Ball> select_cover(BallCover& cover, const std::vector<Ball>& cand, const ClusterOptions& o, std::vector<std::string>& notes) {
+std::vector<Ball> select_cover(BallCover& cover, const std::vector<Ball>& cand, const ClusterOptions& o) {
   struct Entry {
     double gain;
     std::size_t idx;
@@ -117,10 +121,6 @@ std::vector<Ball> select_cover(BallCover& cover, const std::vector<Ball>& cand, 
   std::vector<Ball> chosen;
   int step = 0;
   while (!pq.empty() && static_cast<int>(chosen.size()) < o.max_spheres) {
-    if (o.target_dice > 0 && cover.dice() >= o.target_dice) {
-      notes.push_back(fmt::format("the Dice target {} was reached with {} spheres", o.target_dice, chosen.size()));
-      break;
-    }
     Entry e = pq.top();
     pq.pop();
     const Ball& b = cand[e.idx];
@@ -182,6 +182,48 @@ std::vector<Ball> euclidean_baseline(const VoxelGrain& g, const std::vector<floa
   return out;
 }
 
+// The union's volume in voxels (exact along x, rows a quarter voxel apart).
+double union_voxels(const VoxelGrain& g, const std::vector<Ball>& balls) {
+  SphereCluster c;
+  for (const Ball& b : balls) {
+    c.centres_m.push_back(b.c);
+    c.radii_m.push_back(b.r);
+  }
+  return cluster_mass_properties(c, 0.25).volume_m3;
+}
+
+// Grows (or shrinks) every radius by one delta so that the union holds the grain's voxel volume:
+// inscribed balls leave the cusps between them empty, so a refined cluster falls short of its grain
+// (an ellipsoid by 1 %, a torus by 2-3 % at 100 voxels across) while its template carries the grain's
+// mass. Bisection on delta in [-1/2, 2 + a fiftieth of the grain's extent] voxels, to 1/1000 of a voxel.
+void match_volume(const VoxelGrain& g, std::vector<Ball>& balls, double size_voxels) {
+  if (balls.empty()) return;
+  const double target = static_cast<double>(g.voxels());
+  auto grown = [&](double d) {
+    std::vector<Ball> b = balls;
+    for (Ball& x : b) x.r = std::max(0.5, x.r + d);
+    return b;
+  };
+  double lo = -0.5, hi = 2.0 + 0.02 * size_voxels;
+  if (union_voxels(g, grown(hi)) < target || union_voxels(g, grown(lo)) > target) return;  // out of reach: leave it
+  while (hi - lo > 1e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (union_voxels(g, grown(mid)) < target ? lo : hi) = mid;
+  }
+  balls = grown(0.5 * (lo + hi));
+}
+
+// The balls' overlap with the grain's rows, scored as the quality scores it (row_overlap.h).
+double dice_of(const VoxelGrain& g, const RowTruth& truth, const std::vector<Ball>& balls) {
+  std::vector<Vec3d> c;
+  std::vector<double> r;
+  for (const Ball& b : balls) {
+    c.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
+    r.push_back(b.r * g.voxel_m);
+  }
+  return row_overlap(truth, c, r).dice();
+}
+
 }  // namespace
 
 const char* method_name(ClusterMethod m) {
@@ -205,12 +247,17 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
   if (!(o.min_radius_voxels > 0)) throw InputError(fmt::format("the minimum sphere radius must be positive (got {} voxels)", o.min_radius_voxels));
   if (o.target_dice < 0 || o.target_dice >= 1) throw InputError(fmt::format("the Dice target must lie in [0, 1) (got {})", o.target_dice));
   const auto t0 = std::chrono::steady_clock::now();
-  const VoxelGrain g = cropped(grain_in, 3);
+  // A margin that grows with the grain (3 voxels and a twentieth of its extent): refined spheres bulge
+  // past the grain's faces to fill its corners, as far on a fine grid as on a coarse one.
+  const VoxelGrain tight = cropped(grain_in, 0);
+  const double size = std::max({tight.nx, tight.ny, tight.nz});  // the grain's extent [voxels]
+  const VoxelGrain g = cropped(tight, 3 + static_cast<int>(std::ceil(size / 20.0)));
   SphereCluster out;
   out.method = o.method;
   const std::vector<float> dist = distance_of(g);
   const double deepest = *std::max_element(dist.begin(), dist.end()) - kInscribedMargin;
   std::vector<Ball> balls;
+  bool target_missed = false;
   if (deepest < o.min_radius_voxels) {
     const long n = g.voxels();
     if (n > 27) {
@@ -232,17 +279,59 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
       const std::vector<Ball> cand = o.method == ClusterMethod::greedy ? ridge_balls(g, dist, o.ridge_slope, o.min_radius_voxels)
                                                                        : inner_pole_balls(g, o.min_radius_voxels);
       out.candidates = static_cast<long>(cand.size());
-      balls = select_cover(cover, cand, o, out.notes);
-      if (o.refine) {
-        refine(cover, balls, o.refine_rounds);
-        const std::size_t before = balls.size();
-        prune(cover, balls, o);
-        if (balls.size() < before) refine(cover, balls, o.refine_rounds);
+      const std::vector<Ball> order = select_cover(cover, cand, o);
+      // The first n balls of the cover's order, refined and pruned, and their overlap (row_overlap.h).
+      auto finish = [&](std::size_t n, BallCover& c) {
+        std::vector<Ball> b(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n));
+        for (const Ball& x : b) c.add(x);
+        if (o.refine) {
+          refine(c, b, o.refine_rounds, size);
+          const std::size_t before = b.size();
+          prune(c, b, o);
+          if (b.size() < before) refine(c, b, o.refine_rounds, size);
+        }
+        b.erase(std::remove_if(b.begin(), b.end(), [&](const Ball& x) { return x.r < o.min_radius_voxels; }), b.end());
+        if (o.match_volume) match_volume(g, b, size);
+        return b;
+      };
+      if (o.target_dice <= 0 || order.empty()) {
+        BallCover c(g);
+        balls = finish(order.size(), c);
+      } else {
+        // The fewest balls of the order whose refined cluster meets the target: doubling, then
+        // bisection (the overlap grows with n but for refinement's noise). Checked after refinement,
+        // on the independent overlap the quality reports.
+        const RowTruth truth = row_truth(g);
+        auto meets = [&](std::size_t n, std::vector<Ball>& b) {
+          BallCover c(g);
+          b = finish(n, c);
+          return dice_of(g, truth, b) >= o.target_dice;
+        };
+        std::vector<Ball> best;
+        std::size_t hi = 1, lo = 0;
+        while (hi < order.size() && !meets(hi, best)) {
+          lo = hi;
+          hi = std::min(order.size(), 2 * hi);
+        }
+        if (hi == order.size() && !meets(hi, best)) {
+          target_missed = true;
+        } else {
+          std::vector<Ball> trial;
+          while (hi - lo > 1) {
+            const std::size_t mid = (lo + hi) / 2;
+            if (meets(mid, trial)) {
+              hi = mid;
+              best = trial;
+            } else {
+              lo = mid;
+            }
+          }
+          out.notes.push_back(fmt::format("the Dice target {} was met with {} spheres (checked after refinement)", o.target_dice, best.size()));
+        }
+        balls = best;
       }
-      const auto small = std::remove_if(balls.begin(), balls.end(), [&](const Ball& b) { return b.r < o.min_radius_voxels; });
-      balls.erase(small, balls.end());
     }
-    const bool target_met = o.target_dice > 0 && cover.dice() >= o.target_dice;
+    const bool target_met = o.target_dice > 0 && !target_missed;
     if (static_cast<int>(balls.size()) < o.max_spheres && !target_met && o.method != ClusterMethod::euclidean) {
       out.notes.push_back(fmt::format("{} of the {} spheres allowed: no further sphere covers anew {:.0f} % of its volume and a layer "
                                       "{:.2g} voxels thick over its cross-section",

@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
+#include "reconstruct/row_overlap.h"
 #include "reconstruct/surface_mesh.h"
 
 namespace pavetwin::reconstruct {
@@ -140,7 +141,23 @@ VoxelGrain voxelize_mesh(const TriangleMesh& m, int voxels_across, int margin) {
         for (int x = x0; x <= x1; ++x) g.mask[g.index(x, y, z)] = 1;
       }
     }
-  if (g.voxels() == 0) throw InputError(fmt::format("{}: no voxel centre lies inside the surface at {} voxels across", m.source, voxels_across));
+  if (g.voxels() == 0) {
+    // A thin grain: its thickness is about 2 V / A (a plate's thickness, a needle's radius); three
+    // voxels across that make it a grain the fit can use.
+    double area = 0.0;
+    for (const auto& t : m.triangles) {
+      const Vec3d& a = m.vertices_m[t[0]];
+      const Vec3d& b = m.vertices_m[t[1]];
+      const Vec3d& c = m.vertices_m[t[2]];
+      const Vec3d u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      area += 0.5 * std::sqrt(std::pow(u[1] * v[2] - u[2] * v[1], 2) + std::pow(u[2] * v[0] - u[0] * v[2], 2) + std::pow(u[0] * v[1] - u[1] * v[0], 2));
+    }
+    const double thickness = 2.0 * std::abs(signed_volume_m3(m)) / area;
+    const int needed = static_cast<int>(std::ceil(3.0 * extent / thickness));
+    throw InputError(fmt::format("{}: no voxel centre lies inside the surface at {} voxels across (a voxel of {:.3g} mm against a grain "
+                                 "about {:.3g} mm thick, 2 V / A): use --voxels-across {} or more",
+                                 m.source, voxels_across, h * 1e3, thickness * 1e3, needed));
+  }
   return g;
 }
 
@@ -189,6 +206,44 @@ SurfaceDeviation surface_deviation(const TriangleMesh& grain, const std::vector<
   }
   const double mean_grain_to_cluster = grain.vertices_m.empty() ? 0.0 : sum_g / static_cast<double>(grain.vertices_m.size());
   return {0.5 * (mean_cluster_to_grain + mean_grain_to_cluster), worst};
+}
+
+RowTruth row_truth(const TriangleMesh& m, double spacing) {
+  Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const auto& p : m.vertices_m)
+    for (std::size_t k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  RowTruth t;
+  t.spacing_m = spacing;
+  // An offset of an irrational share of the spacing: the rows meet neither voxel centres nor edges.
+  t.y0_m = lo[1] + 0.3819660 * spacing;
+  t.z0_m = lo[2] + 0.2360680 * spacing;
+  t.ny = static_cast<int>(std::ceil((hi[1] - t.y0_m) / spacing)) + 1;
+  t.nz = static_cast<int>(std::ceil((hi[2] - t.z0_m) / spacing)) + 1;
+  t.spans.resize(static_cast<std::size_t>(t.ny) * t.nz);
+  const Mesh sm = to_cgal(m);
+  const Tree tree(faces(sm).first, faces(sm).second, sm);
+  using Segment = Kernel::Segment_3;
+  std::vector<Tree::Intersection_and_primitive_id<Segment>::Type> hits;
+  std::vector<double> xs;
+  for (int iz = 0; iz < t.nz; ++iz)
+    for (int iy = 0; iy < t.ny; ++iy) {
+      const double y = t.y0_m + iy * spacing, z = t.z0_m + iz * spacing;
+      hits.clear();
+      tree.all_intersections(Segment(Point(lo[0] - spacing, y, z), Point(hi[0] + spacing, y, z)), std::back_inserter(hits));
+      xs.clear();
+      for (const auto& hit : hits)
+        if (const Point* p = boost::get<Point>(&hit.first)) xs.push_back(p->x());
+      std::sort(xs.begin(), xs.end());
+      auto& row = t.spans[static_cast<std::size_t>(iz) * t.ny + iy];
+      for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+        row.push_back({xs[k], xs[k + 1]});
+        t.grain_m3 += spacing * spacing * (xs[k + 1] - xs[k]);
+      }
+    }
+  return t;
 }
 
 }  // namespace pavetwin::reconstruct

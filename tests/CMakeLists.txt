@@ -29,6 +29,8 @@ add_executable(pavetwin_tests
   test_dem_extremes.cpp
   test_sample_sizes.cpp
   test_mixture.cpp
+  test_sample_grains.cpp
+  test_reconstruct_grid.cpp
   test_evcm_plate.cpp
   test_cooling.cpp
   test_compaction.cpp

@@ -75,6 +75,43 @@ TEST_CASE("cli: reconstruct writes templates and quality per method and budget, 
   CHECK_THAT(lib.output, Contains("one --spheres count"));
 }
 
+// A closed box [0, a] x [0, b] x [0, c] as OFF, 12 outward triangles.
+void write_box_off(const std::string& file, double a, double b, double c) {
+  std::ofstream f(file);
+  f << "OFF\n8 12 0\n";
+  for (int i = 0; i < 8; ++i) f << (i & 1 ? a : 0) << " " << (i & 2 ? b : 0) << " " << (i & 4 ? c : 0) << "\n";
+  const int tri[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& t : tri) f << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+}
+
+TEST_CASE("cli: reconstruct reads a mesh's unit, warns at implausible sizes, and says which resolution a needle needs", "[cli][reconstruct]") {
+  const std::string box = "/tmp/pavetwin_test_cli_box_mm.off";
+  write_box_off(box, 12, 10, 8);  // a 12 x 10 x 8 mm grain, in millimetres
+  const std::string out = "/tmp/pavetwin_test_cli_units";
+  const auto metres = run("reconstruct " + box + " --spheres 5 --voxels-across 30 --no-surfaces --out " + out);
+  INFO(metres.output);
+  CHECK(metres.code == 0);
+  CHECK_THAT(metres.output, Contains("implausible for aggregate") && Contains("--mesh-units"));
+  const auto mm = run("reconstruct " + box + " --mesh-units mm --spheres 5 --voxels-across 30 --no-surfaces --out " + out);
+  INFO(mm.output);
+  CHECK(mm.code == 0);
+  CHECK_THAT(mm.output, !Contains("implausible"));
+  const std::string needle = "/tmp/pavetwin_test_cli_needle.off";
+  write_box_off(needle, 40, 0.2, 0.2);  // 40 mm long, 0.2 mm thick
+  const auto thin = run("reconstruct " + needle + " --mesh-units mm --spheres 5 --no-surfaces --out " + out);
+  INFO(thin.output);
+  CHECK(thin.code == 1);
+  CHECK_THAT(thin.output, Contains("no voxel centre lies inside") && Contains("use --voxels-across"));
+  // The resolution it names works.
+  const auto at = thin.output.find("use --voxels-across ");
+  REQUIRE(at != std::string::npos);
+  const int needed = std::stoi(thin.output.substr(at + 20));
+  const auto fine = run("reconstruct " + needle + " --mesh-units mm --spheres 5 --no-surfaces --voxels-across " + std::to_string(needed) +
+                        " --out " + out);
+  INFO(fine.output);
+  CHECK(fine.code == 0);
+}
+
 TEST_CASE("cli: bad options and missing subcommand exit 1", "[cli]") {
   CHECK(run("--no-such-option").code == 1);
   CHECK(run("").code == 1);

@@ -339,8 +339,13 @@ TEST_CASE("reconstruct: a Table 5 sample made of a library's grains keeps its co
   for (std::size_t i = 0; i < spheres.particles.size(); ++i) sphere_mass += spheres.particles.mass[i];
   for (std::size_t c = 0; c < grains.clumps.size(); ++c) grain_mass += grains.clumps.mass[c];
   CHECK(grain_mass == Approx(sphere_mass).epsilon(1e-9));  // each grain's coated volume is its sphere's
-  // Every member sphere is coated by the sample's lambda, as the spheres are.
+  // Every grain gets the coat a sphere of its equivalent diameter gets from the sample's lambda: a film
+  // of (lambda - 1) d_eq / 2 on each member sphere, whatever the member's size.
   const double lambda = spheres.particles.radius[0] / spheres.particles.core_radius[0];
   CHECK(lambda > 1.05);
-  for (std::size_t i = 0; i < grains.particles.size(); ++i) CHECK(grains.particles.radius[i] / grains.particles.core_radius[i] == Approx(lambda));
+  for (std::size_t i = 0; i < grains.particles.size(); ++i) {
+    const std::size_t c = static_cast<std::size_t>(grains.particles.clump[i]);
+    const double d_eq = std::cbrt(6.0 * grains.clumps.mass[c] / (2650.0 * std::numbers::pi)) / lambda;
+    CHECK(grains.particles.radius[i] - grains.particles.core_radius[i] == Approx((lambda - 1.0) * 0.5 * d_eq).epsilon(1e-9));
+  }
 }
