@@ -183,7 +183,7 @@ std::vector<Ball> euclidean_baseline(const VoxelGrain& g, const std::vector<floa
 }
 
 // The union's volume in voxels (exact along x, rows a quarter voxel apart).
-double union_voxels(const VoxelGrain& g, const std::vector<Ball>& balls) {
+double union_voxels(const std::vector<Ball>& balls) {
   SphereCluster c;
   for (const Ball& b : balls) {
     c.centres_m.push_back(b.c);
@@ -205,12 +205,25 @@ void match_volume(const VoxelGrain& g, std::vector<Ball>& balls, double size_vox
     return b;
   };
   double lo = -0.5, hi = 2.0 + 0.02 * size_voxels;
-  if (union_voxels(g, grown(hi)) < target || union_voxels(g, grown(lo)) > target) return;  // out of reach: leave it
+  if (union_voxels(grown(hi)) < target || union_voxels(grown(lo)) > target) return;  // out of reach: leave it
   while (hi - lo > 1e-3) {
     const double mid = 0.5 * (lo + hi);
-    (union_voxels(g, grown(mid)) < target ? lo : hi) = mid;
+    (union_voxels(grown(mid)) < target ? lo : hi) = mid;
   }
   balls = grown(0.5 * (lo + hi));
+}
+
+// Refinement, pruning (and refinement again when that dropped spheres), the minimum radius and the
+// volume match: what every greedy or medial cluster goes through once its balls are chosen.
+void polish(const VoxelGrain& g, BallCover& cover, std::vector<Ball>& balls, const ClusterOptions& o, double size_voxels) {
+  if (o.refine) {
+    refine(cover, balls, o.refine_rounds, size_voxels);
+    const std::size_t before = balls.size();
+    prune(cover, balls, o);
+    if (balls.size() < before) refine(cover, balls, o.refine_rounds, size_voxels);
+  }
+  balls.erase(std::remove_if(balls.begin(), balls.end(), [&](const Ball& x) { return x.r < o.min_radius_voxels; }), balls.end());
+  if (o.match_volume) match_volume(g, balls, size_voxels);
 }
 
 // The balls' overlap with the grain's rows, scored as the quality scores it (row_overlap.h).
@@ -254,6 +267,44 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
   const VoxelGrain g = cropped(tight, 3 + static_cast<int>(std::ceil(size / 20.0)));
   SphereCluster out;
   out.method = o.method;
+  // Coarse to fine: a grain more than 64 voxels across is first fitted on a copy about 50 voxels across,
+  // then its spheres are refined and volume-matched on the grain's own grid. The selection and the
+  // first refinement then see the grain as they do at 50 voxels, and the fine grid only improves the
+  // fit (a cube's 20 spheres otherwise lose 0.005 of Dice per doubling of the grid).
+  if (size > 64 && o.target_dice <= 0 && o.refine && o.method != ClusterMethod::euclidean) {
+    const int f = static_cast<int>(std::ceil(size / 50.0));
+    SphereCluster coarse;
+    try {
+      coarse = fit_spheres(downsampled(tight, f), o);
+    } catch (const InputError&) {
+      coarse.radii_m.clear();  // too thin when coarse: fit the grain directly
+    }
+    if (!coarse.radii_m.empty()) {
+      // Room for every coarse sphere's bulge (the coarse fit's margin, in fine voxels).
+      const int coarse_size = static_cast<int>(std::ceil(size / f));
+      const VoxelGrain fine = cropped(tight, (3 + (coarse_size + 19) / 20) * f + 1);
+      const VoxelGrain& g = fine;
+      BallCover cover(g);
+      std::vector<Ball> balls;
+      for (std::size_t i = 0; i < coarse.radii_m.size(); ++i) {
+        Ball b;
+        for (std::size_t k = 0; k < 3; ++k) b.c[k] = (coarse.centres_m[i][k] - g.origin_m[k]) / g.voxel_m;
+        b.r = coarse.radii_m[i] / g.voxel_m;
+        cover.add(b);
+        balls.push_back(b);
+      }
+      polish(g, cover, balls, o, size);
+      out.candidates = coarse.candidates;
+      out.notes = coarse.notes;
+      out.notes.push_back(fmt::format("fitted on a copy {} times coarser, then refined on the grain's grid", f));
+      for (const Ball& b : balls) {
+        out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
+        out.radii_m.push_back(b.r * g.voxel_m);
+      }
+      out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return out;
+    }
+  }
   const std::vector<float> dist = distance_of(g);
   const double deepest = *std::max_element(dist.begin(), dist.end()) - kInscribedMargin;
   std::vector<Ball> balls;
@@ -284,14 +335,7 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
       auto finish = [&](std::size_t n, BallCover& c) {
         std::vector<Ball> b(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n));
         for (const Ball& x : b) c.add(x);
-        if (o.refine) {
-          refine(c, b, o.refine_rounds, size);
-          const std::size_t before = b.size();
-          prune(c, b, o);
-          if (b.size() < before) refine(c, b, o.refine_rounds, size);
-        }
-        b.erase(std::remove_if(b.begin(), b.end(), [&](const Ball& x) { return x.r < o.min_radius_voxels; }), b.end());
-        if (o.match_volume) match_volume(g, b, size);
+        polish(g, c, b, o, size);
         return b;
       };
       if (o.target_dice <= 0 || order.empty()) {

@@ -99,4 +99,25 @@ VoxelGrain cropped(const VoxelGrain& g, int margin) {
   return c;
 }
 
+VoxelGrain downsampled(const VoxelGrain& g, int f) {
+  if (f < 1) throw InputError(fmt::format("{}: a downsampling factor must be at least 1 (got {})", g.source, f));
+  VoxelGrain c;
+  c.nx = (g.nx + f - 1) / f;
+  c.ny = (g.ny + f - 1) / f;
+  c.nz = (g.nz + f - 1) / f;
+  c.voxel_m = g.voxel_m * f;
+  c.source = g.source;
+  for (std::size_t k = 0; k < 3; ++k) c.origin_m[k] = g.origin_m[k] + 0.5 * (f - 1) * g.voxel_m;
+  c.mask.assign(static_cast<std::size_t>(c.nx) * c.ny * c.nz, 0);
+  std::vector<int> count(c.mask.size(), 0);
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x)
+        if (g.mask[g.index(x, y, z)]) ++count[c.index(x / f, y / f, z / f)];
+  // A block is inside when more than half of its voxels are (blocks past the grid's edge count as
+  // outside there).
+  for (std::size_t i = 0; i < count.size(); ++i) c.mask[i] = 2 * count[i] > f * f * f ? 1 : 0;
+  return c;
+}
+
 }  // namespace pavetwin::reconstruct

@@ -52,4 +52,8 @@ MassProperties mass_properties_from_moments(double volume_m3, const Vec3d& centr
 // least 2 lets spheres reach the surface without leaving the box). Throws InputError when empty.
 VoxelGrain cropped(const VoxelGrain& g, int margin);
 
+// The grain on a grid f times coarser: a block of f^3 voxels is inside when more than half of them
+// are; the block's centre is the coarse voxel's.
+VoxelGrain downsampled(const VoxelGrain& g, int f);
+
 }  // namespace pavetwin::reconstruct

@@ -1,6 +1,6 @@
 // Reconstruction on finer grids and with targets: a fixed sphere budget fits as well at 200-300 voxels
-// across as at 50 (the refinement's steps, the crop margin and the volume match are relative to the
-// grain), analytic volumes within 1 % at N = 200, a Dice target met after refinement with few more
+// across as at 50 (coarse to fine; the refinement's steps, the crop margin and the volume match
+// relative to the grain), analytic volumes within 1 % at N = 200, a Dice target met after refinement with few more
 // spheres than the smallest budget that meets it, scored on the independent rows the quality reports.
 #include <cmath>
 #include <vector>
@@ -16,39 +16,37 @@ using namespace pavetwin::reconstruct;
 
 namespace {
 
-double dice_at(const Shape& s, int voxels, int budget) {
-  const VoxelGrain g = voxelize(s, voxels);
-  ClusterOptions o;
-  o.max_spheres = budget;
-  const SphereCluster c = fit_spheres(g, o);
-  return row_overlap(row_truth(g), c.centres_m, c.radii_m).dice();
+// The Dice of a fixed budget's fit at each grid, all scored against the same truth: the rows of the
+// finest grid's surface (an independent, finer sampling than any coarser fit saw).
+std::vector<double> dice_over_grids(const Shape& s, const std::vector<int>& grids, int budget) {
+  const RowTruth truth = row_truth(voxelize(s, grids.back()));
+  std::vector<double> out;
+  for (const int n : grids) {
+    ClusterOptions o;
+    o.max_spheres = budget;
+    const SphereCluster c = fit_spheres(voxelize(s, n), o);
+    out.push_back(row_overlap(truth, c.centres_m, c.radii_m).dice());
+  }
+  return out;
 }
 
 }  // namespace
 
-TEST_CASE("reconstruct: a fixed budget fits irregular grains and a torus no worse on a finer grid", "[reconstruct]") {
-  // 20 spheres at 50, 100 and 200 voxels across (measured: crushed 0.957 / 0.961 / 0.963, rounded
-  // 0.953 / 0.954 / 0.954, torus 0.968 / 0.976 / 0.978).
-  for (const Shape& s : {crushed_shape(1.0, 3), rounded_shape(1.0, 2), torus_shape(0.7, 0.3)}) {
-    INFO(s.name);
-    const double coarse = dice_at(s, 50, 20);
-    CHECK(dice_at(s, 100, 20) >= coarse - 0.002);
-    CHECK(dice_at(s, 200, 20) >= coarse - 0.002);
+TEST_CASE("reconstruct: a fixed budget fits no worse on a finer grid, up to 200 voxels across", "[reconstruct]") {
+  // 20 spheres at 50, 100 and 200 voxels across, scored against the 200-voxel surface.
+  for (const Shape& s : {cube_shape(2.0), octahedron_shape(1.0), crushed_shape(1.0, 3), rounded_shape(1.0, 2), torus_shape(0.7, 0.3)}) {
+    const auto d = dice_over_grids(s, {50, 100, 200}, 20);
+    INFO(s.name << ": " << d[0] << " " << d[1] << " " << d[2]);
+    CHECK(d[1] >= d[0] - 0.002);
+    CHECK(d[2] >= d[0] - 0.002);
   }
 }
 
-TEST_CASE("reconstruct: a fixed budget on sharp-edged shapes up to 300 voxels across", "[reconstruct][slow]") {
-  // The cube and the octahedron still lose a little on finer grids (measured, 20 spheres, 50 / 100 /
-  // 200 / 300 voxels: cube 0.936 / 0.931 / 0.926 / 0.928, octahedron 0.950 / 0.946 / 0.948): a coarse
-  // grid's inscribed balls reach half a voxel past the surface, a larger share of a small grain. Before
-  // the relative steps and margin the cube fell to 0.909 with its volume 16 % short.
-  for (const Shape& s : {cube_shape(2.0), octahedron_shape(1.0)}) {
-    INFO(s.name);
-    const double coarse = dice_at(s, 50, 20);
-    for (const int n : {100, 200, 300}) {
-      INFO(n << " voxels across");
-      CHECK(dice_at(s, n, 20) >= coarse - 0.012);
-    }
+TEST_CASE("reconstruct: a fixed budget fits no worse at 300 voxels across than at 50", "[reconstruct][slow]") {
+  for (const Shape& s : {cube_shape(2.0), octahedron_shape(1.0), crushed_shape(1.0, 3), rounded_shape(1.0, 2)}) {
+    const auto d = dice_over_grids(s, {50, 300}, 20);
+    INFO(s.name << ": " << d[0] << " " << d[1]);
+    CHECK(d[1] >= d[0] - 0.002);
   }
   const VoxelGrain fine = voxelize(cube_shape(2.0), 300);
   ClusterOptions o;
