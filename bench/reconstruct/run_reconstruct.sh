@@ -12,7 +12,7 @@ csv=bench/results/reconstruct.csv
 budgets=1,2,5,10,20,50,100,200
 export OMP_NUM_THREADS=1
 first=1
-for shape in sphere ellipsoid cube capsule dumbbell rounded:1 rounded:2 rounded:3 crushed:1 crushed:2 crushed:3; do
+for shape in sphere ellipsoid cube octahedron torus capsule dumbbell rounded:1 rounded:2 rounded:3 crushed:1 crushed:2 crushed:3; do
   "$exe" -q reconstruct --shape "$shape" --spheres "$budgets" --method all --voxels-across 100 --out "$work/$shape" > /dev/null
   if [[ $first == 1 ]]; then sed -n 1p "$work/$shape/quality.csv" | sed 's/^/shape,/' > "$csv"; first=0; fi
   tail -n +2 "$work/$shape/quality.csv" | sed "s/^/$shape,/" >> "$csv"
@@ -28,6 +28,10 @@ def mean(rs, key, f=float):
 print("# Reconstruction: shape error against sphere budget and time\n")
 print("Command: `bash bench/reconstruct/run_reconstruct.sh` (one thread; `pavetwin reconstruct --shape S --spheres "
       "1,2,5,10,20,50,100,200 --method all --voxels-across 100`). Raw rows: reconstruct.csv.\n")
+print("Since issue 19: the Dice is scored on independent rows against the grain's surface (reconstruct/row_overlap.h), "
+      "not on the voxel centres the fit optimised (there it read 0.001-0.005 high); greedy and medial clusters are "
+      "volume-matched (every radius grown by one bisected delta); grains over 64 voxels across (all of these) are fitted "
+      "coarse to fine (a copy about 50 voxels across, then refined on their own grid).\n")
 print("## Irregular grains (3 rounded + 3 crushed, 100 voxels across): means over the six\n")
 print("| N | method | spheres used | Dice | volume error [%] | outside [%] | mean surface dev. [% of d_eq] | max surface dev. [% of d_eq] | moment error [%] | fit time [s] |")
 print("|---|---|---|---|---|---|---|---|---|---|")
