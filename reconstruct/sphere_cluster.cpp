@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <queue>
 #include <span>
 
@@ -255,6 +256,48 @@ ClusterMethod parse_method(const std::string& name) {
   throw InputError(fmt::format("unknown sphere-cluster method '{}': use greedy, medial or euclidean", name));
 }
 
+namespace {
+
+// Coarse to fine: the grain fitted on a copy about 50 voxels across, then its spheres refined, pruned
+// and volume-matched on the grain's own grid (in a margin that holds the coarse fit's bulges). The
+// selection and first refinement then see the grain as they do at 50 voxels; a cube's 20 spheres
+// fitted directly lose 0.005 of Dice per doubling of the grid, but a coarse copy also caps the detail
+// that many spheres can reach, so fit_spheres keeps whichever start fits better. Empty where the
+// coarse copy is too thin to fit.
+std::optional<SphereCluster> coarse_to_fine(const VoxelGrain& tight, double size, const ClusterOptions& o) {
+  const int f = static_cast<int>(std::ceil(size / 50.0));
+  SphereCluster coarse;
+  try {
+    coarse = fit_spheres(downsampled(tight, f), o);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  const int coarse_size = static_cast<int>(std::ceil(size / f));
+  const VoxelGrain g = cropped(tight, (3 + (coarse_size + 19) / 20) * f + 1);
+  BallCover cover(g);
+  std::vector<Ball> balls;
+  for (std::size_t i = 0; i < coarse.radii_m.size(); ++i) {
+    Ball b;
+    for (std::size_t k = 0; k < 3; ++k) b.c[k] = (coarse.centres_m[i][k] - g.origin_m[k]) / g.voxel_m;
+    b.r = coarse.radii_m[i] / g.voxel_m;
+    cover.add(b);
+    balls.push_back(b);
+  }
+  polish(g, cover, balls, o, size);
+  SphereCluster out;
+  out.method = o.method;
+  out.candidates = coarse.candidates;
+  out.notes = coarse.notes;
+  out.notes.push_back(fmt::format("fitted on a copy {} times coarser, then refined on the grain's grid", f));
+  for (const Ball& b : balls) {
+    out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
+    out.radii_m.push_back(b.r * g.voxel_m);
+  }
+  return out;
+}
+
+}  // namespace
+
 SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
   if (o.max_spheres < 1) throw InputError(fmt::format("the sphere budget must be at least 1 (got {})", o.max_spheres));
   if (!(o.min_radius_voxels > 0)) throw InputError(fmt::format("the minimum sphere radius must be positive (got {} voxels)", o.min_radius_voxels));
@@ -267,44 +310,9 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
   const VoxelGrain g = cropped(tight, 3 + static_cast<int>(std::ceil(size / 20.0)));
   SphereCluster out;
   out.method = o.method;
-  // Coarse to fine: a grain more than 64 voxels across is first fitted on a copy about 50 voxels across,
-  // then its spheres are refined and volume-matched on the grain's own grid. The selection and the
-  // first refinement then see the grain as they do at 50 voxels, and the fine grid only improves the
-  // fit (a cube's 20 spheres otherwise lose 0.005 of Dice per doubling of the grid).
-  if (size > 64 && o.target_dice <= 0 && o.refine && o.method != ClusterMethod::euclidean) {
-    const int f = static_cast<int>(std::ceil(size / 50.0));
-    SphereCluster coarse;
-    try {
-      coarse = fit_spheres(downsampled(tight, f), o);
-    } catch (const InputError&) {
-      coarse.radii_m.clear();  // too thin when coarse: fit the grain directly
-    }
-    if (!coarse.radii_m.empty()) {
-      // Room for every coarse sphere's bulge (the coarse fit's margin, in fine voxels).
-      const int coarse_size = static_cast<int>(std::ceil(size / f));
-      const VoxelGrain fine = cropped(tight, (3 + (coarse_size + 19) / 20) * f + 1);
-      const VoxelGrain& g = fine;
-      BallCover cover(g);
-      std::vector<Ball> balls;
-      for (std::size_t i = 0; i < coarse.radii_m.size(); ++i) {
-        Ball b;
-        for (std::size_t k = 0; k < 3; ++k) b.c[k] = (coarse.centres_m[i][k] - g.origin_m[k]) / g.voxel_m;
-        b.r = coarse.radii_m[i] / g.voxel_m;
-        cover.add(b);
-        balls.push_back(b);
-      }
-      polish(g, cover, balls, o, size);
-      out.candidates = coarse.candidates;
-      out.notes = coarse.notes;
-      out.notes.push_back(fmt::format("fitted on a copy {} times coarser, then refined on the grain's grid", f));
-      for (const Ball& b : balls) {
-        out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
-        out.radii_m.push_back(b.r * g.voxel_m);
-      }
-      out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return out;
-    }
-  }
+  // Coarse to fine as a second start for grains over 64 voxels across (see coarse_to_fine).
+  std::optional<SphereCluster> coarse;
+  if (size > 64 && o.target_dice <= 0 && o.refine && o.method != ClusterMethod::euclidean) coarse = coarse_to_fine(tight, size, o);
   const std::vector<float> dist = distance_of(g);
   const double deepest = *std::max_element(dist.begin(), dist.end()) - kInscribedMargin;
   std::vector<Ball> balls;
@@ -390,6 +398,11 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
   for (const Ball& b : balls) {
     out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
     out.radii_m.push_back(b.r * g.voxel_m);
+  }
+  // The better of the two starts on the independent overlap the quality reports.
+  if (coarse) {
+    const RowTruth truth = row_truth(g);
+    if (row_overlap(truth, coarse->centres_m, coarse->radii_m).dice() > row_overlap(truth, out.centres_m, out.radii_m).dice()) out = *coarse;
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
