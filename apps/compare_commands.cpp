@@ -527,12 +527,18 @@ int run_report(const ReportArgs& a) {
           }
         }
       }
-      cost.push_back({knob, dim == dims::none ? fmt::format("{:g}", value) : fmt::format("{:g} mm", value * 1e3), t.text(0, knob), found});
+      // The curve's reference: its comment (`tradeoff --reference` / `--extrapolate-to`), else its first value.
+      std::string reference = t.text(0, knob);
+      if (const auto at = t.comments().find("reference: "); at != std::string::npos) {
+        reference = t.comments().substr(at + 11, t.comments().find('\n', at) - at - 11);
+      }
+      cost.push_back({knob, dim == dims::none ? fmt::format("{:g}", value) : fmt::format("{:g} mm", value * 1e3), reference, found});
     }
     if (!cost.empty()) {
       r.heading("What the speed-ups cost (measured)");
       r.paragraph("From bench/results/tradeoff_*.csv: the small gyratory scene after 12 gyrations, each knob varied alone "
-                  "against its most accurate measured value.");
+                  "against the reference its curve names (its most accurate measured value unless it says unscaled physics "
+                  "or an extrapolation to it).");
       r.table({"setting", "this run", "reference", "error against the reference"}, cost);
     }
   }

@@ -7,12 +7,15 @@
 // N packings (particles.seed 1..N): errors are between the means, and each outcome's spread over the
 // seeds says how much of an error is a packing's chaos rather than the setting. Scenes without a
 // device report the peak force of the pair they follow (the plate tests), else where their particles
-// came to rest (the packing's centroid height). Issue 9's tool.
+// came to rest (the packing's centroid height). Issue 9's tool. The reference (issue 18) is the first
+// value, an explicit run (--reference KEY=V,...: unscaled physics) or the ladder extrapolated to the
+// knob's limit (--extrapolate-to V), written in tradeoff.json and as the CSV's first comment line.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +40,28 @@ namespace {
 struct TradeoffArgs {
   std::string scene, vary, out = "out/tradeoff";
   int seeds = 1;  // runs per value, with particles.seed = 1, 2, ...: the chaotic spread of a packing
+  std::string reference;                 // KEY=V,KEY=V: an explicit reference run (unscaled physics)
+  std::optional<double> extrapolate_to;  // or: the knob's limit, the outcomes extrapolated to it
 };
+
+using Settings = std::vector<std::pair<std::string, std::string>>;
+
+// "KEY=V,KEY=V" as pairs.
+Settings parse_settings(const std::string& text, const std::string& option) {
+  Settings out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
+      throw InputError(fmt::format("{}: '{}' is not KEY=VALUE (e.g. {} speedup.stiffness_scale=1,speedup.time_compression=1)", option, item, option));
+    }
+    out.push_back({item.substr(0, eq), item.substr(eq + 1)});
+    start = comma + 1;
+  }
+  return out;
+}
 
 // Sets the scalar at a dotted path ("stages.2.gyrate.gyrations": list indices are numbers).
 void set_path(YAML::Node root, const std::string& path, const std::string& value) {
@@ -143,23 +167,79 @@ int run_tradeoff(const TradeoffArgs& a) {
     throw InputError(fmt::format("{}: {}", file.string(), e.what()));
   }
   if (a.seeds < 1) throw InputError(fmt::format("--seeds must be at least 1 (got {})", a.seeds));
-  std::vector<ValueOutcome> runs;
-  for (const auto& v : values) {
+  // One setting (or several) over the seeds.
+  auto run_setting = [&](const Settings& settings, const std::string& folder) {
     std::vector<RunOutcome> seeded;
     for (int seed = 1; seed <= a.seeds; ++seed) {
       YAML::Node node = YAML::Clone(base);
-      set_path(node, key, v);
+      for (const auto& [k, v] : settings) set_path(node, k, v);
       if (a.seeds > 1) set_path(node, "particles.seed", std::to_string(seed));
       YAML::Emitter em;
       em << node;
-      spdlog::info("tradeoff: {} = {}{}", key, v, a.seeds > 1 ? fmt::format(", seed {}", seed) : "");
-      const std::string folder = a.seeds > 1 ? fmt::format("{}_{}_seed{}", key, v, seed) : fmt::format("{}_{}", key, v);
-      seeded.push_back(run_one(file, em.c_str(), out / folder));
+      spdlog::info("tradeoff: {}{}", folder, a.seeds > 1 ? fmt::format(", seed {}", seed) : "");
+      seeded.push_back(run_one(file, em.c_str(), out / (a.seeds > 1 ? fmt::format("{}_seed{}", folder, seed) : folder)));
     }
-    runs.push_back(over_seeds(seeded));
+    return over_seeds(seeded);
+  };
+  std::vector<ValueOutcome> runs;
+  for (const auto& v : values) runs.push_back(run_setting({{key, v}}, fmt::format("{}_{}", key, v)));
+  // The reference the errors are taken against: the first value, an explicit run, or the ladder
+  // extrapolated to the knob's limit by a least-squares line (with the line's standard error there).
+  ValueOutcome ref = runs[0];
+  std::vector<double> ref_error(ref.mean.size(), 0.0);
+  std::string ref_text = fmt::format("the first value, {} = {}", key, values[0]);
+  nlohmann::json ref_json{{"kind", "first value"}, {"value", values[0]}};
+  if (!a.reference.empty() && a.extrapolate_to) throw InputError("give --reference or --extrapolate-to, not both");
+  if (!a.reference.empty()) {
+    const Settings settings = parse_settings(a.reference, "--reference");
+    ref = run_setting(settings, "reference");
+    std::string list;
+    for (const auto& [k, v] : settings) list += fmt::format("{}{}={}", list.empty() ? "" : ", ", k, v);
+    ref_text = "a run with " + list;
+    ref_json = {{"kind", "run"}, {"settings", list}};
+  } else if (a.extrapolate_to) {
+    if (values.size() < 3) throw InputError("--extrapolate-to needs a ladder of at least three values to fit a line and its uncertainty");
+    std::vector<double> x;
+    for (const auto& v : values) {
+      std::size_t used = 0;
+      double d = 0;
+      try {
+        d = std::stod(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size()) throw InputError(fmt::format("--extrapolate-to: the value '{}' of {} is not a plain number", v, key));
+      x.push_back(d);
+    }
+    const double n = static_cast<double>(x.size()), x0 = *a.extrapolate_to;
+    double mx = 0;
+    for (const double xi : x) mx += xi / n;
+    double sxx = 0;
+    for (const double xi : x) sxx += (xi - mx) * (xi - mx);
+    if (!(sxx > 0)) throw InputError("--extrapolate-to: the values must differ");
+    for (std::size_t k = 0; k < ref.mean.size(); ++k) {
+      double my = 0, sxy = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) my += runs[i].mean[k].second / n;
+      for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (runs[i].mean[k].second - my);
+      const double slope = sxy / sxx, at = my + slope * (x0 - mx);
+      double ss = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) ss += std::pow(runs[i].mean[k].second - (my + slope * (x[i] - mx)), 2);
+      ref.mean[k].second = at;
+      ref_error[k] = std::sqrt(ss / (n - 2.0) * (1.0 / n + (x0 - mx) * (x0 - mx) / sxx));
+    }
+    ref_text = fmt::format("{} = {:g} by a straight line through the {} values (least squares)", key, x0, values.size());
+    ref_json = {{"kind", "extrapolated"}, {"to", x0}};
+  }
+  for (std::size_t k = 0; k < ref.mean.size(); ++k) {
+    ref_json["outcomes"][ref.mean[k].first] = {{"value", ref.mean[k].second}, {"standard_error", ref_error[k]}};
   }
   const bool spread = a.seeds > 1;
-  std::string csv = fmt::format("{},wall_time [s]", key);
+  std::string ref_values;
+  for (std::size_t k = 0; k < ref.mean.size(); ++k) {
+    ref_values += fmt::format("{}{} {:.6g}", k ? "; " : "", ref.mean[k].first, ref.mean[k].second);
+    if (ref_error[k] > 0) ref_values += fmt::format(" +- {:.3g} (standard error)", ref_error[k]);
+  }
+  std::string csv = fmt::format("# reference: {}\n# reference outcomes: {}\n{},wall_time [s]", ref_text, ref_values, key);
   for (const auto& [name, x] : runs[0].mean) {
     csv += fmt::format(",{},error: {}", name, name);
     if (spread) csv += fmt::format(",spread: {}", name);
@@ -168,16 +248,16 @@ int run_tradeoff(const TradeoffArgs& a) {
   nlohmann::json j;
   j["scene"] = file.string();
   j["knob"] = key;
-  j["reference"] = values[0];
+  j["reference"] = ref_json;
   j["seeds"] = a.seeds;
-  compare::Chart chart{fmt::format("Error against wall time ({} varied; reference {})", key, values[0]), "wall time [s]",
+  compare::Chart chart{fmt::format("Error against wall time ({} varied; reference: {})", key, ref_text), "wall time [s]",
                        fmt::format("|error| of {}", runs[0].mean[0].first), {}};
   compare::Series pts{key, {}, {}, "#1f77b4"};
   for (std::size_t i = 0; i < runs.size(); ++i) {
     csv += fmt::format("{},{:.2f}", values[i], runs[i].wall_s);
     nlohmann::json r{{"value", values[i]}, {"wall_time_s", runs[i].wall_s}};
     for (std::size_t k = 0; k < runs[i].mean.size(); ++k) {
-      const double x = runs[i].mean[k].second, err = std::abs(x - runs[0].mean[k].second);
+      const double x = runs[i].mean[k].second, err = std::abs(x - ref.mean[k].second);
       csv += fmt::format(",{:.6g},{:.6g}", x, err);
       if (spread) csv += fmt::format(",{:.6g}", runs[i].spread[k]);
       r["outcomes"][runs[i].mean[k].first] = {{"value", x}, {"error", err}, {"spread_over_seeds", runs[i].spread[k]}};
@@ -185,7 +265,7 @@ int run_tradeoff(const TradeoffArgs& a) {
     csv += "\n";
     j["runs"].push_back(r);
     pts.x.push_back(runs[i].wall_s);
-    pts.y.push_back(std::abs(runs[i].mean[0].second - runs[0].mean[0].second));
+    pts.y.push_back(std::abs(runs[i].mean[0].second - ref.mean[0].second));
   }
   chart.series.push_back(pts);
   write_file_atomically(out / "tradeoff.csv", csv);
@@ -203,6 +283,10 @@ void add_tradeoff_command(CLI::App& app, Outcome& outcome) {
   sub->add_option("scene", a->scene, "scene file")->required();
   sub->add_option("--vary", a->vary, "KEY=V1,V2,... (the first the most accurate), e.g. speedup.time_compression=25,50,100")->required();
   sub->add_option("--seeds", a->seeds, "runs per value with particles.seed 1..N: errors are of the means, spreads their standard deviation");
+  sub->add_option("--reference", a->reference, "KEY=V,KEY=V: the errors against a run of the scene with these settings (unscaled "
+                                               "physics: speedup.stiffness_scale=1,speedup.time_compression=1) instead of the first value");
+  sub->add_option("--extrapolate-to", a->extrapolate_to, "the knob's unscaled value (1 for a scale): the errors against the outcomes "
+                                                         "extrapolated there by a line through three or more values, with its standard error");
   sub->add_option("--out", a->out, "output folder");
   sub->callback([a, &outcome] { outcome.exit_code = run_tradeoff(*a); });
 }

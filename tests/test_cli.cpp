@@ -2,6 +2,7 @@
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <cstdio>
 #include <string>
 #include <sys/wait.h>
@@ -246,6 +247,24 @@ TEST_CASE("cli: tradeoff runs a scene per value and reports the error against th
   // The reference's own errors are zero: its row ends ",<height>,0,<void>,0,3,0".
   CHECK_THAT(r.output, Contains(",0,3,0\n"));
   CHECK(run("tradeoff " + scene + " --vary speedup.time_compression").code == 1);
+  // An explicit reference run: its settings named in the CSV's comment, every value's error against it.
+  const auto ref = run("-q tradeoff " + scene + " --vary speedup.time_compression=50,200 --reference speedup.time_compression=25 --out " +
+                       (dir / "ref").string());
+  INFO(ref.output);
+  REQUIRE(ref.code == 0);
+  CHECK_THAT(ref.output, Contains("# reference: a run with speedup.time_compression=25"));
+  CHECK_THAT(ref.output, !Contains(",0,3,0\n"));  // the first value is no longer its own reference
+  // A ladder extrapolated to the knob's limit: the line's value there and its standard error.
+  const auto ex = run("-q tradeoff " + scene + " --vary speedup.time_compression=50,100,200 --extrapolate-to 1 --out " + (dir / "ex").string());
+  INFO(ex.output);
+  REQUIRE(ex.code == 0);
+  CHECK_THAT(ex.output, Contains("# reference: speedup.time_compression = 1 by a straight line through the 3 values"));
+  std::ifstream ej((dir / "ex" / "tradeoff.json").string());
+  const std::string ejs((std::istreambuf_iterator<char>(ej)), std::istreambuf_iterator<char>());
+  CHECK_THAT(ejs, Contains("\"kind\": \"extrapolated\"") && Contains("standard_error"));
+  CHECK(run("tradeoff " + scene + " --vary speedup.time_compression=50,200 --extrapolate-to 1").code == 1);  // two values: no uncertainty
+  CHECK_THAT(run("tradeoff " + scene + " --vary speedup.time_compression=50,100,200 --reference speedup.time_compression").output,
+             Contains("KEY=VALUE"));
   const auto bad = run("tradeoff " + scene + " --vary stages.9.gyrate.gyrations=1,2 --out " + dir.string());
   CHECK(bad.code == 1);
   CHECK_THAT(bad.output, Contains("not an item"));
