@@ -11,6 +11,7 @@
 // Nothing is allocated in the time loop once the neighbour list has reached its size.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <optional>
 #include <string_view>
@@ -125,7 +126,14 @@ class System {
   void rebuild();
   void partition_work();
   // Throws InputError naming the particles of an overlap deeper than a radius (a blown-up run).
+  // Coated spheres count their cores: a small sphere may sink into a large grain's mortar film (as
+  // deep as the coats reach) without its aggregate touching; cores overlapping by more than the
+  // smaller core radius is a blow-up.
   void report_deep_overlap() const;
+  bool cores_too_deep(std::size_t a, std::size_t b, double dist) const {
+    const double ca = particles_.core(a), cb = particles_.core(b);
+    return ca + cb - dist > std::min(ca, cb);
+  }
   // Warns (once, at set-up) when spheres start overlapping by more than 5 % of a radius.
   void warn_initial_overlaps() const;
   // One side of an EVCM pair: a mortar core, a mortar coat (core < radius), the core's radius. A wall

@@ -104,7 +104,7 @@ template <bool kEnergy>
         ContactState c;
         c.normal = d / dist;
         c.overlap_m = touch - dist;
-        too_deep = too_deep || c.overlap_m > std::min(ra, rb);
+        too_deep = too_deep || (c.overlap_m > std::min(ra, rb) && cores_too_deep(a, b, dist));
         const PairLaw& law = model_.law(mat_a, p.material[b]);
         const double half_overlap = law.lever_radius ? 0.0 : 0.5 * c.overlap_m;
         const double la = ra - half_overlap, lb = rb - half_overlap;
@@ -203,7 +203,7 @@ template <bool kEnergy>
         ContactState c;
         c.normal = touch.normal;
         c.overlap_m = touch.overlap_m;
-        too_deep = too_deep || c.overlap_m > p.radius[i];
+        too_deep = too_deep || c.overlap_m - (p.radius[i] - p.core(i)) > p.core(i);
         const PairLaw& law = model_.law(p.material[i], wall.material);
         const double l = p.radius[i] - (law.lever_radius ? 0.0 : 0.5 * c.overlap_m);
         const Vec3 cp = p.x[i] + l * c.normal;
@@ -321,17 +321,17 @@ void System::report_deep_overlap() const {
   const auto& second = neighbors_.second();
   for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {
     const auto a = first[k], b = second[k];
-    const double overlap = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).norm();
-    if (overlap > std::min(p.radius[a], p.radius[b])) {
-      throw InputError(fmt::format("particles {} and {} overlap by {:.3g} m, more than a radius, {}", p.id[a], p.id[b],
-                                   overlap, why));
+    const double dist = (p.x[b] - p.x[a]).norm();
+    if (cores_too_deep(a, b, dist)) {
+      throw InputError(fmt::format("particles {} and {} overlap by {:.3g} m (their cores by {:.3g} m), more than a core radius, {}", p.id[a],
+                                   p.id[b], p.radius[a] + p.radius[b] - dist, p.core(a) + p.core(b) - dist, why));
     }
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (const Wall& w : walls_) {
       WallTouch t;
-      if (touch_wall(w, p.x[i], p.radius[i], 0.0, t) && t.overlap_m > p.radius[i]) {
-        throw InputError(fmt::format("particle {} is {:.3g} m deep in wall '{}', more than its radius, {}", p.id[i],
+      if (touch_wall(w, p.x[i], p.radius[i], 0.0, t) && t.overlap_m - (p.radius[i] - p.core(i)) > p.core(i)) {
+        throw InputError(fmt::format("particle {} is {:.3g} m deep in wall '{}', its core more than its radius, {}", p.id[i],
                                      t.overlap_m, w.name, why));
       }
     }

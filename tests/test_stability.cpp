@@ -81,6 +81,17 @@ TEST_CASE("stability: time steps from 1e-3 to 1 of the critical one stay bounded
   deep.add(Vec3(0.5 * kRadius, 0, 0), kRadius, m.density_kg_m3, 0, Vec3::Zero());
   CHECK_THROWS_WITH(System(test::model_with(test::elastic_frictionless(), m), std::move(deep), {}, test::options(0.1 * crit)),
                     Contains("initial positions"));
+  // Coated spheres count their cores: a coat a radius deep into another coat, the cores apart, is no
+  // blow-up (a small grain in a large one's mortar film); cores more than a core radius deep are.
+  Particles coats;
+  coats.add(Vec3(0, 0, 0), kRadius, m.density_kg_m3, 0, Vec3::Zero());
+  coats.add(Vec3(0.9 * kRadius, 0, 0), kRadius, m.density_kg_m3, 0, Vec3::Zero());
+  for (std::size_t i = 0; i < 2; ++i) coats.set_core(i, 0.5 * kRadius);
+  Particles cores = coats;
+  CHECK_NOTHROW(System(test::model_with(test::elastic_frictionless(), m), std::move(coats), {}, test::options(0.1 * crit)));
+  cores.x[1] = Vec3(0.4 * kRadius, 0, 0);
+  CHECK_THROWS_WITH(System(test::model_with(test::elastic_frictionless(), m), std::move(cores), {}, test::options(0.1 * crit)),
+                    Contains("initial positions") && Contains("cores"));
   const CriticalStep c{crit, "the test's spheres"};
   CHECK(check_time_step(0.5 * crit, c, false) == Approx(0.5));
   CHECK_THROWS_WITH(check_time_step(1.5 * crit, c, false), Contains("critical"));

@@ -2,9 +2,9 @@
 # bundled project (data/project/sample.yaml) hands it the scan's reconstructed grains
 # (`simulate.grains: scan`, or `pavetwin simulate --grains library.json`), each Table 5 band drawing
 # the scanned grains of its size (the nearest sizes where the scan has none). Without a library it
-# runs spheres. The insertion region and the ram start at 400 mm: grains are inserted by their
+# runs spheres. The insertion region and the ram start at 250 mm: grains are inserted by their
 # bounding spheres, about 2.8 times their volume, so the loose pour needs the room, and the ram
-# seats for 20 s instead of 5 s to come down to it. 30 gyrations
+# seats for 12 s instead of 5 s to come down to it. 30 gyrations
 # (the demo's budget; gyratory_small runs 60). Same speed-ups as gyratory_small.
 name: gyratory_small_grains
 speedup: {stiffness_scale: 0.01, density_scale: 10, time_compression: 50, materials: [aggregate]}
@@ -31,12 +31,12 @@ interactions:
     strength_decay: 0.015 1/K
   - {between: [aggregate, steel], restitution: 0.5, friction: 0.3, rolling: constant_torque, rolling_friction: 0.01}
 particles:
-  region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 37.5 mm, bottom: 0 mm, top: 400 mm}
+  region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 37.5 mm, bottom: 0 mm, top: 250 mm}
   seed: 3
   table5: {sample: lab, material: aggregate, fraction: 0.25, fines_cutoff: 5.6 mm}
 walls:
   - {name: base, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 0, 1], material: steel}
-  - {name: ram, shape: plane, point: [0 mm, 0 mm, 405 mm], normal: [0, 0, -1], material: steel}
+  - {name: ram, shape: plane, point: [0 mm, 0 mm, 255 mm], normal: [0, 0, -1], material: steel}
   - {name: mould, shape: cylinder, centre: [0 mm, 0 mm, 30 mm], axis: [0, 0, 1], radius: 37.5 mm, material: steel}
 gyratory: {mould: mould, ram: ram, base: base, angle: 0.82 deg, speed: 30 rpm, pressure: 600 kPa, ram_max_speed: 50 mm/s}
 time: {step_fraction: 0.2}
@@ -44,7 +44,7 @@ stages:
   - name: pour
     settle: {kinetic_ratio: 1e-4, min_time: 0.2 s, max_time: 2 s}
   - name: seat ram
-    duration: 20 s             # the ram comes down from 405 mm at 20 mm/s (x 50)
+    duration: 12 s             # the ram comes down from 255 mm at 20 mm/s (x 50)
     walls:
       - {wall: ram, servo: {pressure: 600 kPa, area: 4417.86 mm^2, max_speed: 20 mm/s}}
   - name: gyrate
