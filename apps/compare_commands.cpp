@@ -173,7 +173,11 @@ void add_sample_section(compare::HtmlReport& r, const nlohmann::json& sample, co
                                  pct(b["share_of_particle_volume"].get<double>()),
                                  it == ct.end() ? "-" : fmt::format("{} ({} grains)", pct(it->second.first), it->second.second)};
     if (templates) {
-      row.push_back(fmt::format("{} {}", b["templates"].get<long>(), b["templates_in_band"].get<bool>() ? "of this size" : "nearest in size (none scanned in the band)"));
+      const bool any = sample["template_pick"] == "any";
+      row.push_back(fmt::format("{} {}", b["templates"].get<long>(),
+                                any                                  ? "(every template, any size)"
+                                : b["templates_in_band"].get<bool>() ? "of this size"
+                                                                     : "nearest in size (none scanned in the band)"));
     }
     rows.push_back(row);
   }
