@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -352,8 +353,9 @@ int run_phantom(const PhantomArgs& a) {
   std::uniform_real_distribution<double> u(a.dmin_mm, a.dmax_mm);
   const bool irregular = a.grains == "irregular";
   std::vector<double> radii, equivalent;
-  std::vector<reconstruct::Shape> shapes;
-  std::vector<double> shape_max;  // the shape's largest radius (its radial function / this is in (0, 1])
+  std::vector<std::string> names;
+  // Each irregular grain's radius along a direction as a fraction of its largest (in (0, 1]).
+  std::vector<std::function<double(double, double, double)>> unit_shapes;
   for (int i = 0; i < a.count; ++i) {
     const double r_eq = 0.5e-3 * u(rng);
     equivalent.push_back(2.0 * r_eq);
@@ -362,25 +364,17 @@ int run_phantom(const PhantomArgs& a) {
       continue;
     }
     const unsigned seed = static_cast<unsigned>(a.seed * 100003ULL + static_cast<unsigned long long>(i));
-    shapes.push_back(i % 2 ? reconstruct::crushed_shape(1.0, seed) : reconstruct::rounded_shape(1.0, seed));
-    // Largest radius and volume (4 pi / 3) <rho^3> over a Fibonacci lattice of directions.
-    double rmax = 0.0, mean_cube = 0.0;
-    constexpr int kDirections = 4000;
-    for (int k = 0; k < kDirections; ++k) {
-      const double z = 1.0 - (2.0 * k + 1.0) / kDirections, s = std::sqrt(1.0 - z * z), phi = k * std::numbers::pi * (3.0 - std::sqrt(5.0));
-      const double rho = shapes.back().radial({s * std::cos(phi), s * std::sin(phi), z});
-      rmax = std::max(rmax, rho);
-      mean_cube += rho * rho * rho / kDirections;
-    }
-    shape_max.push_back(rmax);
-    radii.push_back(r_eq * rmax / std::cbrt(mean_cube));  // the bounding radius of a grain of the drawn volume
+    const reconstruct::Shape shape = i % 2 ? reconstruct::crushed_shape(1.0, seed) : reconstruct::rounded_shape(1.0, seed);
+    const reconstruct::RadialExtent e = reconstruct::radial_extent(shape);
+    names.push_back(shape.name);
+    unit_shapes.push_back([radial = shape.radial, rmax = e.max_radius](double x, double y, double z) { return radial({x, y, z}) / rmax; });
+    // The bounding radius of a grain of the drawn volume.
+    radii.push_back(r_eq * e.max_radius / std::cbrt(3.0 * e.volume / (4.0 * std::numbers::pi)));
   }
   std::vector<std::array<double, 3>> centres;
   if (irregular) {
     std::vector<imaging::StarGrain> grains;
-    for (std::size_t i = 0; i < radii.size(); ++i) {
-      grains.push_back({radii[i], [shape = shapes[i], rmax = shape_max[i]](double x, double y, double z) { return shape.radial({x, y, z}) / rmax; }});
-    }
+    for (std::size_t i = 0; i < radii.size(); ++i) grains.push_back({radii[i], unit_shapes[i]});
     centres = imaging::pack_star_grains(grains, {0.5 * o.width * o.voxel_m, 0.5 * o.height * o.voxel_m, o.core_radius_m, 0.0, o.depth * o.voxel_m},
                                         a.seed);
   } else {
@@ -397,14 +391,10 @@ int run_phantom(const PhantomArgs& a) {
   std::string truth = "grain,x [mm],y [mm],z [mm],shape,equivalent_diameter [mm],bounding_core_radius [mm],coat_factor\n";
   for (std::size_t i = 0; i < radii.size(); ++i) {
     const auto& c = centres[i];
-    imaging::PhantomSphere s{c[0], c[1], c[2], radii[i] * a.coat, radii[i], {}};
-    if (irregular) {
-      s.shape = [shape = shapes[i], rmax = shape_max[i]](double x, double y, double z) { return shape.radial({x, y, z}) / rmax; };
-    }
-    spheres.push_back(s);
+    spheres.push_back({c[0], c[1], c[2], radii[i] * a.coat, radii[i], irregular ? unit_shapes[i] : nullptr});
     csv += fmt::format("{:.5f},{:.5f},{:.5f},{:.5f},{:.5f}\n", c[0] * 1e3, c[1] * 1e3, c[2] * 1e3, radii[i] * a.coat * 1e3, radii[i] * 1e3);
     truth += fmt::format("{},{:.5f},{:.5f},{:.5f},\"{}\",{:.5f},{:.5f},{}\n", i, c[0] * 1e3, c[1] * 1e3, c[2] * 1e3,
-                         irregular ? shapes[i].name : "sphere", equivalent[i] * 1e3, radii[i] * 1e3, a.coat);
+                         irregular ? names[i] : "sphere", equivalent[i] * 1e3, radii[i] * 1e3, a.coat);
   }
   const imaging::PhantomTruth t = imaging::write_phantom(spheres, o, a.out);
   if (!irregular) write_file_atomically(std::filesystem::path(a.out) / "spheres.csv", csv);

@@ -28,24 +28,24 @@ Vec3d random_unit(std::mt19937& rng) {
 }  // namespace
 
 Shape sphere_shape(double r) {
-  return {fmt::format("sphere r={:.4g}", r), [r](const Vec3d& p) { return dot(p, p) <= r * r; }, {r, r, r}, 4.0 / 3.0 * kPi * r * r * r};
+  return {fmt::format("sphere r={:.4g}", r), [r](const Vec3d& p) { return dot(p, p) <= r * r; }, {r, r, r}, 4.0 / 3.0 * kPi * r * r * r, {}};
 }
 
 Shape ellipsoid_shape(double a, double b, double c) {
   return {fmt::format("ellipsoid {:.4g}:{:.4g}:{:.4g}", a, b, c),
           [a, b, c](const Vec3d& p) { return p[0] * p[0] / (a * a) + p[1] * p[1] / (b * b) + p[2] * p[2] / (c * c) <= 1.0; },
           {a, b, c},
-          4.0 / 3.0 * kPi * a * b * c};
+          4.0 / 3.0 * kPi * a * b * c, {}};
 }
 
 Shape cube_shape(double e) {
   const double h = 0.5 * e;
-  return {fmt::format("cube {:.4g}", e), [h](const Vec3d& p) { return std::abs(p[0]) <= h && std::abs(p[1]) <= h && std::abs(p[2]) <= h; }, {h, h, h}, e * e * e};
+  return {fmt::format("cube {:.4g}", e), [h](const Vec3d& p) { return std::abs(p[0]) <= h && std::abs(p[1]) <= h && std::abs(p[2]) <= h; }, {h, h, h}, e * e * e, {}};
 }
 
 Shape octahedron_shape(double a) {
   return {fmt::format("octahedron {:.4g}", a), [a](const Vec3d& p) { return std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) <= a; }, {a, a, a},
-          4.0 / 3.0 * a * a * a};
+          4.0 / 3.0 * a * a * a, {}};
 }
 
 Shape torus_shape(double R, double r) {
@@ -56,7 +56,7 @@ Shape torus_shape(double R, double r) {
             return q * q + p[2] * p[2] <= r * r;
           },
           {R + r, R + r, r},
-          2.0 * kPi * kPi * R * r * r};
+          2.0 * kPi * kPi * R * r * r, {}};
 }
 
 Shape capsule_shape(double r, double l) {
@@ -66,7 +66,7 @@ Shape capsule_shape(double r, double l) {
             return p[0] * p[0] + p[1] * p[1] + dz * dz <= r * r;
           },
           {r, r, r + l},
-          kPi * r * r * 2.0 * l + 4.0 / 3.0 * kPi * r * r * r};
+          kPi * r * r * 2.0 * l + 4.0 / 3.0 * kPi * r * r * r, {}};
 }
 
 Shape dumbbell_shape(double r, double a) {
@@ -79,7 +79,7 @@ Shape dumbbell_shape(double r, double a) {
             return xy + (p[2] - a) * (p[2] - a) <= r * r || xy + (p[2] + a) * (p[2] + a) <= r * r;
           },
           {r, r, r + a},
-          2.0 * 4.0 / 3.0 * kPi * r * r * r - lens};
+          2.0 * 4.0 / 3.0 * kPi * r * r * r - lens, {}};
 }
 
 Shape rounded_shape(double radius, unsigned seed) {
@@ -142,6 +142,20 @@ Shape crushed_shape(double radius, unsigned seed, int faces) {
           {1.05 * ax[0], 1.05 * ax[1], 1.05 * ax[2]},
           0.0,
           radial};
+}
+
+RadialExtent radial_extent(const Shape& s, int directions) {
+  if (!s.radial) throw InputError(fmt::format("{}: not a star-shaped grain (no radial function)", s.name));
+  RadialExtent e{0.0, 0.0};
+  double mean_cube = 0.0;
+  for (int k = 0; k < directions; ++k) {
+    const double z = 1.0 - (2.0 * k + 1.0) / directions, q = std::sqrt(1.0 - z * z), phi = k * kPi * (3.0 - std::sqrt(5.0));
+    const double rho = s.radial({q * std::cos(phi), q * std::sin(phi), z});
+    e.max_radius = std::max(e.max_radius, rho);
+    mean_cube += rho * rho * rho / directions;
+  }
+  e.volume = 4.0 / 3.0 * kPi * mean_cube;
+  return e;
 }
 
 VoxelGrain voxelize(const Shape& s, int voxels_across, int margin, double unit_m) {

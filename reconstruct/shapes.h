@@ -32,6 +32,14 @@ Shape dumbbell_shape(double radius, double half_distance);        // two spheres
 Shape rounded_shape(double radius, unsigned seed);                // smooth star-shaped pebble, mean radius `radius`
 Shape crushed_shape(double radius, unsigned seed, int faces = 14);
 
+// A star-shaped shape's largest radius and volume (4 pi / 3) <rho^3>, over a Fibonacci lattice of
+// `directions` unit directions (its `radial` must be set).
+struct RadialExtent {
+  double max_radius;
+  double volume;
+};
+RadialExtent radial_extent(const Shape& s, int directions = 4000);
+
 // Voxelises `s` so that its largest extent spans about `voxels_across` voxels, with `margin` empty
 // voxels on every side; the voxel edge is in shape units (times `unit_m` metres per shape unit).
 VoxelGrain voxelize(const Shape& s, int voxels_across, int margin = 3, double unit_m = 1.0);

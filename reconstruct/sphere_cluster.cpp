@@ -227,15 +227,19 @@ void polish(const VoxelGrain& g, BallCover& cover, std::vector<Ball>& balls, con
   if (o.match_volume) match_volume(g, balls, size_voxels);
 }
 
+// The balls (in g's voxel units) as the cluster's spheres in metres.
+void put_in_metres(const VoxelGrain& g, const std::vector<Ball>& balls, SphereCluster& out) {
+  for (const Ball& b : balls) {
+    out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
+    out.radii_m.push_back(b.r * g.voxel_m);
+  }
+}
+
 // The balls' overlap with the grain's rows, scored as the quality scores it (row_overlap.h).
 double dice_of(const VoxelGrain& g, const RowTruth& truth, const std::vector<Ball>& balls) {
-  std::vector<Vec3d> c;
-  std::vector<double> r;
-  for (const Ball& b : balls) {
-    c.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
-    r.push_back(b.r * g.voxel_m);
-  }
-  return row_overlap(truth, c, r).dice();
+  SphereCluster c;
+  put_in_metres(g, balls, c);
+  return row_overlap(truth, c.centres_m, c.radii_m).dice();
 }
 
 }  // namespace
@@ -289,10 +293,7 @@ std::optional<SphereCluster> coarse_to_fine(const VoxelGrain& tight, double size
   out.candidates = coarse.candidates;
   out.notes = coarse.notes;
   out.notes.push_back(fmt::format("fitted on a copy {} times coarser, then refined on the grain's grid", f));
-  for (const Ball& b : balls) {
-    out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
-    out.radii_m.push_back(b.r * g.voxel_m);
-  }
+  put_in_metres(g, balls, out);
   return out;
 }
 
@@ -395,10 +396,7 @@ SphereCluster fit_spheres(const VoxelGrain& grain_in, const ClusterOptions& o) {
                                    g.source, o.min_radius_voxels, 2 * deepest - 1));
     }
   }
-  for (const Ball& b : balls) {
-    out.centres_m.push_back({g.origin_m[0] + b.c[0] * g.voxel_m, g.origin_m[1] + b.c[1] * g.voxel_m, g.origin_m[2] + b.c[2] * g.voxel_m});
-    out.radii_m.push_back(b.r * g.voxel_m);
-  }
+  put_in_metres(g, balls, out);
   // The better of the two starts on the independent overlap the quality reports.
   if (coarse) {
     const RowTruth truth = row_truth(g);

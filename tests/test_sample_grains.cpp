@@ -124,11 +124,7 @@ TEST_CASE("phantom: irregular grains are packed without overlap, or refused with
   for (unsigned i = 0; i < 40; ++i) shapes.push_back(i % 2 ? reconstruct::crushed_shape(1.0, 7 + i) : reconstruct::rounded_shape(1.0, 7 + i));
   for (const auto& s : shapes) {
     // The bounding radius 2 mm; the radial function as a fraction of the shape's largest radius.
-    double rmax = 0;
-    for (int k = 0; k < 2000; ++k) {
-      const double z = 1.0 - (2.0 * k + 1.0) / 2000, q = std::sqrt(1 - z * z), phi = k * 2.399963;
-      rmax = std::max(rmax, s.radial({q * std::cos(phi), q * std::sin(phi), z}));
-    }
+    const double rmax = reconstruct::radial_extent(s, 2000).max_radius;
     grains.push_back({2e-3, [&s, rmax](double x, double y, double z) { return std::min(1.0, s.radial({x, y, z}) / rmax); }});
   }
   const imaging::PackingCylinder cyl{0.0, 0.0, 10e-3, 0.0, 12e-3};
