@@ -9,7 +9,8 @@
 // device report the peak force of the pair they follow (the plate tests), else where their particles
 // came to rest (the packing's centroid height). Issue 9's tool. The reference (issue 18) is the first
 // value, an explicit run (--reference KEY=V,...: unscaled physics) or the ladder extrapolated to the
-// knob's limit (--extrapolate-to V), written in tradeoff.json and as the CSV's first comment line.
+// knob's limit (--extrapolate-to V, as a line in x, x^P or log x: --extrapolate-in), written in
+// tradeoff.json and as the CSV's first comment line.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -31,6 +32,7 @@
 #include "common/units.h"
 #include "common/errors.h"
 #include "compare/html_report.h"
+#include "compare/ladder_fit.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
 
@@ -42,6 +44,7 @@ struct TradeoffArgs {
   int seeds = 1;  // runs per value, with particles.seed = 1, 2, ...: the chaotic spread of a packing
   std::string reference;                 // KEY=V,KEY=V: an explicit reference run (unscaled physics)
   std::optional<double> extrapolate_to;  // or: the knob's limit, the outcomes extrapolated to it
+  std::string extrapolate_in = "x";      // the variable the outcomes are a straight line in: x, x^P, log(x)
 };
 
 using Settings = std::vector<std::pair<std::string, std::string>>;
@@ -181,25 +184,13 @@ int run_tradeoff(const TradeoffArgs& a) {
     }
     return over_seeds(seeded);
   };
-  std::vector<ValueOutcome> runs;
-  for (const auto& v : values) runs.push_back(run_setting({{key, v}}, fmt::format("{}_{}", key, v)));
-  // The reference the errors are taken against: the first value, an explicit run, or the ladder
-  // extrapolated to the knob's limit by a least-squares line (with the line's standard error there).
-  ValueOutcome ref = runs[0];
-  std::vector<double> ref_error(ref.mean.size(), 0.0);
-  std::string ref_text = fmt::format("the first value, {} = {}", key, values[0]);
-  nlohmann::json ref_json{{"kind", "first value"}, {"value", values[0]}};
+  // The options are checked before any run: a refusal after an hour of runs helps nobody.
   if (!a.reference.empty() && a.extrapolate_to) throw InputError("give --reference or --extrapolate-to, not both");
-  if (!a.reference.empty()) {
-    const Settings settings = parse_settings(a.reference, "--reference");
-    ref = run_setting(settings, "reference");
-    std::string list;
-    for (const auto& [k, v] : settings) list += fmt::format("{}{}={}", list.empty() ? "" : ", ", k, v);
-    ref_text = "a run with " + list;
-    ref_json = {{"kind", "run"}, {"settings", list}};
-  } else if (a.extrapolate_to) {
+  if (a.extrapolate_in != "x" && !a.extrapolate_to) throw InputError("--extrapolate-in needs --extrapolate-to (the knob's limit)");
+  const compare::FitVariable fit = compare::parse_fit_variable(a.extrapolate_in);
+  std::vector<double> ladder;  // the values as numbers (for --extrapolate-to)
+  if (a.extrapolate_to) {
     if (values.size() < 3) throw InputError("--extrapolate-to needs a ladder of at least three values to fit a line and its uncertainty");
-    std::vector<double> x;
     for (const auto& v : values) {
       std::size_t used = 0;
       double d = 0;
@@ -209,26 +200,37 @@ int run_tradeoff(const TradeoffArgs& a) {
         used = 0;
       }
       if (used != v.size()) throw InputError(fmt::format("--extrapolate-to: the value '{}' of {} is not a plain number", v, key));
-      x.push_back(d);
+      fit.of(d);  // defined there
+      ladder.push_back(d);
     }
-    const double n = static_cast<double>(x.size()), x0 = *a.extrapolate_to;
-    double mx = 0;
-    for (const double xi : x) mx += xi / n;
-    double sxx = 0;
-    for (const double xi : x) sxx += (xi - mx) * (xi - mx);
-    if (!(sxx > 0)) throw InputError("--extrapolate-to: the values must differ");
+    fit.of(*a.extrapolate_to);
+  }
+  const Settings reference = a.reference.empty() ? Settings{} : parse_settings(a.reference, "--reference");
+  std::vector<ValueOutcome> runs;
+  for (const auto& v : values) runs.push_back(run_setting({{key, v}}, fmt::format("{}_{}", key, v)));
+  // The reference the errors are taken against: the first value, an explicit run, or the ladder
+  // extrapolated to the knob's limit by a least-squares line (with the line's standard error there).
+  ValueOutcome ref = runs[0];
+  std::vector<double> ref_error(ref.mean.size(), 0.0);
+  std::string ref_text = fmt::format("the first value, {} = {}", key, values[0]);
+  nlohmann::json ref_json{{"kind", "first value"}, {"value", values[0]}};
+  if (!reference.empty()) {
+    ref = run_setting(reference, "reference");
+    std::string list;
+    for (const auto& [k, v] : reference) list += fmt::format("{}{}={}", list.empty() ? "" : ", ", k, v);
+    ref_text = "a run with " + list;
+    ref_json = {{"kind", "run"}, {"settings", list}};
+  } else if (a.extrapolate_to) {
     for (std::size_t k = 0; k < ref.mean.size(); ++k) {
-      double my = 0, sxy = 0;
-      for (std::size_t i = 0; i < x.size(); ++i) my += runs[i].mean[k].second / n;
-      for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (runs[i].mean[k].second - my);
-      const double slope = sxy / sxx, at = my + slope * (x0 - mx);
-      double ss = 0;
-      for (std::size_t i = 0; i < x.size(); ++i) ss += std::pow(runs[i].mean[k].second - (my + slope * (x[i] - mx)), 2);
-      ref.mean[k].second = at;
-      ref_error[k] = std::sqrt(ss / (n - 2.0) * (1.0 / n + (x0 - mx) * (x0 - mx) / sxx));
+      std::vector<double> y;
+      for (const auto& r : runs) y.push_back(r.mean[k].second);
+      const compare::LadderEstimate e = compare::extrapolate_ladder(ladder, y, *a.extrapolate_to, fit);
+      ref.mean[k].second = e.value;
+      ref_error[k] = e.standard_error;
     }
-    ref_text = fmt::format("{} = {:g} by a straight line through the {} values (least squares)", key, x0, values.size());
-    ref_json = {{"kind", "extrapolated"}, {"to", x0}};
+    ref_text = fmt::format("{} = {:g} by a straight line {}through the {} values (least squares)", key, *a.extrapolate_to,
+                           fit.text == "x" ? "" : fmt::format("in {} ", fit.text), values.size());
+    ref_json = {{"kind", "extrapolated"}, {"to", *a.extrapolate_to}, {"linear_in", fit.text}};
   }
   for (std::size_t k = 0; k < ref.mean.size(); ++k) {
     ref_json["outcomes"][ref.mean[k].first] = {{"value", ref.mean[k].second}, {"standard_error", ref_error[k]}};
@@ -287,6 +289,8 @@ void add_tradeoff_command(CLI::App& app, Outcome& outcome) {
                                                "physics: speedup.stiffness_scale=1,speedup.time_compression=1) instead of the first value");
   sub->add_option("--extrapolate-to", a->extrapolate_to, "the knob's unscaled value (1 for a scale): the errors against the outcomes "
                                                          "extrapolated there by a line through three or more values, with its standard error");
+  sub->add_option("--extrapolate-in", a->extrapolate_in, "the variable the line is straight in: x (default), x^P (x^-0.6667 for the "
+                                                         "stiffness: a Hertz overlap; x^2 for the step) or log(x)");
   sub->add_option("--out", a->out, "output folder");
   sub->callback([a, &outcome] { outcome.exit_code = run_tradeoff(*a); });
 }

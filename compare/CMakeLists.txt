@@ -3,6 +3,7 @@
 find_package(VTK REQUIRED COMPONENTS CommonCore IOCore)
 add_library(twin_compare
   html_report.cpp
+  ladder_fit.cpp
   packing_profile.cpp
   profile_metrics.cpp
 )

@@ -36,6 +36,7 @@ add_executable(pavetwin_tests
   test_compaction.cpp
   test_imaging.cpp
   test_compare.cpp
+  test_ladder_fit.cpp
   test_reconstruct.cpp
   test_stability.cpp
   test_verification.cpp

@@ -263,6 +263,14 @@ TEST_CASE("cli: tradeoff runs a scene per value and reports the error against th
   const std::string ejs((std::istreambuf_iterator<char>(ej)), std::istreambuf_iterator<char>());
   CHECK_THAT(ejs, Contains("\"kind\": \"extrapolated\"") && Contains("standard_error"));
   CHECK(run("tradeoff " + scene + " --vary speedup.time_compression=50,200 --extrapolate-to 1").code == 1);  // two values: no uncertainty
+  // A line in another variable (here the compression squared) is named; an unknown form is refused before any run.
+  const auto sq = run("-q tradeoff " + scene + " --vary speedup.time_compression=50,100,200 --extrapolate-to 1 --extrapolate-in x^2 --out " +
+                      (dir / "sq").string());
+  INFO(sq.output);
+  CHECK_THAT(sq.output, Contains("by a straight line in x^2 through the 3 values"));
+  const auto badform = run("tradeoff " + scene + " --vary speedup.time_compression=50,100,200 --extrapolate-to 1 --extrapolate-in z");
+  CHECK(badform.code == 1);
+  CHECK_THAT(badform.output, Contains("log(x)") && !Contains("tradeoff: "));
   CHECK_THAT(run("tradeoff " + scene + " --vary speedup.time_compression=50,100,200 --reference speedup.time_compression").output,
              Contains("KEY=VALUE"));
   const auto bad = run("tradeoff " + scene + " --vary stages.9.gyrate.gyrations=1,2 --out " + dir.string());

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The paper's runs at full size (issue 18), in the background and resumable: never in CI.
+#   lab150 | lab125 | lab100: data/scenes/gyratory_lab.yaml (3054 spheres, fines kept, the bundled
+#     speed-ups) at 150, 125 or 100 C, pour, seat and 100 gyrations (or 55 mm);
+#   field1 | field2: data/scenes/roller_field.yaml (60 321 spheres), case 1 (both passes at 150 C) or
+#     case 2 (pass 2 at 100 C).
+# Usage: [PAVETWIN=binary] bash bench/paper/run_paper.sh CASE OUTDIR [THREADS]   (starts it with setsid nohup and returns;
+# the same command again resumes it from its checkpoint; the log is OUTDIR/run.log).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+case_=${1:?CASE: lab150, lab125, lab100, field1 or field2}
+out=${2:?OUTDIR}
+threads=${3:-$(nproc)}
+mkdir -p "$out"
+scene="$out/scene.yaml"
+case $case_ in
+  lab150|lab125|lab100)
+    sed -e "s/^temperature: 150 C/temperature: ${case_#lab} C/" \
+        -e "s/gyrate: {gyrations: 400, stop_height: 55 mm}/gyrate: {gyrations: 100, stop_height: 55 mm}/" \
+        data/scenes/gyratory_lab.yaml > "$scene.new"
+    grep -q "gyrations: 100," "$scene.new" && grep -q "^temperature: ${case_#lab} C" "$scene.new" \
+      || { echo "run_paper: gyratory_lab.yaml changed; update the edits above" >&2; exit 1; } ;;
+  field1) cp data/scenes/roller_field.yaml "$scene.new" ;;
+  field2)
+    sed -e "s/^name: roller_field$/name: roller_field_case2/" \
+        -e "s/{name: pass 2, pass: backward}/{name: pass 2, pass: backward, temperature: 100 C}/" data/scenes/roller_field.yaml > "$scene.new"
+    grep -q "pass: backward, temperature: 100 C}" "$scene.new" || { echo "run_paper: roller_field.yaml changed; update the edits above" >&2; exit 1; } ;;
+  *) echo "run_paper: unknown case '$case_' (lab150, lab125, lab100, field1, field2)" >&2; exit 1 ;;
+esac
+# A resumed run must see the scene it started with.
+if [[ -f $scene ]] && ! cmp -s "$scene" "$scene.new"; then
+  echo "run_paper: $scene differs from the case's scene; use another OUTDIR" >&2; rm -f "$scene.new"; exit 1
+fi
+mv "$scene.new" "$scene"
+resume=$([[ -f $out/checkpoint.bin ]] && echo --resume || true)
+setsid nohup "${PAVETWIN:-build/apps/pavetwin}" simulate "$scene" --out "$out" --threads "$threads" $resume >> "$out/run.log" 2>&1 < /dev/null &
+echo "run_paper: $case_ started in $out (pid $!, $threads thread(s)${resume:+, resumed}); log $out/run.log"
