@@ -511,38 +511,56 @@ int run_report(const ReportArgs& a) {
                             {"time.step_fraction", simsum["time_step_fraction_of_critical"].get<double>(), dims::none}};
     if (sp.contains("fines_mass_scale")) knobs.push_back({"speedup.fines_mass_scale", sp["fines_mass_scale"].get<double>(), dims::none});
     if (simsum.contains("fines_cutoff_m")) knobs.push_back({"particles.table5.fines_cutoff", simsum["fines_cutoff_m"].get<double>(), dims::length});
+    double together_mm = 0;  // the errors' sum, at this run's settings
     for (const auto& [knob, value, dim] : knobs) {
-      // The curve over several seeds when there is one (its errors are between means, with the packings' spread).
+      // The curve against unscaled physics when there is one (bench/tradeoff/run_unscaled.sh), else the one
+      // over several seeds (its errors are between means, with the packings' spread), else the plain one.
       const std::string stem = fmt::format("tradeoff_{}", knob.substr(knob.find('.') + 1));
       std::filesystem::path file = curves / (stem + ".csv");
       for (const auto& e : std::filesystem::directory_iterator(curves)) {
         const std::string n = e.path().filename().string();
         if (n.starts_with(stem + "_seeds") && n.ends_with(".csv")) file = e.path();
       }
+      const bool unscaled = std::filesystem::exists(curves / (stem + "_unscaled.csv"));
+      if (unscaled) file = curves / (stem + "_unscaled.csv");
       if (!std::filesystem::exists(file)) continue;
       const CsvTable t = CsvTable::load(file);
       std::string found = "not measured at this value";
       for (std::size_t i = 0; i < t.rows(); ++i) {
         if (std::abs(units::parse_quantity(t.text(i, knob), dim) - value) <= 1e-6 * std::abs(value)) {
-          found = fmt::format("{:.2f} mm of final height, {:.2f} points of air void", t.number(i, "error: final height", dims::length) * 1e3,
+          const double height_mm = t.number(i, "error: final height", dims::length) * 1e3;
+          found = fmt::format("{:.2f} mm of final height, {:.2f} points of air void", height_mm,
                               100 * t.number(i, "error: final air void", dims::none));
           if (t.has_column("spread: final height")) {
             found += fmt::format(" (the packings' spread over seeds: {:.2f} mm)", t.number(i, "spread: final height", dims::length) * 1e3);
           }
+          together_mm += height_mm;
         }
       }
-      // The curve's reference: its comment (`tradeoff --reference` / `--extrapolate-to`), else its first value.
+      // The curve's reference: its comment (`tradeoff --reference` / `--extrapolate-to`), else its first value;
+      // an extrapolated reference brings its standard error.
       std::string reference = t.text(0, knob);
       if (const auto at = t.comments().find("reference: "); at != std::string::npos) {
         reference = t.comments().substr(at + 11, t.comments().find('\n', at) - at - 11);
       }
+      const std::string& c = t.comments();
+      if (const auto at = c.find("final height [mm] "); at != std::string::npos && c.find("reference outcomes: ") < at) {
+        const auto end = c.find(';', at), pm = c.find(" +- ", at);
+        if (pm != std::string::npos && pm < end) reference += fmt::format(" (standard error {} mm)", c.substr(pm + 4, c.find(' ', pm + 4) - pm - 4));
+      }
+      if (unscaled) reference = "unscaled: " + reference;
       cost.push_back({knob, dim == dims::none ? fmt::format("{:g}", value) : fmt::format("{:g} mm", value * 1e3), reference, found});
+    }
+    if (cost.size() > 1) {
+      cost.push_back({"all together", "this run's settings", "the references above",
+                      fmt::format("at most {:.2f} mm of final height if the errors add (their sum; signs may cancel)", together_mm)});
     }
     if (!cost.empty()) {
       r.heading("What the speed-ups cost (measured)");
       r.paragraph("From bench/results/tradeoff_*.csv: the small gyratory scene after 12 gyrations, each knob varied alone "
-                  "against the reference its curve names (its most accurate measured value unless it says unscaled physics "
-                  "or an extrapolation to it).");
+                  "(the others at their bundled values) against unscaled physics where the knob's unscaled curve was measured "
+                  "(bench/tradeoff/run_unscaled.sh: the unscaled value run, or a ladder extrapolated to it with its standard "
+                  "error), else against the reference its curve names (its most accurate measured value).");
       r.table({"setting", "this run", "reference", "error against the reference"}, cost);
     }
   }

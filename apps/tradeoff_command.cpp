@@ -1,4 +1,5 @@
-// `pavetwin tradeoff SCENE.yaml --vary KEY=V1,V2,...`: runs a scene once per value of one setting (a
+// `pavetwin tradeoff SCENE.yaml --vary KEY=V1,V2,... | --cases NAME:K=V,...;...`: runs a scene once
+// per value of one setting (a
 // speed-up knob: speedup.time_compression, speedup.stiffness_scale, time.step_fraction, a stage's
 // gyrations, ...), the first value the most accurate, and reports each run's wall time and the
 // error of its outcomes against the first: the final height and air void and the gyrations of a
@@ -7,7 +8,9 @@
 // N packings (particles.seed 1..N): errors are between the means, and each outcome's spread over the
 // seeds says how much of an error is a packing's chaos rather than the setting. Scenes without a
 // device report the peak force of the pair they follow (the plate tests), else where their particles
-// came to rest (the packing's centroid height). Issue 9's tool. The reference (issue 18) is the first
+// came to rest (the packing's centroid height). Issue 9's tool. With --cases the rows are the scene as
+// written (an unscaled reference scene) and named sets of settings (each speed-up alone, all
+// together). The reference (issue 18) is the first
 // value, an explicit run (--reference KEY=V,...: unscaled physics) or the ladder extrapolated to the
 // knob's limit (--extrapolate-to V, as a line in x, x^P or log x: --extrapolate-in), written in
 // tradeoff.json and as the CSV's first comment line.
@@ -40,7 +43,7 @@ namespace pavetwin::app {
 namespace {
 
 struct TradeoffArgs {
-  std::string scene, vary, out = "out/tradeoff";
+  std::string scene, vary, cases, out = "out/tradeoff";
   int seeds = 1;  // runs per value, with particles.seed = 1, 2, ...: the chaotic spread of a packing
   std::string reference;                 // KEY=V,KEY=V: an explicit reference run (unscaled physics)
   std::optional<double> extrapolate_to;  // or: the knob's limit, the outcomes extrapolated to it
@@ -154,14 +157,39 @@ ValueOutcome over_seeds(const std::vector<RunOutcome>& runs) {
 }
 
 int run_tradeoff(const TradeoffArgs& a) {
-  const auto eq = a.vary.find('=');
-  if (eq == std::string::npos) throw InputError("--vary needs KEY=V1,V2,... (e.g. speedup.time_compression=25,50,100)");
-  const std::string key = a.vary.substr(0, eq);
-  std::vector<std::string> values;
-  std::string rest = a.vary.substr(eq + 1);
-  for (std::size_t c; (c = rest.find(',')) != std::string::npos; rest = rest.substr(c + 1)) values.push_back(rest.substr(0, c));
-  values.push_back(rest);
-  if (values.size() < 2) throw InputError("--vary needs at least two values, the most accurate first");
+  // The rows: one per value of one knob (--vary KEY=V1,V2,...), or the scene as written and one row
+  // per named case of settings (--cases NAME:K=V,K=V;NAME:...: each speed-up alone and all together).
+  if (a.vary.empty() == a.cases.empty()) throw InputError("give --vary KEY=V1,V2,... or --cases NAME:K=V,K=V;NAME:..., one of them");
+  std::string key = "case";        // the first column's name
+  std::vector<std::string> values;  // each row's label
+  std::vector<Settings> row_settings;
+  if (!a.vary.empty()) {
+    const auto eq = a.vary.find('=');
+    if (eq == std::string::npos) throw InputError("--vary needs KEY=V1,V2,... (e.g. speedup.time_compression=25,50,100)");
+    key = a.vary.substr(0, eq);
+    std::string rest = a.vary.substr(eq + 1);
+    for (std::size_t c; (c = rest.find(',')) != std::string::npos; rest = rest.substr(c + 1)) values.push_back(rest.substr(0, c));
+    values.push_back(rest);
+    if (values.size() < 2) throw InputError("--vary needs at least two values, the most accurate first");
+    for (const auto& v : values) row_settings.push_back({{key, v}});
+  } else {
+    values.push_back("as written");
+    row_settings.emplace_back();
+    std::size_t start = 0;
+    while (start <= a.cases.size()) {
+      const std::size_t semi = std::min(a.cases.find(';', start), a.cases.size());
+      const std::string item = a.cases.substr(start, semi - start);
+      const auto colon = item.find(':');
+      if (colon == std::string::npos || colon == 0) {
+        throw InputError(fmt::format("--cases: '{}' is not NAME:KEY=V,KEY=V (e.g. --cases \"stiffness:speedup.stiffness_scale=0.01;"
+                                     "all:speedup.stiffness_scale=0.01,speedup.density_scale=10\")", item));
+      }
+      values.push_back(item.substr(0, colon));
+      row_settings.push_back(parse_settings(item.substr(colon + 1), "--cases"));
+      start = semi + 1;
+    }
+    if (a.extrapolate_to) throw InputError("--extrapolate-to extrapolates one knob's ladder (--vary), not --cases");
+  }
   const std::filesystem::path file = a.scene, out = a.out;
   YAML::Node base;
   try {
@@ -207,12 +235,16 @@ int run_tradeoff(const TradeoffArgs& a) {
   }
   const Settings reference = a.reference.empty() ? Settings{} : parse_settings(a.reference, "--reference");
   std::vector<ValueOutcome> runs;
-  for (const auto& v : values) runs.push_back(run_setting({{key, v}}, fmt::format("{}_{}", key, v)));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    std::string folder = fmt::format("{}_{}", key, values[i]);
+    std::replace(folder.begin(), folder.end(), ' ', '_');
+    runs.push_back(run_setting(row_settings[i], folder));
+  }
   // The reference the errors are taken against: the first value, an explicit run, or the ladder
   // extrapolated to the knob's limit by a least-squares line (with the line's standard error there).
   ValueOutcome ref = runs[0];
   std::vector<double> ref_error(ref.mean.size(), 0.0);
-  std::string ref_text = fmt::format("the first value, {} = {}", key, values[0]);
+  std::string ref_text = a.cases.empty() ? fmt::format("the first value, {} = {}", key, values[0]) : "the scene as written";
   nlohmann::json ref_json{{"kind", "first value"}, {"value", values[0]}};
   if (!reference.empty()) {
     ref = run_setting(reference, "reference");
@@ -283,7 +315,9 @@ void add_tradeoff_command(CLI::App& app, Outcome& outcome) {
   auto a = std::make_shared<TradeoffArgs>();
   CLI::App* sub = app.add_subcommand("tradeoff", "run a scene once per value of a setting and report time against the error of its outcomes");
   sub->add_option("scene", a->scene, "scene file")->required();
-  sub->add_option("--vary", a->vary, "KEY=V1,V2,... (the first the most accurate), e.g. speedup.time_compression=25,50,100")->required();
+  sub->add_option("--vary", a->vary, "KEY=V1,V2,... (the first the most accurate), e.g. speedup.time_compression=25,50,100");
+  sub->add_option("--cases", a->cases, "NAME:K=V,K=V;NAME:...: the scene as written (the reference) and each named case of settings, "
+                                       "e.g. each speed-up alone and all together");
   sub->add_option("--seeds", a->seeds, "runs per value with particles.seed 1..N: errors are of the means, spreads their standard deviation");
   sub->add_option("--reference", a->reference, "KEY=V,KEY=V: the errors against a run of the scene with these settings (unscaled "
                                                "physics: speedup.stiffness_scale=1,speedup.time_compression=1) instead of the first value");

@@ -273,6 +273,19 @@ TEST_CASE("cli: tradeoff runs a scene per value and reports the error against th
   CHECK_THAT(badform.output, Contains("log(x)") && !Contains("tradeoff: "));
   CHECK_THAT(run("tradeoff " + scene + " --vary speedup.time_compression=50,100,200 --reference speedup.time_compression").output,
              Contains("KEY=VALUE"));
+  // Named cases against the scene as written: each setting alone and together.
+  const auto cases = run("-q tradeoff " + scene + " --cases \"fast:speedup.time_compression=200;both:speedup.time_compression=200,"
+                         "time.step_fraction=0.3\" --out " + (dir / "cases").string());
+  INFO(cases.output);
+  REQUIRE(cases.code == 0);
+  CHECK_THAT(cases.output, Contains("# reference: the scene as written") && Contains("\ncase,wall_time") && Contains("\nfast,") &&
+                               Contains("\nboth,") && Contains("\nas written,"));
+  CHECK_THAT(cases.output, Contains(",0,3,0\n"));  // the scene as written is its own reference
+  CHECK(fs::exists(dir / "cases" / "case_as_written" / "particles_final.csv"));
+  CHECK_THAT(run("tradeoff " + scene + " --cases \"fast=speedup.time_compression=200\"").output, Contains("NAME:KEY=V"));
+  CHECK_THAT(run("tradeoff " + scene + " --vary speedup.time_compression=50,200 --cases \"a:speedup.time_compression=1\"").output,
+             Contains("one of them"));
+  CHECK_THAT(run("tradeoff " + scene + " --cases \"a:speedup.time_compression=100\" --extrapolate-to 1").output, Contains("not --cases"));
   const auto bad = run("tradeoff " + scene + " --vary stages.9.gyrate.gyrations=1,2 --out " + dir.string());
   CHECK(bad.code == 1);
   CHECK_THAT(bad.output, Contains("not an item"));
