@@ -548,12 +548,16 @@ int run_report(const ReportArgs& a) {
         const auto end = c.find(';', at), pm = c.find(" +- ", at);
         if (pm != std::string::npos && pm < end) reference += fmt::format(" (standard error {} mm)", c.substr(pm + 4, c.find(' ', pm + 4) - pm - 4));
       }
-      if (unscaled) reference = "unscaled: " + reference;
+      if (unscaled) {
+        if (reference.starts_with("the first value, ")) reference = "a run at " + reference.substr(17);
+        reference = "unscaled: " + reference;
+      }
       cost.push_back({knob, dim == dims::none ? fmt::format("{:g}", value) : fmt::format("{:g} mm", value * 1e3), reference, found});
     }
     if (cost.size() > 1) {
       cost.push_back({"all together", "this run's settings", "the references above",
-                      fmt::format("at most {:.2f} mm of final height if the errors add (their sum; signs may cancel)", together_mm)});
+                      fmt::format("at most {:.2f} mm of final height if the errors add (the sum of the rows measured at this run's values; "
+                                  "signs may cancel)", together_mm)});
     }
     if (!cost.empty()) {
       r.heading("What the speed-ups cost (measured)");

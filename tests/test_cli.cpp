@@ -218,6 +218,10 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   CHECK(html.find("Grains as sphere clusters") != std::string::npos);
   CHECK(html.find(">lab</text>") != std::string::npos);  // the lab compaction curve's legend
   CHECK(html.find("data:image/png;base64,") != std::string::npos);
+  // The speed-ups' cost against unscaled physics, from bench/results/tradeoff_*_unscaled.csv.
+  CHECK(html.find("What the speed-ups cost") != std::string::npos);
+  CHECK(html.find("unscaled: ") != std::string::npos);
+  CHECK(html.find("all together") != std::string::npos);
   // A rerun after the report was lost: finished stages are skipped, the report comes back.
   fs::remove(out / "report.html");
   const auto again = run("run " + (dir / "project.yaml").string());
