@@ -27,8 +27,8 @@ case $case_ in
     grep -q "pass: backward, temperature: 100 C}" "$scene.new" || { echo "run_paper: roller_field.yaml changed; update the edits above" >&2; exit 1; } ;;
   *) echo "run_paper: unknown case '$case_' (lab150, lab125, lab100, field1, field2)" >&2; exit 1 ;;
 esac
-# A resumed run must see the scene it started with.
-if [[ -f $scene ]] && ! cmp -s "$scene" "$scene.new"; then
+# A resumed run must see the scene it started with (its comments aside).
+if [[ -f $scene ]] && ! cmp -s <(grep -v '^#' "$scene") <(grep -v '^#' "$scene.new"); then
   echo "run_paper: $scene differs from the case's scene; use another OUTDIR" >&2; rm -f "$scene.new"; exit 1
 fi
 mv "$scene.new" "$scene"

@@ -2,8 +2,11 @@
 # spheres, coat factor 1.0957 from the mortar volume) poured into the 150 mm mould, seated under
 # 600 kPa, then gyrated at 0.82 deg and 30 rpm until 55 mm (or 400 gyrations).
 # SPEED-UPS (explicit, repeated in every output): aggregate stiffness x 0.01, density x 10
-# (weights kept), loading time compressed 50x with the mortar's viscosities / 50; fines below
-# Too long for a laptop session: bench/ records its rate and the extrapolated wall time.
+# (weights kept), loading time compressed 50x with the mortar's viscosities / 50; the fines kept.
+# The stiffness scale is the costly one: against the aggregate's real 52 GPa it adds 7.8 mm of
+# compaction in 12 gyrations of gyratory_small (bench/results/tradeoff.md, against unscaled physics).
+# About 25 minutes for pour, seat and 50 gyrations on one core; at these settings the sample stalls
+# near 58 mm, held by its mortar bonds (bench/results/paper.md).
 name: gyratory_lab
 speedup: {stiffness_scale: 0.01, density_scale: 10, time_compression: 50, materials: [aggregate]}
 materials:

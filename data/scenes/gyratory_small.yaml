@@ -4,6 +4,8 @@
 # SPEED-UPS (explicit, repeated in every output): aggregate stiffness x 0.01, density x 10
 # (weights kept), loading time compressed 50x with the mortar's viscosities / 50; fines below
 # 5.6 mm join the mortar (coat factor 1.128). Runs in about a minute on 2 cores.
+# The stiffness scale is the costly one: against the aggregate's real 52 GPa it adds 7.8 mm of
+# compaction in 12 gyrations of gyratory_small (bench/results/tradeoff.md, against unscaled physics).
 name: gyratory_small
 speedup: {stiffness_scale: 0.01, density_scale: 10, time_compression: 50, materials: [aggregate]}
 materials:
