@@ -18,6 +18,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -133,6 +134,30 @@ RunOutcome run_one(const std::filesystem::path& file, const std::string& text, c
   return o;
 }
 
+// Each finished run leaves outcome.json (its scene text, wall time and outcomes) in its folder, so a
+// tradeoff stopped by a failure or a kill reruns only what is missing; a run whose scene text changed
+// is run again.
+void record_outcome(const std::filesystem::path& folder, const std::string& scene_text, const RunOutcome& o) {
+  nlohmann::json j{{"scene", scene_text}, {"wall_time_s", o.wall_s}};
+  for (const auto& [name, v] : o.values) j["outcomes"].push_back({{"name", name}, {"value", v}});
+  write_file_atomically(folder / "outcome.json", j.dump(2) + "\n");
+}
+std::optional<RunOutcome> recorded_outcome(const std::filesystem::path& folder, const std::string& scene_text) {
+  const auto file = folder / "outcome.json";
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  try {
+    std::ifstream in(file);
+    const auto j = nlohmann::json::parse(in);
+    if (j.at("scene").get<std::string>() != scene_text) return std::nullopt;
+    RunOutcome o;
+    o.wall_s = j.at("wall_time_s").get<double>();
+    for (const auto& v : j.at("outcomes")) o.values.push_back({v.at("name").get<std::string>(), v.at("value").get<double>()});
+    return o;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable (a kill mid-write cannot leave one: it is written atomically): run again
+  }
+}
+
 // The mean and the sample standard deviation of runs of one value over seeds.
 struct ValueOutcome {
   double wall_s = 0;
@@ -208,7 +233,14 @@ int run_tradeoff(const TradeoffArgs& a) {
       YAML::Emitter em;
       em << node;
       spdlog::info("tradeoff: {}{}", folder, a.seeds > 1 ? fmt::format(", seed {}", seed) : "");
-      seeded.push_back(run_one(file, em.c_str(), out / (a.seeds > 1 ? fmt::format("{}_seed{}", folder, seed) : folder)));
+      const std::filesystem::path run_folder = out / (a.seeds > 1 ? fmt::format("{}_seed{}", folder, seed) : folder);
+      if (auto done = recorded_outcome(run_folder, em.c_str())) {
+        spdlog::info("tradeoff: {} done already (its outcome.json); delete it to run again", run_folder.string());
+        seeded.push_back(std::move(*done));
+        continue;
+      }
+      seeded.push_back(run_one(file, em.c_str(), run_folder));
+      record_outcome(run_folder, em.c_str(), seeded.back());
     }
     return over_seeds(seeded);
   };

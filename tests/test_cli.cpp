@@ -250,6 +250,10 @@ TEST_CASE("cli: tradeoff runs a scene per value and reports the error against th
   CHECK_THAT(r.output, Contains("50,") && Contains("200,"));
   // The reference's own errors are zero: its row ends ",<height>,0,<void>,0,3,0".
   CHECK_THAT(r.output, Contains(",0,3,0\n"));
+  // A rerun finds each run's outcome.json and runs nothing again (a tradeoff stopped midway resumes).
+  const auto again = run("tradeoff " + scene + " --vary speedup.time_compression=50,200 --out " + dir.string());
+  CHECK(again.code == 0);
+  CHECK_THAT(again.output, Contains("done already") && Contains(",0,3,0\n"));
   CHECK(run("tradeoff " + scene + " --vary speedup.time_compression").code == 1);
   // An explicit reference run: its settings named in the CSV's comment, every value's error against it.
   const auto ref = run("-q tradeoff " + scene + " --vary speedup.time_compression=50,200 --reference speedup.time_compression=25 --out " +

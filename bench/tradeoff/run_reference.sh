@@ -10,11 +10,11 @@
 #   the fines alone are measured against their unscaled values on gyratory_small (run_unscaled.sh);
 #   CASES="stiffness density compression fines all" runs every one here.
 # Writes bench/results/tradeoff_reference.{csv,svg}. About 25 minutes a seed on one core, most of it the
-# reference itself. Usage: [SEEDS=N] [CASES=...] [PAVETWIN=binary] bash bench/tradeoff/run_reference.sh
+# reference itself. Usage: [SEEDS=N] [CASES=...] [WORK=DIR] [PAVETWIN=binary] bash bench/tradeoff/run_reference.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# WORK=DIR keeps the runs there: a rerun after a failure or a kill skips the runs already done.
+if [[ -n ${WORK:-} ]]; then work=$WORK; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
 seeds=${SEEDS:-2}
 stiffness="speedup.stiffness_scale=0.01"
 density="speedup.density_scale=10"

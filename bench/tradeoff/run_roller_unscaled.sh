@@ -4,11 +4,11 @@
 # (bundled) and the density scale 1 (run), 10 (bundled); the roller scenes compress no time. Outcomes:
 # the pass's air void, the drum's height and the tracked particle's height.
 # Writes bench/results/tradeoff_roller_<knob>_unscaled.{csv,svg}. THREADS=N sets OpenMP threads.
-# Usage: [SEEDS=N] [THREADS=N] [PAVETWIN=binary] bash bench/tradeoff/run_roller_unscaled.sh   (about 20 min on 1 core)
+# Usage: [WORK=DIR] [SEEDS=N] [THREADS=N] [PAVETWIN=binary] bash bench/tradeoff/run_roller_unscaled.sh   (about 20 min on 1 core)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# WORK=DIR keeps the runs there: a rerun after a failure or a kill skips the runs already done.
+if [[ -n ${WORK:-} ]]; then work=$WORK; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
 sed -e "/- {name: pass 2, pass: backward}/d" data/scenes/roller_small.yaml > "$work/roller_pass1.yaml"
 ! grep -q "pass 2" "$work/roller_pass1.yaml" && grep -q "pass: forward" "$work/roller_pass1.yaml" \
   || { echo "run_roller_unscaled: roller_small.yaml changed; update the edit above" >&2; exit 1; }

@@ -10,11 +10,11 @@
 #   density scale 1, 3, 10 and the fines cut-off 0 mm (fines kept), 5.6 mm: the unscaled value is run.
 # Writes bench/results/tradeoff_<knob>_unscaled.{csv,svg} (the ladder check: _extrapolated); the run
 # report's cost table reads them. KNOB="stiffness compression ..." runs those; THREADS=N sets OpenMP threads (default: all).
-# Usage: [SEEDS=N] [KNOB=name] [THREADS=N] [PAVETWIN=binary] bash bench/tradeoff/run_unscaled.sh   (about 35 min on 1 core)
+# Usage: [WORK=DIR] [SEEDS=N] [KNOB=name] [THREADS=N] [PAVETWIN=binary] bash bench/tradeoff/run_unscaled.sh   (about 35 min on 1 core)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# WORK=DIR keeps the runs there: a rerun after a failure or a kill skips the runs already done.
+if [[ -n ${WORK:-} ]]; then work=$WORK; mkdir -p "$work"; else work=$(mktemp -d); trap 'rm -rf "$work"' EXIT; fi
 sed -e "s/gyrate: {gyrations: 60, stop_height: 55 mm}/gyrate: {gyrations: 12}/" data/scenes/gyratory_small.yaml > "$work/gyratory_12.yaml"
 grep -q "gyrations: 12}" "$work/gyratory_12.yaml" || { echo "run_unscaled: gyratory_small.yaml changed; update the edit above" >&2; exit 1; }
 seeds=${SEEDS:-3}

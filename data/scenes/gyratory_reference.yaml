@@ -31,16 +31,16 @@ interactions:
     strength_decay: 0.015 1/K
   - {between: [aggregate, steel], restitution: 0.5, friction: 0.3, rolling: constant_torque, rolling_friction: 0.01}
 particles:
-  region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 15 mm, bottom: 0 mm, top: 50 mm}
+  region: {shape: cylinder, centre: [0 mm, 0 mm, 0 mm], radius: 15 mm, bottom: 0 mm, top: 70 mm}
   seed: 1
   groups:
     - {count: 36, min_diameter: 5.6 mm, max_diameter: 9.5 mm, material: aggregate, coat_factor: 1.0957}
     - {count: 68, min_diameter: 2 mm, max_diameter: 5.6 mm, material: aggregate, coat_factor: 1.0957}
 walls:
   - {name: base, shape: plane, point: [0 mm, 0 mm, 0 mm], normal: [0, 0, 1], material: steel}
-  - {name: ram, shape: plane, point: [0 mm, 0 mm, 52 mm], normal: [0, 0, -1], material: steel}
+  - {name: ram, shape: plane, point: [0 mm, 0 mm, 72 mm], normal: [0, 0, -1], material: steel}
   - {name: mould, shape: cylinder, centre: [0 mm, 0 mm, 30 mm], axis: [0, 0, 1], radius: 15 mm, material: steel}
-gyratory: {mould: mould, ram: ram, base: base, angle: 0.82 deg, speed: 30 rpm, pressure: 600 kPa, ram_max_speed: 50 mm/s}
+gyratory: {mould: mould, ram: ram, base: base, angle: 0.82 deg, speed: 30 rpm, pressure: 600 kPa, ram_max_speed: 100 mm/s}
 time: {step_fraction: 0.2}
 stages:
   - name: pour
@@ -48,7 +48,7 @@ stages:
   - name: seat ram
     duration: 0.5 s
     walls:
-      - {wall: ram, servo: {pressure: 600 kPa, area: 706.86 mm^2, max_speed: 50 mm/s}}
+      - {wall: ram, servo: {pressure: 600 kPa, area: 706.86 mm^2, max_speed: 100 mm/s}}
   - name: gyrate
     gyrate: {gyrations: 1}
 output: {folder: out/gyratory_reference, snapshot_every: 0.5 s, history_every: 10 ms, checkpoint_every: 0.5 s}
