@@ -1,19 +1,18 @@
-// `pavetwin tradeoff SCENE.yaml --vary KEY=V1,V2,... | --cases NAME:K=V,...;...`: runs a scene once
-// per value of one setting (a
-// speed-up knob: speedup.time_compression, speedup.stiffness_scale, time.step_fraction, a stage's
-// gyrations, ...), the first value the most accurate, and reports each run's wall time and the
-// error of its outcomes against the first: the final height and air void and the gyrations of a
-// gyratory run; the last pass's air void, drum height and tracked particle of a roller run. Writes
-// tradeoff.csv, tradeoff.json and tradeoff.svg (error against time). With --seeds N each value runs
-// N packings (particles.seed 1..N): errors are between the means, and each outcome's spread over the
-// seeds says how much of an error is a packing's chaos rather than the setting. Scenes without a
-// device report the peak force of the pair they follow (the plate tests), else where their particles
-// came to rest (the packing's centroid height). Issue 9's tool. With --cases the rows are the scene as
-// written (an unscaled reference scene) and named sets of settings (each speed-up alone, all
-// together). The reference (issue 18) is the first
-// value, an explicit run (--reference KEY=V,...: unscaled physics) or the ladder extrapolated to the
-// knob's limit (--extrapolate-to V, as a line in x, x^P or log x: --extrapolate-in), written in
-// tradeoff.json and as the CSV's first comment line.
+// `pavetwin tradeoff SCENE.yaml --vary KEY=V1,V2,... | --cases NAME:K=V,...;...`: runs a scene once per
+// value of one setting (a speed-up knob: speedup.time_compression, speedup.stiffness_scale,
+// time.step_fraction, a stage's gyrations, ...), the first value the most accurate, or once as written
+// and once per named set of settings (--cases: an unscaled reference scene against each speed-up alone
+// and all together), and reports each run's wall time and the error of its outcomes against the
+// reference: the final height and air void and the gyrations of a gyratory run; the last pass's air
+// void, drum height and tracked particle of a roller run; a followed pair's peak force (the plate
+// tests); else where the particles came to rest (the packing's centroid height). Writes tradeoff.csv,
+// tradeoff.json and tradeoff.svg (error against time). With --seeds N each value runs N packings
+// (particles.seed 1..N): errors are between the means, and each outcome's spread over the seeds says
+// how much of an error is a packing's chaos rather than the setting. The reference (issues 9, 18) is
+// the first row, an explicit run (--reference KEY=V,...: unscaled physics) or the ladder extrapolated
+// to the knob's limit (--extrapolate-to V, as a line in x, x^P or log x: --extrapolate-in), written in
+// tradeoff.json and as the CSV's first comment lines. Finished runs are kept (outcome.json): a rerun
+// resumes.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -134,11 +133,20 @@ RunOutcome run_one(const std::filesystem::path& file, const std::string& text, c
   return o;
 }
 
-// Each finished run leaves outcome.json (its scene text, wall time and outcomes) in its folder, so a
-// tradeoff stopped by a failure or a kill reruns only what is missing; a run whose scene text changed
-// is run again.
+// Each finished run leaves outcome.json (its scene text, the program that ran it, wall time and
+// outcomes) in its folder, so a tradeoff stopped by a failure or a kill reruns only what is missing;
+// a run whose scene text or program (a rebuilt binary: its size and modification time) changed is run
+// again.
+std::string program_stamp() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe", ec);
+  if (ec) return "unknown";
+  const auto size = std::filesystem::file_size(exe, ec);
+  const auto time = std::filesystem::last_write_time(exe, ec).time_since_epoch().count();
+  return fmt::format("{} {} {}", exe.string(), size, time);
+}
 void record_outcome(const std::filesystem::path& folder, const std::string& scene_text, const RunOutcome& o) {
-  nlohmann::json j{{"scene", scene_text}, {"wall_time_s", o.wall_s}};
+  nlohmann::json j{{"scene", scene_text}, {"program", program_stamp()}, {"wall_time_s", o.wall_s}};
   for (const auto& [name, v] : o.values) j["outcomes"].push_back({{"name", name}, {"value", v}});
   write_file_atomically(folder / "outcome.json", j.dump(2) + "\n");
 }
@@ -148,7 +156,7 @@ std::optional<RunOutcome> recorded_outcome(const std::filesystem::path& folder, 
   try {
     std::ifstream in(file);
     const auto j = nlohmann::json::parse(in);
-    if (j.at("scene").get<std::string>() != scene_text) return std::nullopt;
+    if (j.at("scene").get<std::string>() != scene_text || j.at("program").get<std::string>() != program_stamp()) return std::nullopt;
     RunOutcome o;
     o.wall_s = j.at("wall_time_s").get<double>();
     for (const auto& v : j.at("outcomes")) o.values.push_back({v.at("name").get<std::string>(), v.at("value").get<double>()});

@@ -14,7 +14,9 @@ sed -e "/- {name: pass 2, pass: backward}/d" data/scenes/roller_small.yaml > "$w
   || { echo "run_roller_unscaled: roller_small.yaml changed; update the edit above" >&2; exit 1; }
 seeds=${SEEDS:-2}
 [[ -n ${THREADS:-} ]] && export OMP_NUM_THREADS=$THREADS
-for vary in "speedup.stiffness_scale=1,0.1,0.01" "speedup.density_scale=1,10"; do
+# KNOBS="KEY=V,...;KEY=V,..." runs others (the first value the reference).
+IFS=';' read -ra knobs <<< "${KNOBS:-speedup.stiffness_scale=1,0.1,0.01;speedup.density_scale=1,10}"
+for vary in "${knobs[@]}"; do
   key=${vary%%=*}
   "${PAVETWIN:-build/apps/pavetwin}" -q tradeoff "$work/roller_pass1.yaml" --vary "$vary" --seeds "$seeds" --out "$work/${key#*.}" > /dev/null
   out="bench/results/tradeoff_roller_${key#*.}_unscaled"
