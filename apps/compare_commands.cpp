@@ -539,11 +539,9 @@ int run_report(const ReportArgs& a) {
       }
       // The curve's reference: its comment (`tradeoff --reference` / `--extrapolate-to`), else its first value;
       // an extrapolated reference brings its standard error.
-      std::string reference = t.text(0, knob);
-      if (const auto at = t.comments().find("reference: "); at != std::string::npos) {
-        reference = t.comments().substr(at + 11, t.comments().find('\n', at) - at - 11);
-      }
       const std::string& c = t.comments();
+      std::string reference = t.text(0, knob);
+      if (const auto at = c.find("reference: "); at != std::string::npos) reference = c.substr(at + 11, c.find('\n', at) - at - 11);
       if (const auto at = c.find("final height [mm] "); at != std::string::npos && c.find("reference outcomes: ") < at) {
         const auto end = c.find(';', at), pm = c.find(" +- ", at);
         if (pm != std::string::npos && pm < end) reference += fmt::format(" (standard error {} mm)", c.substr(pm + 4, c.find(' ', pm + 4) - pm - 4));
