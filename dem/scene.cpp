@@ -531,6 +531,7 @@ Scene read_scene(const config::Document& doc, const SceneOverrides& overrides) {
   if (out.has("pair")) {
     sc.output.pair = particle_ids("pair");
     if (sc.output.pair.size() != 2) out.fail("pair", "needs two particle ids, e.g. [0, 1]");
+    sc.options.watched_pair = sc.output.pair;
   }
   if (out.has("track")) sc.output.track = particle_ids("track");
   doc.finish();

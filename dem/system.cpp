@@ -195,7 +195,8 @@ System::Memory System::memory() const {
              held_bytes(clumps_.L) + held_bytes(clumps_.force) + held_bytes(clumps_.torque) + held_bytes(clumps_.mass) +
              held_bytes(clumps_.inertia) + held_bytes(clumps_.id) + held_bytes(member_begin_) + held_bytes(member_slots_) + held_bytes(member_fill_);
   m.neighbour_list = neighbors_.bytes() + held_bytes(old_first_) + held_bytes(old_second_) + held_bytes(old_sorted_) + held_bytes(touching_);
-  m.pair_forces = held_bytes(col_force_) + held_bytes(col_torque_) + held_bytes(row_force_) + held_bytes(row_torque_) +
+  m.pair_forces = held_bytes(col_force_) + held_bytes(col_torque_) + held_bytes(first_torque_) + held_bytes(acc_force_) +
+                  held_bytes(acc_torque_) + held_bytes(deferred_) + held_bytes(defer_part_) + held_bytes(row_split_) + held_bytes(col_split_) +
                   held_bytes(wall_scratch_) + held_bytes(block_wall_force_) + held_bytes(block_wall_torque_);
   m.tangential_history = held_bytes(shear_) + held_bytes(wall_shear_) + held_bytes(old_shear_);
   m.bonds = held_bytes(bonds_) + held_bytes(bonded_) + held_bytes(wall_bonds_) + held_bytes(old_bonds_) + held_bytes(keep_pairs_);
@@ -252,6 +253,12 @@ std::size_t System::bond_count() const {
 }
 
 System::PairReading System::pair_reading(std::int64_t ida, std::int64_t idb) const {
+  const auto& w = options_.watched_pair;
+  if (w.size() != 2 || !((w[0] == ida && w[1] == idb) || (w[0] == idb && w[1] == ida))) {
+    throw InputError(fmt::format("pair ({}, {}) is not watched: only the pair named in the options' watched_pair (a scene's "
+                                 "output.pair) has its force kept",
+                                 ida, idb));
+  }
   std::size_t a = slot_of(ida), b = slot_of(idb);
   const double sign = a > b ? -1.0 : 1.0;  // the torsion as seen by the first-named particle
   if (a > b) std::swap(a, b);

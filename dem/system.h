@@ -41,6 +41,8 @@ struct SystemOptions {
   double skin_m = 0.0;                   // Verlet skin; 0 picks 0.2 x the smallest radius
   int reorder_every_builds = 10;         // Morton reordering every N list builds; 0 never
   bool track_energy = false;             // energy balance terms (costs a little per contact)
+  // Two particle ids whose pair force System::pair_reading reports (empty: none).
+  std::vector<std::int64_t> watched_pair;
   std::vector<ExternalLoad> loads;       // indexed by Particles::load
 };
 
@@ -106,7 +108,8 @@ class System {
   // EVCM bonds intact at the last force computation (between particles and to walls).
   std::size_t bond_count() const;
   // The force and moments between the pair (a, b) by stable id, for probes such as the plate test:
-  // zero forces when the pair is not in the list.
+  // zero forces when the pair is not in the list. The pair must be SystemOptions::watched_pair
+  // (InputError otherwise).
   struct PairReading {
     double normal_force_N = 0.0;      // > 0 compressive
     double overlap_m = 0.0;           // of the coats (< 0: apart)
@@ -157,11 +160,32 @@ class System {
   void compute_forces();
   template <bool kEnergy>
   void forces();
-  // The pair pass and the gather over thread range r; true when an overlap exceeds a radius.
+  // The first particle of a pair as the pair pass reads it (once per row).
+  struct PairSide {
+    std::size_t a;
+    Vec3 x, v, omega;
+    double r, inv_mass, inv_inertia;
+    std::uint16_t material;
+  };
+  PairSide pair_side(std::size_t a) const;
+  // One pair's result: the force on `first` (the opposite on `second`) and the torques on both.
+  struct PairOut {
+    Vec3 force, torque_first, torque_second;
+    bool too_deep = false;  // some overlap of the pass so far exceeds a radius
+  };
   template <bool kEnergy>
-  bool pair_range(std::size_t r);
+  bool pair_force(std::uint32_t k, const PairSide& s, PairOut& out, EnergyBalance& e);
+  // The deferred pairs of slice r (into their slots), and the owner pass of thread range r (its own
+  // pairs, the sums, the walls); true when an overlap exceeds a radius.
   template <bool kEnergy>
-  bool gather_range(std::size_t r);
+  bool deferred_range(std::size_t r);
+  template <bool kEnergy>
+  bool owner_range(std::size_t r);
+  // After the list or the ranges change: which pairs are deferred, where each row and column splits,
+  // the watched pair's index.
+  void split_pairs();
+  // Fresh (zero) pair slots for the list as built or restored, the thread ranges and the split.
+  void reset_pair_slots();
 
   ContactModel model_;
   Particles particles_;
@@ -181,12 +205,19 @@ class System {
   std::vector<BondState> wall_bond_scratch_;  // reordering scratch
   std::vector<BondState> old_bonds_;    // rebuild scratch
   std::vector<std::pair<std::uint32_t, std::uint32_t>> keep_pairs_;  // bonded pairs the list must keep
-  // Each pair's force [N] and torque [N m] on its `second`, in the column order of the list
-  // (neighbors_.col_slot()), so that each particle's gather reads them in one run; the force on
-  // `first` is the opposite, summed in the pair pass (row_force_).
+  // Slots of the deferred (and the watched) pairs: the force [N] and torque [N m] on `second`, in the
+  // column order of the list (neighbors_.col_slot()), and the torque on `first` (by pair; its force is
+  // the opposite). A pair is deferred when its second particle lies in a later thread range than its
+  // first, or always when the energy terms are tracked (their sums then keep the block order).
   std::vector<Vec3> col_force_;
   std::vector<Vec3> col_torque_;
-  std::vector<Vec3> row_force_, row_torque_;  // per particle: sums over the pairs it is `first` of
+  std::vector<Vec3> first_torque_;
+  std::vector<std::uint32_t> deferred_;     // the deferred pairs, in list order
+  std::vector<std::size_t> defer_part_;     // their slices over the threads
+  std::vector<std::uint32_t> row_split_;    // per particle: its row's pairs from here on are deferred
+  std::vector<std::uint32_t> col_split_;    // per particle: its column's pairs before here are deferred
+  std::uint32_t watched_pair_ = ~0u;        // index of SystemOptions::watched_pair in the list
+  std::vector<Vec3> acc_force_, acc_torque_;  // per particle: its sums in progress
   std::vector<Vec3> shear_;             // per pair, when history_
   std::vector<Vec3> wall_shear_;        // per particle x wall, when history_
   // Per pair at the last force computation: apart (its force slots hold zeros, and are not written

@@ -1,6 +1,11 @@
-// The DEM system's force computation: the pair pass (each pair's law into its own slot), the
-// gather (per particle, in a fixed order, with walls), wall totals and energy terms in fixed blocks,
-// and the reduction of member forces to clumps.
+// The DEM system's force computation. Each particle's force is summed in one fixed order whatever
+// the thread count: its column (the pairs it is `second` of, by first particle), then its row (the
+// pairs it is `first` of, by second particle), then its weight and the walls in order. The owner pass
+// of a thread range computes the pairs with both particles in the range and adds each into both
+// particles' sums directly; the few pairs that cross into a later range (all pairs, when the energy
+// terms are tracked) are deferred: computed first, in their own pass, into the pair's slots, which
+// the owner pass reads at their place in that order. Wall totals and energy terms are summed in fixed
+// blocks; member forces are reduced to their clumps.
 #include "dem/system.h"
 
 #include <algorithm>
@@ -60,190 +65,234 @@ namespace {
 }  // namespace
 
 template <bool kEnergy>
-[[gnu::flatten]] bool System::pair_range(std::size_t r) {
-  bool too_deep = false;
-  // The pair pass over thread range r: the rows of pairs of the particles the range owns.
+[[gnu::always_inline]] inline bool System::pair_force(std::uint32_t k, const PairSide& s, PairOut& out, EnergyBalance& e) {
+  // One listed pair (s.a, b = second[k]): false while apart (its slots are cleared once, when it
+  // separates); otherwise its force on `first` and the torques on both.
   Particles& p = particles_;
-  const auto& second = neighbors_.second();
-  const auto& row = neighbors_.row_begin();
-  const auto& col_slot = neighbors_.col_slot();
-  const double dt = options_.dt_s;
-  EnergyBalance e;  // of the block in progress
-    for (std::size_t a = part_[r]; a < part_[r + 1]; ++a) {
-      if constexpr (kEnergy) {
-        if (a % kBlock == 0 && a > part_[r]) {
-          block_energy_[a / kBlock - 1] += e;
-          e = EnergyBalance{};
-        }
-      }
-      // The row of pairs (a, b > a): the force and torque on a add up here; those on each b are
-      // kept in the pair's slot for b's gather.
-      Vec3 f_a = Vec3::Zero(), t_a = Vec3::Zero();
-      const Vec3 xa = p.x[a], va = p.v[a], wa = p.omega[a];
-      const double ra = p.radius[a], ia = p.inv_inertia[a];
-      const auto mat_a = p.material[a];
-      for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
-        const std::uint32_t b = second[k];
-        const Vec3 d = p.x[b] - xa;
-        const double rb = p.radius[b];
-        const double touch = ra + rb;
-        const double dist2 = d.squaredNorm();
-        const bool bonded = evcm_ && bonded_[k] == Touch::yes;
-        if (dist2 >= touch * touch && !bonded) {
-          // Apart: the slots are cleared once, when the pair separates, and then left alone.
-          if (touching_[k] != Touch::no) {
-            col_force_[col_slot[k]].setZero();
-            col_torque_[col_slot[k]].setZero();
-            touching_[k] = Touch::no;
-            if (history_) shear_[k].setZero();
-          }
-          continue;
-        }
-        touching_[k] = dist2 < touch * touch ? Touch::yes : Touch::bond;
-        const double dist = std::sqrt(dist2);
-        ContactState c;
-        c.normal = d / dist;
-        c.overlap_m = touch - dist;
-        too_deep = too_deep || (c.overlap_m > std::min(ra, rb) && cores_too_deep(a, b, dist));
-        const PairLaw& law = model_.law(mat_a, p.material[b]);
-        const double half_overlap = law.lever_radius ? 0.0 : 0.5 * c.overlap_m;
-        const double la = ra - half_overlap, lb = rb - half_overlap;
-        c.v_rel = va - p.v[b] + (la * wa + lb * p.omega[b]).cross(c.normal);
-        c.omega_rel = wa - p.omega[b];
-        c.r_eff_m = ra * rb / touch;
-        const double inv_m = p.inv_mass[a] + p.inv_mass[b];  // 0 between two prescribed particles
-        c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
-        c.inv_inertia_sum = ia + p.inv_inertia[b];
-        c.dt_s = dt;
-        c.energy = kEnergy;
-        Vec3 no_history = Vec3::Zero();
-        ContactForce cf;
-        bool bond_force = false;
-        double viscous_J = 0.0;
-        if (law.normal != NormalLaw::evcm) {
-          cf = evaluate(law, c, history_ ? shear_[k] : no_history);
-        } else {
-          bond_force = evcm_step(law.evcm, c, evcm_side(a), evcm_side(b), dist, bonds_[k], viscous_J, cf);
-          bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
-          // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
-          if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? shear_[k] : no_history);
-        }
-        const Vec3 f = cf.force();
-        const Vec3 nxf = c.normal.cross(f);
-        f_a += f;
-        t_a += la * nxf + cf.torque;
-        col_force_[col_slot[k]] = -f;
-        col_torque_[col_slot[k]] = lb * nxf - cf.torque;
-        if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
-      }
-      row_force_[a] = f_a;
-      row_torque_[a] = t_a;
+  const std::uint32_t b = neighbors_.second()[k];
+  const Vec3 d = p.x[b] - s.x;
+  const double rb = p.radius[b];
+  const double touch = s.r + rb;
+  const double dist2 = d.squaredNorm();
+  const bool bonded = evcm_ && bonded_[k] == Touch::yes;
+  if (dist2 >= touch * touch && !bonded) {
+    if (touching_[k] != Touch::no) {
+      const std::uint32_t q = neighbors_.col_slot()[k];
+      col_force_[q].setZero();
+      col_torque_[q].setZero();
+      first_torque_[k].setZero();
+      touching_[k] = Touch::no;
+      if (history_) shear_[k].setZero();
     }
-  if constexpr (kEnergy) {
-    if (part_[r] < part_[r + 1]) block_energy_[(part_[r + 1] - 1) / kBlock] += e;
+    return false;
   }
-  return too_deep;
+  touching_[k] = dist2 < touch * touch ? Touch::yes : Touch::bond;
+  const double dist = std::sqrt(dist2);
+  ContactState c;
+  c.normal = d / dist;
+  c.overlap_m = touch - dist;
+  out.too_deep = out.too_deep || (c.overlap_m > std::min(s.r, rb) && cores_too_deep(s.a, b, dist));
+  const PairLaw& law = model_.law(s.material, p.material[b]);
+  const double half_overlap = law.lever_radius ? 0.0 : 0.5 * c.overlap_m;
+  const double la = s.r - half_overlap, lb = rb - half_overlap;
+  c.v_rel = s.v - p.v[b] + (la * s.omega + lb * p.omega[b]).cross(c.normal);
+  c.omega_rel = s.omega - p.omega[b];
+  c.r_eff_m = s.r * rb / touch;
+  const double inv_m = s.inv_mass + p.inv_mass[b];  // 0 between two prescribed particles
+  c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
+  c.inv_inertia_sum = s.inv_inertia + p.inv_inertia[b];
+  c.dt_s = options_.dt_s;
+  c.energy = kEnergy;
+  Vec3 no_history = Vec3::Zero();
+  ContactForce cf;
+  bool bond_force = false;
+  double viscous_J = 0.0;
+  if (law.normal != NormalLaw::evcm) {
+    cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+  } else {
+    bond_force = evcm_step(law.evcm, c, evcm_side(s.a), evcm_side(b), dist, bonds_[k], viscous_J, cf);
+    bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
+    // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
+    if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+  }
+  out.force = cf.force();
+  const Vec3 nxf = c.normal.cross(out.force);
+  out.torque_first = la * nxf + cf.torque;
+  out.torque_second = lb * nxf - cf.torque;
+  if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
+  return true;
+}
+
+System::PairSide System::pair_side(std::size_t a) const {
+  const Particles& p = particles_;
+  return {a, p.x[a], p.v[a], p.omega[a], p.radius[a], p.inv_mass[a], p.inv_inertia[a], p.material[a]};
 }
 
 template <bool kEnergy>
-[[gnu::flatten]] bool System::gather_range(std::size_t t) {
-  bool too_deep = false;
-  // The gather over thread range t: each owned particle's forces, its partners' shares and walls.
+[[gnu::flatten]] bool System::deferred_range(std::size_t r) {
+  // The deferred pairs of slice r: both sides into the pair's slots. Their energy terms go to the
+  // block of their first particle (a slice holds whole blocks when the energy is tracked).
+  const auto& first = neighbors_.first();
+  const auto& col_slot = neighbors_.col_slot();
+  PairOut out;
+  EnergyBalance e;
+  const std::size_t begin = defer_part_[r], end = defer_part_[r + 1];
+  if (begin == end) return false;
+  PairSide s = pair_side(first[deferred_[begin]]);
+  std::size_t block = s.a / kBlock;
+  for (std::size_t q = begin; q < end; ++q) {
+    const std::uint32_t k = deferred_[q];
+    const std::size_t a = first[k];
+    if (a != s.a) {
+      if constexpr (kEnergy) {
+        if (a / kBlock != block) {
+          block_energy_[block] += e;
+          e = EnergyBalance{};
+          block = a / kBlock;
+        }
+      }
+      s = pair_side(a);
+    }
+    if (!pair_force<kEnergy>(k, s, out, e)) continue;
+    col_force_[col_slot[k]] = -out.force;
+    col_torque_[col_slot[k]] = out.torque_second;
+    first_torque_[k] = out.torque_first;
+  }
+  if constexpr (kEnergy) block_energy_[block] += e;
+  return out.too_deep;
+}
+
+template <bool kEnergy>
+[[gnu::flatten]] bool System::owner_range(std::size_t t) {
+  // Thread range t: its particles' column sums start with the deferred pairs from earlier ranges;
+  // then, particle by particle, its own pairs go into both sums and the deferred ones of its row are
+  // read; the finished sum takes the weight and the walls.
   Particles& p = particles_;
   const std::size_t nw = walls_.size();
+  const auto& row = neighbors_.row_begin();
   const auto& col = neighbors_.col_begin();
+  const auto& second = neighbors_.second();
+  const auto& col_slot = neighbors_.col_slot();
   const Vec3 g = options_.gravity;
   const bool has_clumps = p.has_clumps();
   const double dt = options_.dt_s;
-    std::size_t wall_contacts = 0;
-    EnergyBalance e;  // of the block in progress
-    Vec3* wf = nullptr;
-    Vec3* wt = nullptr;
-    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
-      if (i % kBlock == 0 || i == part_[t]) {
-        // A new block: its wall sums start from zero; the last block's energy terms are handed in.
-        const std::size_t block = i / kBlock;
-        wf = block_wall_force_.data() + block * nw;
-        wt = block_wall_torque_.data() + block * nw;
-        for (std::size_t w = 0; w < nw; ++w) {
-          wf[w].setZero();
-          wt[w].setZero();
-        }
-        if constexpr (kEnergy) {
-          if (i > part_[t]) {
-            block_energy_[block - 1] += e;
-            e = EnergyBalance{};
-          }
-        }
-      }
-      // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
-      Vec3 f = has_clumps && p.clump[i] >= 0 ? Vec3::Zero() : Vec3(p.gravity_mass(i) * g);
-      Vec3 tq = Vec3::Zero();
-      f += row_force_[i];
-      tq += row_torque_[i];
-      for (std::uint32_t q = col[i]; q < col[i + 1]; ++q) {
-        f += col_force_[q];
-        tq += col_torque_[q];
-      }
+  const std::size_t begin = part_[t], end = part_[t + 1];
+  for (std::size_t i = begin; i < end; ++i) {
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+    for (std::uint32_t q = col[i]; q < col_split_[i]; ++q) {
+      f += col_force_[q];
+      tq += col_torque_[q];
+    }
+    acc_force_[i] = f;
+    acc_torque_[i] = tq;
+  }
+  PairOut out;
+  std::size_t wall_contacts = 0;
+  EnergyBalance e;  // of the block in progress
+  Vec3* wf = nullptr;
+  Vec3* wt = nullptr;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (i % kBlock == 0 || i == begin) {
+      // A new block: its wall sums start from zero; the last block's energy terms are handed in.
+      const std::size_t block = i / kBlock;
+      wf = block_wall_force_.data() + block * nw;
+      wt = block_wall_torque_.data() + block * nw;
       for (std::size_t w = 0; w < nw; ++w) {
-        const Wall& wall = walls_[w];
-        // A mortar bond to the wall holds beyond touching (up to a radius of stretch). The law is
-        // looked up here only when some wall law bonds; otherwise once the sphere touches.
-        BondState* bond = !wall_bonds_.empty() && model_.law(p.material[i], wall.material).normal == NormalLaw::evcm
-                              ? &wall_bonds_[i * nw + w]
-                              : nullptr;
-        const bool bonded = bond != nullptr && bond->bonded;
-        WallTouch touch;
-        if (!touch_wall(wall, p.x[i], p.radius[i], bonded ? p.radius[i] : 0.0, touch) || (touch.overlap_m <= 0.0 && !bonded)) {
-          if (history_) wall_shear_[i * nw + w].setZero();
-          if (bonded) *bond = BondState{0, 1};  // stretched beyond a radius: broken
-          continue;
-        }
-        if (touch.overlap_m > 0.0) ++wall_contacts;
-        ContactState c;
-        c.normal = touch.normal;
-        c.overlap_m = touch.overlap_m;
-        too_deep = too_deep || c.overlap_m - (p.radius[i] - p.core(i)) > p.core(i);
-        const PairLaw& law = model_.law(p.material[i], wall.material);
-        const double l = p.radius[i] - (law.lever_radius ? 0.0 : 0.5 * c.overlap_m);
-        const Vec3 cp = p.x[i] + l * c.normal;
-        const Vec3 vw = wall_velocity_at(wall, cp);
-        c.v_rel = p.v[i] + p.omega[i].cross(l * c.normal) - vw;
-        c.omega_rel = p.omega[i] - wall.omega;
-        c.r_eff_m = p.radius[i];
-        c.m_eff_kg = p.inv_mass[i] > 0.0 ? p.mass[i] : 0.0;  // a prescribed particle does not respond
-        c.inv_inertia_sum = p.inv_inertia[i];
-        c.dt_s = dt;
-        c.energy = kEnergy;
-        Vec3 no_history = Vec3::Zero();
-        ContactForce cf;
-        bool bond_force = false;
-        double viscous_J = 0.0;
-        if (bond != nullptr) bond_force = evcm_step(law.evcm, c, evcm_side(i), EvcmSide{}, p.radius[i] - c.overlap_m, *bond, viscous_J, cf);
-        if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? wall_shear_[i * nw + w] : no_history);
-        const Vec3 fc = cf.force();
-        f += fc;
-        tq += l * c.normal.cross(fc) + cf.torque;
-        wf[w] -= fc;
-        wt[w] += (cp - wall.point).cross(-fc) - cf.torque;
-        if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
+        wf[w].setZero();
+        wt[w].setZero();
       }
       if constexpr (kEnergy) {
-        // A prescribed particle works on the others with the opposite of the contact forces on it:
-        // the trapezoid of the last step's force (still in p.force) and this one's, over its motion.
-        if (p.inv_mass[i] == 0.0 && force_time_s_ > time_s_) {
-          const Vec3 weight = p.gravity_mass(i) * g;
-          e.external_work -= 0.5 * ((f + p.force[i] - 2.0 * weight).dot(p.v[i]) + (tq + p.torque[i]).dot(p.omega[i])) * dt;
+        if (i > begin) {
+          block_energy_[block - 1] += e;
+          e = EnergyBalance{};
         }
       }
-      p.force[i] = f;
-      p.torque[i] = tq;
     }
-    range_wall_contacts_[t] = wall_contacts;
+    // The row: pairs within the range first (the list's rows are sorted by second), then the deferred ones.
+    Vec3 f_row = Vec3::Zero(), t_row = Vec3::Zero();
+    const std::uint32_t split = row_split_[i];
+    if (row[i] < split) {
+      const PairSide s = pair_side(i);
+      for (std::uint32_t k = row[i]; k < split; ++k) {
+        if (!pair_force<kEnergy>(k, s, out, e)) continue;
+        const std::uint32_t b = second[k];
+        f_row += out.force;
+        t_row += out.torque_first;
+        acc_force_[b] += -out.force;
+        acc_torque_[b] += out.torque_second;
+        if (k == watched_pair_) {
+          col_force_[col_slot[k]] = -out.force;
+          col_torque_[col_slot[k]] = out.torque_second;
+        }
+      }
+    }
+    for (std::uint32_t k = split; k < row[i + 1]; ++k) {
+      f_row += -col_force_[col_slot[k]];
+      t_row += first_torque_[k];
+    }
+    Vec3 f = acc_force_[i] + f_row;
+    Vec3 tq = acc_torque_[i] + t_row;
+    // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
+    if (!has_clumps || p.clump[i] < 0) f += p.gravity_mass(i) * g;
+    for (std::size_t w = 0; w < nw; ++w) {
+      const Wall& wall = walls_[w];
+      // A mortar bond to the wall holds beyond touching (up to a radius of stretch). The law is
+      // looked up here only when some wall law bonds; otherwise once the sphere touches.
+      BondState* bond = !wall_bonds_.empty() && model_.law(p.material[i], wall.material).normal == NormalLaw::evcm
+                            ? &wall_bonds_[i * nw + w]
+                            : nullptr;
+      const bool bonded = bond != nullptr && bond->bonded;
+      WallTouch touch;
+      if (!touch_wall(wall, p.x[i], p.radius[i], bonded ? p.radius[i] : 0.0, touch) || (touch.overlap_m <= 0.0 && !bonded)) {
+        if (history_) wall_shear_[i * nw + w].setZero();
+        if (bonded) *bond = BondState{0, 1};  // stretched beyond a radius: broken
+        continue;
+      }
+      if (touch.overlap_m > 0.0) ++wall_contacts;
+      ContactState c;
+      c.normal = touch.normal;
+      c.overlap_m = touch.overlap_m;
+      out.too_deep = out.too_deep || c.overlap_m - (p.radius[i] - p.core(i)) > p.core(i);
+      const PairLaw& law = model_.law(p.material[i], wall.material);
+      const double l = p.radius[i] - (law.lever_radius ? 0.0 : 0.5 * c.overlap_m);
+      const Vec3 cp = p.x[i] + l * c.normal;
+      const Vec3 vw = wall_velocity_at(wall, cp);
+      c.v_rel = p.v[i] + p.omega[i].cross(l * c.normal) - vw;
+      c.omega_rel = p.omega[i] - wall.omega;
+      c.r_eff_m = p.radius[i];
+      c.m_eff_kg = p.inv_mass[i] > 0.0 ? p.mass[i] : 0.0;  // a prescribed particle does not respond
+      c.inv_inertia_sum = p.inv_inertia[i];
+      c.dt_s = dt;
+      c.energy = kEnergy;
+      Vec3 no_history = Vec3::Zero();
+      ContactForce cf;
+      bool bond_force = false;
+      double viscous_J = 0.0;
+      if (bond != nullptr) bond_force = evcm_step(law.evcm, c, evcm_side(i), EvcmSide{}, p.radius[i] - c.overlap_m, *bond, viscous_J, cf);
+      if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? wall_shear_[i * nw + w] : no_history);
+      const Vec3 fc = cf.force();
+      f += fc;
+      tq += l * c.normal.cross(fc) + cf.torque;
+      wf[w] -= fc;
+      wt[w] += (cp - wall.point).cross(-fc) - cf.torque;
+      if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
+    }
     if constexpr (kEnergy) {
-      if (part_[t] < part_[t + 1]) block_energy_[(part_[t + 1] - 1) / kBlock] += e;
+      // A prescribed particle works on the others with the opposite of the contact forces on it:
+      // the trapezoid of the last step's force (still in p.force) and this one's, over its motion.
+      if (p.inv_mass[i] == 0.0 && force_time_s_ > time_s_) {
+        const Vec3 weight = p.gravity_mass(i) * g;
+        e.external_work -= 0.5 * ((f + p.force[i] - 2.0 * weight).dot(p.v[i]) + (tq + p.torque[i]).dot(p.omega[i])) * dt;
+      }
     }
-  return too_deep;
+    p.force[i] = f;
+    p.torque[i] = tq;
+  }
+  range_wall_contacts_[t] = wall_contacts;
+  if constexpr (kEnergy) {
+    if (part_[t] < part_[t + 1]) block_energy_[(part_[t + 1] - 1) / kBlock] += e;
+  }
+  return out.too_deep;
 }
 
 void System::compute_forces() {
@@ -260,10 +309,10 @@ void System::forces() {
   if constexpr (kEnergy) block_energy_.assign((p.size() + kBlock - 1) / kBlock, EnergyBalance{});
   range_wall_contacts_.resize(std::max<std::size_t>(part_.size() - 1, 1));
   // An overlap beyond a radius: the step is far too large.
-  bool too_deep = over_ranges(part_, [this](std::size_t r) { return unsigned(pair_range<kEnergy>(r)); }) != 0;
+  bool too_deep = over_ranges(defer_part_, [this](std::size_t r) { return unsigned(deferred_range<kEnergy>(r)); }) != 0;
   const std::size_t nw = walls_.size();
   const bool has_clumps = p.has_clumps();
-  too_deep = (over_ranges(part_, [this](std::size_t r) { return unsigned(gather_range<kEnergy>(r)); }) != 0) || too_deep;
+  too_deep = (over_ranges(part_, [this](std::size_t r) { return unsigned(owner_range<kEnergy>(r)); }) != 0) || too_deep;
   const std::size_t blocks = (p.size() + kBlock - 1) / kBlock;
   if constexpr (kEnergy) {
     // The elastic terms are those of this computation; the rest add up over time (in block order).

@@ -82,12 +82,8 @@ void System::rebuild() {
     if (old_bonds_[q].bonded) keep_pairs_.emplace_back(old_first_[q], old_second_[q]);
   }
   neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_);
-  partition_work();
+  reset_pair_slots();
   const std::size_t np = neighbors_.pair_count();
-  col_force_.assign(np, Vec3::Zero());
-  col_torque_.assign(np, Vec3::Zero());
-  row_force_.resize(particles_.size());
-  row_torque_.resize(particles_.size());
   touching_.assign(np, Touch::no);
   if (!history_) return;
   shear_.assign(np, Vec3::Zero());
@@ -155,6 +151,63 @@ void System::partition_work() {
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   block_wall_force_.resize(blocks * walls_.size());
   block_wall_torque_.resize(blocks * walls_.size());
+}
+
+void System::reset_pair_slots() {
+  const std::size_t np = neighbors_.pair_count();
+  col_force_.assign(np, Vec3::Zero());
+  col_torque_.assign(np, Vec3::Zero());
+  first_torque_.assign(np, Vec3::Zero());
+  acc_force_.resize(particles_.size());
+  acc_torque_.resize(particles_.size());
+  partition_work();
+  split_pairs();
+}
+
+void System::split_pairs() {
+  // Rows are sorted by second and columns by first, so a row's deferred pairs (second beyond the
+  // range) are its tail and a column's (first before the range) its head.
+  const std::size_t n = particles_.size();
+  const auto& row = neighbors_.row_begin();
+  const auto& col = neighbors_.col_begin();
+  const auto& first = neighbors_.first();
+  const auto& second = neighbors_.second();
+  const auto& col_pairs = neighbors_.col_pairs();
+  const bool all = options_.track_energy;
+  const std::size_t ranges = part_.size() - 1;
+  row_split_.resize(n);
+  col_split_.resize(n);
+  deferred_.clear();
+  for (std::size_t r = 0; r < ranges; ++r) {
+    for (std::size_t i = part_[r]; i < part_[r + 1]; ++i) {
+      std::uint32_t k = row[i];
+      while (!all && k < row[i + 1] && second[k] < part_[r + 1]) ++k;
+      row_split_[i] = k;
+      for (; k < row[i + 1]; ++k) deferred_.push_back(k);
+      std::uint32_t q = all ? col[i + 1] : col[i];
+      while (q < col[i + 1] && first[col_pairs[q]] < part_[r]) ++q;
+      col_split_[i] = q;
+    }
+  }
+  // The deferred pass: by the owners' ranges when the energy terms need whole blocks, else in equal
+  // slices (one below a few hundred pairs, none without any).
+  const std::size_t nd = deferred_.size();
+  if (all) {
+    defer_part_.resize(ranges + 1);
+    for (std::size_t r = 0; r <= ranges; ++r) defer_part_[r] = row[part_[r]];
+  } else {
+    const std::size_t slices = nd == 0 ? 0 : nd < kParallelMin ? 1 : ranges;
+    defer_part_.resize(slices + 1);
+    for (std::size_t r = 0; r <= slices; ++r) defer_part_[r] = nd * r / std::max<std::size_t>(slices, 1);
+  }
+  watched_pair_ = ~0u;
+  if (options_.watched_pair.size() == 2) {
+    std::size_t a = slot_of(options_.watched_pair[0]), b = slot_of(options_.watched_pair[1]);
+    if (a > b) std::swap(a, b);
+    for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
+      if (second[k] == b) watched_pair_ = k;
+    }
+  }
 }
 
 void System::index_members() {

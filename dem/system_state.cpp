@@ -174,10 +174,6 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
     *v = r.get<double>();
   }
   if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
-  const std::size_t np = neighbors_.pair_count();
-  col_force_.assign(np, Vec3::Zero());  // the next force pass fills those of touching pairs
-  col_torque_.assign(np, Vec3::Zero());
-  row_force_.resize(particles_.size());
-  row_torque_.resize(particles_.size());
+  reset_pair_slots();  // the next force pass fills those of touching pairs
 }
 }  // namespace pavetwin::dem

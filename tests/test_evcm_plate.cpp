@@ -53,6 +53,7 @@ System pull_system(bool tension, double v, const BondStrength& strength) {
   SystemOptions o;
   o.dt_s = 1e-4;
   o.gravity = Vec3::Zero();
+  o.watched_pair = {0, 1};
   return System(model, p, {}, o);
 }
 
@@ -92,6 +93,7 @@ System plate_system(double coat, bool mortar_core, double speed) {
   SystemOptions o;
   o.dt_s = 4e-6;
   o.gravity = Vec3::Zero();
+  o.watched_pair = {0, 1};
   return System(model, p, walls, o);
 }
 
@@ -293,6 +295,7 @@ TEST_CASE("evcm: the elastic contact of bare aggregate resists bending and twist
     SystemOptions o;
     o.dt_s = 1e-5;
     o.gravity = Vec3::Zero();
+    o.watched_pair = {0, 1};
     System s(model, p, {}, o);
     // Opposite spins of equal spheres: the contact point does not slide, so no shear force adds its
     // lever; the relative rotation rate is w.
