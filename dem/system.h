@@ -41,6 +41,10 @@ struct SystemOptions {
   double skin_m = 0.0;                   // Verlet skin; 0 picks 0.2 x the smallest radius
   int reorder_every_builds = 10;         // Morton reordering every N list builds; 0 never
   bool track_energy = false;             // energy balance terms (costs a little per contact)
+  // The threads' first shares of the work (empty: equal) and whether they then follow the threads'
+  // measured speeds. The result is the same for any split; tests fix extreme ones to show it.
+  std::vector<double> thread_shares;
+  bool balance_threads = true;
   // Two particle ids whose pair force System::pair_reading reports (empty: none).
   std::vector<std::int64_t> watched_pair;
   std::vector<ExternalLoad> loads;       // indexed by Particles::load
@@ -128,6 +132,9 @@ class System {
  private:
   void rebuild();
   void partition_work();
+  // Moves the threads' shares of the work towards their measured speeds (every kBalanceSteps steps).
+  void balance_threads();
+  static constexpr long long kBalanceSteps = 200;
   // Throws InputError naming the particles of an overlap deeper than a radius (a blown-up run).
   // Coated spheres count their cores: a small sphere may sink into a large grain's mortar film (as
   // deep as the coats reach) without its aggregate touching; cores overlapping by more than the
@@ -238,6 +245,11 @@ class System {
   std::vector<Vec3> block_wall_force_, block_wall_torque_;
   std::vector<std::size_t> part_;  // particle ranges of the threads, rebuilt with the list
   std::vector<double> work_;       // estimated work per particle, for part_
+  std::vector<double> thread_share_;    // each thread's share of the estimated work
+  std::vector<double> range_work_;      // the estimated work of each range
+  std::vector<double> range_time_s_;    // each thread's time in the force passes since the split
+  std::vector<double> balance_scratch_;
+  long long steps_timed_ = 0;
   // Energy bookkeeping: the elastic terms of the last force computation and the cumulative ones; per
   // block of particle slots, summed in block order.
   EnergyBalance energy_;

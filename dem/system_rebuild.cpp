@@ -3,6 +3,7 @@
 #include "dem/system.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include <omp.h>
@@ -117,10 +118,11 @@ void System::rebuild() {
 }
 
 void System::partition_work() {
-  // Thread t owns particles [part_[t], part_[t+1]) in the gather and the pairs whose first particle
-  // it owns in the pair pass, so each thread mostly reads what it wrote. The split balances the
-  // estimated work of each particle: its pairs (a touching one costs about five times a distance
-  // check), its gathers and its wall checks. Contacts cluster in space, hence in the Morton order.
+  // Thread t owns particles [part_[t], part_[t+1]) in the owner pass, so each thread mostly reads
+  // what it wrote. The split gives each thread its share (thread_share_) of the estimated work of the
+  // particles: their pairs (a touching one costs about five times a distance check), their columns
+  // and their wall checks. Contacts cluster in space, hence in the Morton order. Any split on block
+  // boundaries gives the same result, so the shares may follow the threads' measured speed.
   const std::size_t n = particles_.size();
   const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
   const auto& row = neighbors_.row_begin();
@@ -139,18 +141,62 @@ void System::partition_work() {
     work_[i] = w;
     total += w;
   }
+  if (thread_share_.size() != static_cast<std::size_t>(threads)) {
+    const auto& given = options_.thread_shares;
+    thread_share_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
+    if (given.size() == thread_share_.size()) thread_share_ = given;
+  }
   part_.assign(static_cast<std::size_t>(threads) + 1, n);
   part_[0] = 0;
-  double done = 0.0;
-  int t = 1;
-  for (std::size_t i = 0; i < n && t < threads; ++i) {
+  double done = 0.0, target = total * thread_share_[0];
+  std::size_t t = 1;
+  for (std::size_t i = 0; i < n && t < static_cast<std::size_t>(threads); ++i) {
     done += work_[i];
     // Ranges start on block boundaries (kBlock), so that no block is shared by two threads.
-    if (done >= total * t / threads) part_[static_cast<std::size_t>(t++)] = std::min(n, (i + kBlock) / kBlock * kBlock);
+    if (done >= target) {
+      part_[t] = std::max(part_[t - 1], std::min(n, (i + kBlock) / kBlock * kBlock));
+      target += total * thread_share_[t++];
+    }
   }
+  range_work_.assign(static_cast<std::size_t>(threads), 0.0);
+  for (std::size_t r = 0; r < static_cast<std::size_t>(threads); ++r) {
+    for (std::size_t i = part_[r]; i < part_[r + 1]; ++i) range_work_[r] += work_[i];
+  }
+  range_time_s_.assign(static_cast<std::size_t>(threads), 0.0);
+  balance_scratch_.resize(static_cast<std::size_t>(threads));
+  steps_timed_ = 0;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   block_wall_force_.resize(blocks * walls_.size());
   block_wall_torque_.resize(blocks * walls_.size());
+}
+
+void System::balance_threads() {
+  // Every few hundred steps, each thread's share of the work moves halfway towards its measured
+  // speed (estimated work per second of its force passes): a core that runs slower (another
+  // tenant, interrupts) gets less. Only the split changes, never the result.
+  const std::size_t threads = thread_share_.size();
+  if (threads < 2 || !options_.balance_threads || ++steps_timed_ < kBalanceSteps) return;
+  std::vector<double>& speed = balance_scratch_;
+  speed.assign(threads, 0.0);
+  double sum = 0.0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    if (!(range_time_s_[t] > 0.0) || !(range_work_[t] > 0.0)) return;  // a thread without work: keep the split
+    speed[t] = range_work_[t] / range_time_s_[t];
+    sum += speed[t];
+  }
+  double moved = 0.0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const double share = 0.5 * (thread_share_[t] + speed[t] / sum);
+    moved = std::max(moved, std::abs(share - thread_share_[t]));
+    thread_share_[t] = share;
+  }
+  if (moved > 0.005) {
+    partition_work();
+    split_pairs();
+  } else {
+    std::fill(range_time_s_.begin(), range_time_s_.end(), 0.0);
+    steps_timed_ = 0;
+  }
 }
 
 void System::reset_pair_slots() {
@@ -177,6 +223,7 @@ void System::split_pairs() {
   const std::size_t ranges = part_.size() - 1;
   row_split_.resize(n);
   col_split_.resize(n);
+  deferred_.reserve(neighbors_.pair_count());  // a new split between rebuilds allocates nothing
   deferred_.clear();
   for (std::size_t r = 0; r < ranges; ++r) {
     for (std::size_t i = part_[r]; i < part_[r + 1]; ++i) {
@@ -190,13 +237,13 @@ void System::split_pairs() {
     }
   }
   // The deferred pass: by the owners' ranges when the energy terms need whole blocks, else in equal
-  // slices (one below a few hundred pairs, none without any).
+  // slices (none without any).
   const std::size_t nd = deferred_.size();
   if (all) {
     defer_part_.resize(ranges + 1);
     for (std::size_t r = 0; r <= ranges; ++r) defer_part_[r] = row[part_[r]];
   } else {
-    const std::size_t slices = nd == 0 ? 0 : nd < kParallelMin ? 1 : ranges;
+    const std::size_t slices = nd == 0 ? 0 : ranges;
     defer_part_.resize(slices + 1);
     for (std::size_t r = 0; r <= slices; ++r) defer_part_[r] = nd * r / std::max<std::size_t>(slices, 1);
   }

@@ -101,6 +101,42 @@ TEST_CASE("threads: bundled scenes give byte-identical histories and packings on
   }
 }
 
+TEST_CASE("threads: any split of the particles over the threads gives the same bytes", "[dem][threads]") {
+  // The owner pass, the deferred pairs across ranges and the block sums depend on where the ranges
+  // start; the result must not. A settling packing under a servo lid (friction, rolling, a wall moving
+  // under its own force) on 1 thread against 2 and 3 threads with lopsided fixed splits and with the
+  // measured balance; energy tracked (every pair deferred) and not.
+  Particles p;
+  for (int i = 0; i < 9; ++i) {
+    for (int j = 0; j < 9; ++j) {
+      for (int k = 0; k < 9; ++k) p.add(Vec3(0.0045 + 0.0085 * i, 0.0045 + 0.0085 * j, 0.0045 + 0.0085 * k), 0.004 + 0.0001 * ((i * 7 + j * 3 + k) % 5), 2500, 0);
+    }
+  }
+  for (const bool energy : {false, true}) {
+    auto run = [&](int threads, std::vector<double> shares, bool balance) {
+      SystemOptions o = test::options(2e-6, true);
+      o.track_energy = energy;
+      o.skin_m = 3e-4;
+      o.thread_shares = std::move(shares);
+      o.balance_threads = balance;
+      const int before = omp_get_max_threads();
+      omp_set_num_threads(threads);
+      System s(test::model_with(test::frictional_rolling()), p, test::servo_lid_box(0.09), o);
+      s.run(3000);
+      omp_set_num_threads(before);
+      std::string bytes = s.save_state();
+      const EnergyBalance e = s.energy();
+      bytes.append(reinterpret_cast<const char*>(&e), sizeof e);
+      return bytes;
+    };
+    INFO("energy tracked: " << energy);
+    const std::string one = run(1, {}, false);
+    CHECK(one == run(2, {0.15, 0.85}, false));
+    CHECK(one == run(3, {0.6, 0.1, 0.3}, false));
+    CHECK(one == run(2, {}, true));
+  }
+}
+
 TEST_CASE("threads: the step loop allocates nothing once the neighbour list has its size", "[dem][threads]") {
   // Hertz-Mindlin with friction and rolling resistance, gravity, a servo lid pressing the packing,
   // reordering every other rebuild and a small skin (frequent rebuilds), on 2 threads.

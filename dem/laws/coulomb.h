@@ -47,7 +47,7 @@ enum class CoulombCap : std::uint8_t { total, liggghts };
     const double t2 = total.squaredNorm();
     if (t2 > ft_max * ft_max) {
       total *= ft_max / std::sqrt(t2);
-      shear = total / -k_t;
+      shear = (-1.0 / k_t) * total;
       slid = true;
     }
   } else {
