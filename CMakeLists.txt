@@ -6,6 +6,10 @@ project(pavetwin VERSION 0.1.0 DESCRIPTION "Digital twin of asphalt compaction" 
 
 option(PAVETWIN_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(PAVETWIN_BUILD_BENCH "Build the benchmarks in bench/" OFF)
+# -march=native for the project's own code: 10-15 % faster DEM on the bench host (bench/README.md),
+# but the binaries then run only on CPUs like the build machine's, and results differ from a generic
+# build in the last bits (fused multiply-adds); they stay independent of the thread count.
+option(PAVETWIN_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
