@@ -8,7 +8,7 @@ option(PAVETWIN_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(PAVETWIN_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 # -march=native for the project's own code: 10-15 % faster DEM on the bench host (bench/README.md),
 # but the binaries then run only on CPUs like the build machine's, and results differ from a generic
-# build in the last bits (fused multiply-adds); they stay independent of the thread count.
+# build in the last bits (fused multiply-adds); they stay independent of the thread count (tests/test_dem_threads.cpp).
 option(PAVETWIN_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

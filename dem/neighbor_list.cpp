@@ -10,6 +10,7 @@
 
 #include "common/errors.h"
 #include "dem/binary_io.h"
+#include "dem/headroom.h"
 
 namespace pavetwin::dem {
 
@@ -93,7 +94,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
 
   // Counting sort of the spheres into cells.
   cell_of_.resize(n);
-  cell_start_.assign(static_cast<std::size_t>(ncells) + 1, 0);
+  assign_grown(cell_start_, static_cast<std::size_t>(ncells) + 1, 0u);
   for (std::size_t i = 0; i < n; ++i) {
     const long c = g.index(g.coord(x[i].x(), g.lo.x(), g.nx), g.coord(x[i].y(), g.lo.y(), g.ny),
                            g.coord(x[i].z(), g.lo.z(), g.nz));
@@ -103,7 +104,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   cell_items_.resize(n);
   {
-    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    assign_grown(fill_, cell_start_.begin(), cell_start_.end() - 1);
     auto& fill = fill_;
     for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
@@ -155,10 +156,10 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
     total += t.size() / 2;
   }
   std::partial_sum(row_begin_.begin(), row_begin_.end(), row_begin_.begin());
-  first_.resize(total);
-  second_.resize(total);
+  resize_grown(first_, total);
+  resize_grown(second_, total);
   {
-    fill_.assign(row_begin_.begin(), row_begin_.end() - 1);
+    assign_grown(fill_, row_begin_.begin(), row_begin_.end() - 1);
     auto& fill = fill_;
     for (const auto& t : thread_pairs_) {
       for (std::size_t q = 0; q < t.size(); q += 2) {
@@ -193,9 +194,9 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
   }
   for (std::size_t k = 0; k < total; ++k) ++col_begin_[second_[k] + 1];
   std::partial_sum(col_begin_.begin(), col_begin_.end(), col_begin_.begin());
-  col_pairs_.resize(total);
+  resize_grown(col_pairs_, total);
   {
-    fill_.assign(col_begin_.begin(), col_begin_.end() - 1);
+    assign_grown(fill_, col_begin_.begin(), col_begin_.end() - 1);
     auto& fill = fill_;
     for (std::size_t k = 0; k < total; ++k) col_pairs_[fill[second_[k]]++] = static_cast<std::uint32_t>(k);
   }
@@ -203,7 +204,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
 }
 
 void NeighborList::index_columns() {
-  pair_col_.resize(col_pairs_.size());
+  resize_grown(pair_col_, col_pairs_.size());
   for (std::size_t q = 0; q < col_pairs_.size(); ++q) pair_col_[col_pairs_[q]] = static_cast<std::uint32_t>(q);
 }
 

@@ -8,6 +8,7 @@
 
 #include <omp.h>
 
+#include "dem/headroom.h"
 #include "dem/system_ranges.h"
 
 namespace pavetwin::dem {
@@ -85,12 +86,12 @@ void System::rebuild() {
   neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_);
   reset_pair_slots();
   const std::size_t np = neighbors_.pair_count();
-  touching_.assign(np, Touch::no);
+  assign_grown(touching_, np, Touch::no);
   if (!history_) return;
-  shear_.assign(np, Vec3::Zero());
+  assign_grown(shear_, np, Vec3::Zero());
   if (evcm_) {
-    bonds_.assign(np, BondState{});
-    bonded_.assign(np, Touch::no);
+    assign_grown(bonds_, np, BondState{});
+    assign_grown(bonded_, np, Touch::no);
   }
 
   // Hand the kept springs to the new pairs: both lists sorted by (first, second).
@@ -201,9 +202,9 @@ void System::balance_threads() {
 
 void System::reset_pair_slots() {
   const std::size_t np = neighbors_.pair_count();
-  col_force_.assign(np, Vec3::Zero());
-  col_torque_.assign(np, Vec3::Zero());
-  first_torque_.assign(np, Vec3::Zero());
+  assign_grown(col_force_, np, Vec3::Zero());
+  assign_grown(col_torque_, np, Vec3::Zero());
+  assign_grown(first_torque_, np, Vec3::Zero());
   acc_force_.resize(particles_.size());
   acc_torque_.resize(particles_.size());
   partition_work();
@@ -223,7 +224,7 @@ void System::split_pairs() {
   const std::size_t ranges = part_.size() - 1;
   row_split_.resize(n);
   col_split_.resize(n);
-  deferred_.reserve(neighbors_.pair_count());  // a new split between rebuilds allocates nothing
+  if (deferred_.capacity() < neighbors_.pair_count()) deferred_.reserve(neighbors_.pair_count() * 5 / 4);  // as in headroom.h
   deferred_.clear();
   for (std::size_t r = 0; r < ranges; ++r) {
     for (std::size_t i = part_[r]; i < part_[r + 1]; ++i) {
