@@ -49,5 +49,8 @@ target_compile_definitions(pavetwin_tests PRIVATE
   PAVETWIN_EXE="$<TARGET_FILE:pavetwin>")
 add_dependencies(pavetwin_tests pavetwin)
 
-catch_discover_tests(pavetwin_tests TEST_SPEC "~[slow]" PROPERTIES LABELS fast)
-catch_discover_tests(pavetwin_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
+# ctest -j runs several multi-threaded tests on the same cores: OpenMP threads that spin while
+# they wait at a barrier then take the cores from each other (two thread tests side by side, with a
+# background run on the second core, took 380–410 s each); waiting threads sleep instead.
+catch_discover_tests(pavetwin_tests TEST_SPEC "~[slow]" PROPERTIES LABELS fast ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+catch_discover_tests(pavetwin_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

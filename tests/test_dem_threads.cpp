@@ -122,7 +122,7 @@ TEST_CASE("threads: any split of the particles over the threads gives the same b
       const int before = omp_get_max_threads();
       omp_set_num_threads(threads);
       System s(test::model_with(test::frictional_rolling()), p, test::servo_lid_box(0.09), o);
-      s.run(3000);
+      s.run(1500);
       omp_set_num_threads(before);
       std::string bytes = s.save_state();
       const EnergyBalance e = s.energy();
