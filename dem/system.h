@@ -1,14 +1,16 @@
 // The DEM system: particles, walls and the contact model, advanced in time by velocity Verlet.
 //
 // One step: half kick, drift, wall motion, neighbour-list check (rebuild, with Morton reordering
-// every few rebuilds), forces, half kick. The pair pass sums each row's forces on its first particle
-// and writes those on the second into the pair's slot, in column order; the gather adds each
-// particle's column in a fixed order, so the result does not depend on the number of OpenMP threads
-// and no atomics are needed; wall totals (and energy terms) are summed per fixed block of particle
-// slots, the blocks in order, so they do not depend on it either. Contact history (tangential
-// springs) lives in the pair table and follows pairs across rebuilds and reorderings; it exists only
-// when a law needs it.
-// Nothing is allocated in the time loop once the neighbour list has reached its size.
+// every few rebuilds), forces, half kick. Each thread owns a range of particles and computes the
+// pairs inside it, adding each pair's force into both particles' sums; pairs that cross into a later
+// range go through per-pair slots in a pass of their own (system_forces.cpp). Every particle's sum
+// keeps one order, so the result depends neither on the number of OpenMP threads nor on where the
+// ranges start, and no atomics are needed; wall totals (and energy terms) are summed per fixed block
+// of particle slots, the blocks in order, so they do not depend on it either. Contact history
+// (tangential springs) lives in the pair table and follows pairs across rebuilds and reorderings; it
+// exists only when a law needs it.
+// Nothing is allocated in the time loop once the neighbour list has reached its size (the pair
+// tables keep headroom, dem/headroom.h).
 #pragma once
 
 #include <algorithm>
