@@ -10,25 +10,30 @@
 
 namespace pavetwin::dem {
 
+// Room for at least n elements, a quarter more when v must grow.
+template <class T>
+void reserve_grown(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 4);
+}
+
 // v = n copies of value.
 template <class T>
 void assign_grown(std::vector<T>& v, std::size_t n, const std::type_identity_t<T>& value) {
-  if (v.capacity() < n) v.reserve(n + n / 4);
+  reserve_grown(v, n);
   v.assign(n, value);
 }
 
 // v = the elements of [first, last).
 template <class T, class It>
 void assign_grown(std::vector<T>& v, It first, It last) {
-  const auto n = static_cast<std::size_t>(last - first);
-  if (v.capacity() < n) v.reserve(n + n / 4);
+  reserve_grown(v, static_cast<std::size_t>(last - first));
   v.assign(first, last);
 }
 
 // v resized to n (after a clear() a plain resize also grows to the exact size).
 template <class T>
 void resize_grown(std::vector<T>& v, std::size_t n) {
-  if (v.capacity() < n) v.reserve(n + n / 4);
+  reserve_grown(v, n);
   v.resize(n);
 }
 

@@ -133,6 +133,7 @@ class System {
 
  private:
   void rebuild();
+  void estimate_work();
   void partition_work();
   // Moves the threads' shares of the work towards their measured speeds (every kBalanceSteps steps).
   void balance_threads();
@@ -250,7 +251,6 @@ class System {
   std::vector<double> thread_share_;    // each thread's share of the estimated work
   std::vector<double> range_work_;      // the estimated work of each range
   std::vector<double> range_time_s_;    // each thread's time in the force passes since the split
-  std::vector<double> balance_scratch_;
   long long steps_timed_ = 0;
   // Energy bookkeeping: the elastic terms of the last force computation and the cumulative ones; per
   // block of particle slots, summed in block order.

@@ -118,20 +118,16 @@ void System::rebuild() {
   }
 }
 
-void System::partition_work() {
-  // Thread t owns particles [part_[t], part_[t+1]) in the owner pass, so each thread mostly reads
-  // what it wrote. The split gives each thread its share (thread_share_) of the estimated work of the
-  // particles: their pairs (a touching one costs about five times a distance check), their columns
-  // and their wall checks. Contacts cluster in space, hence in the Morton order. Any split on block
-  // boundaries gives the same result, so the shares may follow the threads' measured speed.
+void System::estimate_work() {
+  // The estimated work of each particle, for the threads' split: its pairs (a touching one costs
+  // about five times a distance check), its columns and its wall checks. Computed with the list; a
+  // new split between rebuilds reuses it.
   const std::size_t n = particles_.size();
-  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
   const auto& row = neighbors_.row_begin();
   const auto& col = neighbors_.col_begin();
   const auto& second = neighbors_.second();
   const Particles& p = particles_;
   work_.resize(n);
-  double total = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     double w = 1.0 + 0.5 * static_cast<double>(walls_.size()) + static_cast<double>(col[i + 1] - col[i]);
     for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
@@ -140,8 +136,17 @@ void System::partition_work() {
       w += (p.x[i] - p.x[j]).squaredNorm() < touch * touch ? 6.0 : 1.0;
     }
     work_[i] = w;
-    total += w;
   }
+}
+
+void System::partition_work() {
+  // Thread t owns particles [part_[t], part_[t+1]) in the owner pass, so each thread mostly reads
+  // what it wrote. The split gives each thread its share (thread_share_) of the estimated work of the
+  // particles (estimate_work). Contacts cluster in space, hence in the Morton order. Any split on
+  // block boundaries gives the same result, so the shares may follow the threads' measured speed.
+  const std::size_t n = particles_.size();
+  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
+  const double total = std::accumulate(work_.begin(), work_.end(), 0.0);
   if (thread_share_.size() != static_cast<std::size_t>(threads)) {
     const auto& given = options_.thread_shares;
     thread_share_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
@@ -164,7 +169,6 @@ void System::partition_work() {
     for (std::size_t i = part_[r]; i < part_[r + 1]; ++i) range_work_[r] += work_[i];
   }
   range_time_s_.assign(static_cast<std::size_t>(threads), 0.0);
-  balance_scratch_.resize(static_cast<std::size_t>(threads));
   steps_timed_ = 0;
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   block_wall_force_.resize(blocks * walls_.size());
@@ -177,17 +181,16 @@ void System::balance_threads() {
   // tenant, interrupts) gets less. Only the split changes, never the result.
   const std::size_t threads = thread_share_.size();
   if (threads < 2 || !options_.balance_threads || ++steps_timed_ < kBalanceSteps) return;
-  std::vector<double>& speed = balance_scratch_;
-  speed.assign(threads, 0.0);
+  // Each thread's speed: its estimated work per second of its force passes.
+  auto speed = [this](std::size_t t) { return range_work_[t] / range_time_s_[t]; };
   double sum = 0.0;
   for (std::size_t t = 0; t < threads; ++t) {
     if (!(range_time_s_[t] > 0.0) || !(range_work_[t] > 0.0)) return;  // a thread without work: keep the split
-    speed[t] = range_work_[t] / range_time_s_[t];
-    sum += speed[t];
+    sum += speed(t);
   }
   double moved = 0.0;
   for (std::size_t t = 0; t < threads; ++t) {
-    const double share = 0.5 * (thread_share_[t] + speed[t] / sum);
+    const double share = 0.5 * (thread_share_[t] + speed(t) / sum);
     moved = std::max(moved, std::abs(share - thread_share_[t]));
     thread_share_[t] = share;
   }
@@ -207,6 +210,7 @@ void System::reset_pair_slots() {
   assign_grown(first_torque_, np, Vec3::Zero());
   acc_force_.resize(particles_.size());
   acc_torque_.resize(particles_.size());
+  estimate_work();
   partition_work();
   split_pairs();
 }
@@ -224,7 +228,7 @@ void System::split_pairs() {
   const std::size_t ranges = part_.size() - 1;
   row_split_.resize(n);
   col_split_.resize(n);
-  if (deferred_.capacity() < neighbors_.pair_count()) deferred_.reserve(neighbors_.pair_count() * 5 / 4);  // as in headroom.h
+  reserve_grown(deferred_, neighbors_.pair_count());
   deferred_.clear();
   for (std::size_t r = 0; r < ranges; ++r) {
     for (std::size_t i = part_[r]; i < part_[r + 1]; ++i) {
