@@ -10,6 +10,9 @@ option(PAVETWIN_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 # but the binaries then run only on CPUs like the build machine's, and results differ from a generic
 # build in the last bits (fused multiply-adds); they stay independent of the thread count (tests/test_dem_threads.cpp).
 option(PAVETWIN_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+# Domain decomposition over Open MPI (dem/domain.h): the library twin_dem_mpi and its tests, run under
+# mpirun. The default build stays MPI-free.
+option(PAVETWIN_MPI "Build the MPI domain decomposition (Open MPI) and its tests" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

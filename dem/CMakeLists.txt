@@ -23,6 +23,7 @@ add_library(twin_dem
   roller.cpp
   system.cpp
   system_bonds.cpp
+  system_domain.cpp
   system_forces.cpp
   system_rebuild.cpp
   system_state.cpp
@@ -36,3 +37,10 @@ target_link_libraries(twin_dem PUBLIC twin_common Eigen3::Eigen OpenMP::OpenMP_C
 find_package(ZLIB REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 target_link_libraries(twin_dem PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json ${VTK_LIBRARIES})
+
+if(PAVETWIN_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(twin_dem_mpi domain.cpp)
+  pavetwin_target(twin_dem_mpi)
+  target_link_libraries(twin_dem_mpi PUBLIC twin_dem MPI::MPI_CXX PRIVATE fmt::fmt)
+endif()

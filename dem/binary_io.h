@@ -1,4 +1,4 @@
-// Little binary writer and reader for checkpoints: plain values and vectors of trivially copyable
+// Little binary writer and reader for checkpoints (and a domain's hand-over between ranks): plain values and vectors of trivially copyable
 // types, appended to a byte string in the machine's byte order (a checkpoint is for the same build
 // on the same kind of machine). The reader checks every length and throws InputError on truncation.
 #pragma once
@@ -37,6 +37,8 @@ class BinaryWriter {
     out_.append(s);
   }
   const std::string& bytes() const { return out_; }
+  // Empties it for reuse (the capacity stays).
+  void clear() { out_.clear(); }
 
  private:
   std::string out_;

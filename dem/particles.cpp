@@ -28,6 +28,36 @@ std::size_t Particles::add(const Vec3& centre, double radius_m, double density_k
   return x.size() - 1;
 }
 
+void Particles::append(const Particles& src, std::size_t i) {
+  x.push_back(src.x[i]);
+  v.push_back(src.v[i]);
+  omega.push_back(src.omega[i]);
+  force.push_back(src.force[i]);
+  torque.push_back(src.torque[i]);
+  radius.push_back(src.radius[i]);
+  mass.push_back(src.mass[i]);
+  inv_mass.push_back(src.inv_mass[i]);
+  inv_inertia.push_back(src.inv_inertia[i]);
+  material.push_back(src.material[i]);
+  id.push_back(src.id[i]);
+  if (!src.core_radius.empty()) core_radius.push_back(src.core_radius[i]);
+  if (!src.weight_mass.empty()) weight_mass.push_back(src.weight_mass[i]);
+  if (!src.load.empty()) load.push_back(src.load[i]);
+  if (src.has_clumps()) {
+    clump.push_back(src.clump[i]);
+    body_offset.push_back(src.body_offset[i]);
+  }
+}
+
+void Particles::clear() {
+  for (auto* a : {&x, &v, &omega, &force, &torque, &body_offset}) a->clear();
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia, &core_radius, &weight_mass}) a->clear();
+  material.clear();
+  id.clear();
+  clump.clear();
+  load.clear();
+}
+
 void Particles::set_core(std::size_t i, double core_m) {
   if (core_radius.empty()) core_radius = radius;
   core_radius[i] = core_m;

@@ -52,6 +52,11 @@ struct Particles {
   bool prescribed(std::size_t i) const { return inv_mass[i] == 0.0; }
   // Puts particle i under external load k (creating the array on first use).
   void set_load(std::size_t i, std::int32_t k);
+  // Appends particle i of `src` with the optional properties `src` has (a domain's hand-over
+  // between ranks: every particle appended must come with the same ones).
+  void append(const Particles& src, std::size_t i);
+  // Empties every array, keeping its capacity.
+  void clear();
   // Reorders every array: new slot s holds what old slot order[s] held. The scratch buffers are
   // kept, so repeated reordering does not allocate.
   void permute(const std::vector<std::uint32_t>& order);

@@ -65,9 +65,23 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
     }
   }
   if (clumps_.size() > 0 && !particles_.has_clumps()) throw InputError("clumps given without their member spheres");
+  halo_ = options_.halo;
+  if (options_.ghosts_before + options_.ghosts_after > particles_.size()) {
+    throw InputError(fmt::format("{} + {} ghosts among {} particles", options_.ghosts_before, options_.ghosts_after, particles_.size()));
+  }
+  own_begin_ = options_.ghosts_before;
+  own_end_ = particles_.size() - options_.ghosts_after;
+  if (halo_ != nullptr && (options_.track_energy || particles_.has_clumps() || !options_.watched_pair.empty())) {
+    throw InputError("the domain decomposition does not split energy terms, clumps or a watched pair yet; run this scene "
+                     "on one rank (with OpenMP threads)");
+  }
   index_members();
   update_members();
-  rebuild();
+  if (halo_ != nullptr) {
+    halo_->redistribute(*this);  // the ghosts, before the first forces
+  } else {
+    rebuild();
+  }
   force_time_s_ = time_s_;
   compute_forces();
   warn_initial_overlaps();
@@ -126,8 +140,11 @@ void System::step() {
     p.omega[i] += half * p.inv_inertia[i] * tq;
   };
   // Half kick, drift and the neighbour-list check in one pass over each thread's own particles.
+  // Only the own particles move: ghosts are refreshed from their owners (dem/halo.h).
+  auto own_begin = [this](std::size_t t) { return std::max(part_[t], own_begin_); };
+  auto own_end = [this](std::size_t t) { return std::min(part_[t + 1], own_end_); };
   auto kick_drift = [&](std::size_t t, bool& rebuild_needed, bool& blown_up) {
-    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+    for (std::size_t i = own_begin(t); i < own_end(t); ++i) {
       if (!has_clumps || p.clump[i] < 0) {
         half_kick(i, load_force_then_.data(), load_torque_then_.data());
         p.x[i] += dt * p.v[i];
@@ -154,7 +171,15 @@ void System::step() {
     }
   }
   for (Wall& w : walls_) advance_wall(w, dt);
-  if (rebuild_needed) rebuild();
+  if (halo_ != nullptr) {
+    if (halo_->any(rebuild_needed)) {
+      halo_->redistribute(*this);
+    } else {
+      halo_->refresh(*this);
+    }
+  } else if (rebuild_needed) {
+    rebuild();
+  }
   force_time_s_ = time_s_ + dt;
   compute_forces();
   if (has_loads && options_.track_energy) {
@@ -167,7 +192,7 @@ void System::step() {
     }
   }
   auto kick = [&](std::size_t t) {
-    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+    for (std::size_t i = own_begin(t); i < own_end(t); ++i) {
       if (!has_clumps || p.clump[i] < 0) half_kick(i, load_force_now_.data(), load_torque_now_.data());
     }
     };
@@ -223,7 +248,7 @@ void System::run(long long steps) {
 EnergyBalance System::energy() const {
   EnergyBalance e;
   const Particles& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = own_begin_; i < own_end_; ++i) {
     // Clump members count in their body; prescribed particles are driven, like walls.
     if ((p.has_clumps() && p.clump[i] >= 0) || p.inv_mass[i] == 0.0) continue;
     e.kinetic += 0.5 * p.mass[i] * p.v[i].squaredNorm();

@@ -16,11 +16,13 @@
 #include <algorithm>
 #include <string>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
 #include "dem/clumps.h"
 #include "dem/contact_model.h"
+#include "dem/halo.h"
 #include "dem/neighbor_list.h"
 #include "dem/particles.h"
 #include "dem/time_function.h"
@@ -50,6 +52,11 @@ struct SystemOptions {
   // Two particle ids whose pair force System::pair_reading reports (empty: none).
   std::vector<std::int64_t> watched_pair;
   std::vector<ExternalLoad> loads;       // indexed by Particles::load
+  // Domain decomposition (dem/halo.h): the ranks' exchanges, and how many of the particles given are
+  // ghosts before and after this rank's own (which lie in between). Null: one process owns them all.
+  // Energy terms, clumps and a watched pair are not decomposed (InputError with a halo).
+  Halo* halo = nullptr;
+  std::size_t ghosts_before = 0, ghosts_after = 0;
 };
 
 // Energy terms [J]. The kinetic and potential terms always; the others with track_energy. Then
@@ -131,8 +138,37 @@ class System {
   // Slot of the particle with stable id `id` (linear search).
   std::size_t slot_of(std::int64_t id) const;
 
+  // Domain decomposition (dem/halo.h): this rank's own particles are the slots [owned_begin(), owned_end()).
+  std::size_t owned_begin() const { return own_begin_; }
+  std::size_t owned_end() const { return own_end_; }
+  // A pair's contact history by the particles' stable ids, oriented first -> second.
+  struct PairHistory {
+    std::int64_t first = 0, second = 0;
+    Vec3 shear = Vec3::Zero();
+    BondState bond;
+  };
+  // The histories of the pairs in touch or bonded (or broken) with at least one own particle.
+  void export_history(std::vector<PairHistory>& out) const;
+  // A particle's histories with the walls (tangential springs and bonds), when the scene keeps them.
+  std::span<const Vec3> wall_shear_of(std::size_t i) const;
+  std::span<const BondState> wall_bonds_of(std::size_t i) const;
+  // A domain's hand-over at a rebuild: `p` (swapped in) becomes the particle set, its first and last
+  // ghosts the ghosts, and the neighbour list is built; the histories of pairs with both particles
+  // present and one owned go to their pairs (the others are dropped). `wall_shear` and `wall_bonds`
+  // hold each new slot's wall rows (empty when the scene keeps none). InputError when a bonded pair
+  // with an own particle lost its partner (a bond stretched beyond the ghost layer).
+  void adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_after, std::vector<PairHistory>& histories,
+             std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds);
+
  private:
   void rebuild();
+  // The rebuild after the particles (and the kept histories old_*, in the new slots) are in place:
+  // the list, the pair tables and the histories handed to the new pairs (`sorted`: old_* are in
+  // list order already).
+  void build_with_history(bool sorted);
+  // Kept history q seen from the other side (its pair's particles swapped).
+  void flip_history(std::size_t q);
+  bool owns(std::size_t i) const { return i >= own_begin_ && i < own_end_; }
   void estimate_work();
   void partition_work();
   // Moves the threads' shares of the work towards their measured speeds (every kBalanceSteps steps).
@@ -203,6 +239,9 @@ class System {
   std::vector<std::uint32_t> member_begin_, member_slots_;
   std::vector<Wall> walls_;
   SystemOptions options_;
+  Halo* halo_ = nullptr;                 // options_.halo
+  std::size_t own_begin_ = 0, own_end_ = 0;  // this rank's own particles (all without a halo)
+  std::vector<std::pair<std::int64_t, std::uint32_t>> id_slot_;  // adopt's scratch: slots by stable id
   NeighborList neighbors_;
   double time_s_ = 0.0;
   double force_time_s_ = 0.0;  // the time of the positions of the force computation in progress

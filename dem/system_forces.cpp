@@ -234,7 +234,9 @@ template <bool kEnergy>
     Vec3 tq = acc_torque_[i] + t_row;
     // A clump's weight acts on its body (its spheres overlap, their masses are the body's).
     if (!has_clumps || p.clump[i] < 0) f += p.gravity_mass(i) * g;
-    for (std::size_t w = 0; w < nw; ++w) {
+    // A ghost's walls are its owner's to compute (dem/halo.h).
+    const std::size_t walls_of_i = owns(i) ? nw : 0;
+    for (std::size_t w = 0; w < walls_of_i; ++w) {
       const Wall& wall = walls_[w];
       // A mortar bond to the wall holds beyond touching (up to a radius of stretch). The law is
       // looked up here only when some wall law bonds; otherwise once the sphere touches.
@@ -344,6 +346,7 @@ void System::forces() {
     wall.force = f;
     wall.torque = tq;
   }
+  if (halo_ != nullptr) halo_->sum_walls(walls_);
   if (has_clumps) reduce_to_clumps();
   if (too_deep) report_deep_overlap();
 }

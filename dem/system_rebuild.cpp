@@ -13,10 +13,27 @@
 
 namespace pavetwin::dem {
 
+void System::flip_history(std::size_t q) {
+  old_shear_[q] = -old_shear_[q];  // the spring of b relative to a
+  if (evcm_) {
+    // Seen from the other side: tangential and bending states change sign; the normal and
+    // twisting ones (products of two flipped vectors) do not.
+    BondState& bs = old_bonds_[q];
+    bs.normal = -bs.normal;
+    bs.Fs = -bs.Fs;
+    bs.uks = -bs.uks;
+    bs.Mb = -bs.Mb;
+    bs.ukb = -bs.ukb;
+    bs.core_shear = -bs.core_shear;
+    bs.core_bend = -bs.core_bend;
+  }
+}
+
 void System::rebuild() {
   Particles& p = particles_;
   const std::size_t n = p.size();
-  const bool reorder = options_.reorder_every_builds > 0 && neighbors_.builds() % options_.reorder_every_builds == 0;
+  // Under a domain decomposition the domain orders the particles (ghosts around the own ones).
+  const bool reorder = halo_ == nullptr && options_.reorder_every_builds > 0 && neighbors_.builds() % options_.reorder_every_builds == 0;
 
   // Keep the touching pairs' springs, in the slots the particles will have after reordering.
   old_first_.clear();
@@ -44,19 +61,7 @@ void System::rebuild() {
       std::uint32_t a = inverse_[old_first_[q]], b = inverse_[old_second_[q]];
       if (a > b) {
         std::swap(a, b);
-        old_shear_[q] = -old_shear_[q];  // the spring of b relative to a
-        if (evcm_) {
-          // Seen from the other side: tangential and bending states change sign; the normal and
-          // twisting ones (products of two flipped vectors) do not.
-          BondState& bs = old_bonds_[q];
-          bs.normal = -bs.normal;
-          bs.Fs = -bs.Fs;
-          bs.uks = -bs.uks;
-          bs.Mb = -bs.Mb;
-          bs.ukb = -bs.ukb;
-          bs.core_shear = -bs.core_shear;
-          bs.core_bend = -bs.core_bend;
-        }
+        flip_history(q);
       }
       old_first_[q] = a;
       old_second_[q] = b;
@@ -79,6 +84,11 @@ void System::rebuild() {
     }
   }
 
+  build_with_history(!reorder);
+}
+
+void System::build_with_history(bool sorted) {
+  Particles& p = particles_;
   keep_pairs_.clear();
   for (std::size_t q = 0; q < old_bonds_.size(); ++q) {
     if (old_bonds_[q].bonded) keep_pairs_.emplace_back(old_first_[q], old_second_[q]);
@@ -97,7 +107,7 @@ void System::rebuild() {
   // Hand the kept springs to the new pairs: both lists sorted by (first, second).
   old_sorted_.resize(old_first_.size());
   std::iota(old_sorted_.begin(), old_sorted_.end(), 0u);
-  if (reorder) {
+  if (!sorted) {
     std::sort(old_sorted_.begin(), old_sorted_.end(), [this](std::uint32_t a, std::uint32_t b) {
       return old_first_[a] != old_first_[b] ? old_first_[a] < old_first_[b] : old_second_[a] < old_second_[b];
     });

@@ -5,6 +5,7 @@
 
 #include "common/errors.h"
 #include "dem/binary_io.h"
+#include "dem/bond_io.h"
 
 namespace pavetwin::dem {
 
@@ -75,12 +76,7 @@ std::string System::save_state() const {
   w.put(touching_);
   for (const auto* bonds : {&bonds_, &wall_bonds_}) {
     w.put<std::uint64_t>(bonds->size());
-    for (const BondState& b : *bonds) {
-      w.put(b.bonded);
-      w.put(b.broken);
-      for (const double v : {b.length_m, b.Fn, b.ukn, b.Mt, b.ukt, b.core_twist}) w.put(v);
-      for (const Vec3& v : {b.normal, b.Fs, b.uks, b.Mb, b.ukb, b.core_shear, b.core_bend}) w.put(v);
-    }
+    for (const BondState& b : *bonds) put_bond(w, b);
   }
   w.put(particles_.core_radius);
   for (const double v : {energy_.contact_elastic, energy_.bond_elastic, energy_.damping, energy_.friction, energy_.rolling,
@@ -159,12 +155,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   r.get(touching_);
   for (auto* bonds : {&bonds_, &wall_bonds_}) {
     bonds->resize(r.get<std::uint64_t>());
-    for (BondState& b : *bonds) {
-      b.bonded = r.get<std::uint8_t>();
-      b.broken = r.get<std::uint8_t>();
-      for (double* v : {&b.length_m, &b.Fn, &b.ukn, &b.Mt, &b.ukt, &b.core_twist}) *v = r.get<double>();
-      for (Vec3* v : {&b.normal, &b.Fs, &b.uks, &b.Mb, &b.ukb, &b.core_shear, &b.core_bend}) *v = r.get<Vec3>();
-    }
+    for (BondState& b : *bonds) b = get_bond(r);
   }
   bonded_.resize(bonds_.size());
   for (std::size_t k = 0; k < bonds_.size(); ++k) bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;

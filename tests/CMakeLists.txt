@@ -54,3 +54,18 @@ add_dependencies(pavetwin_tests pavetwin)
 # background run on the second core, took 380–410 s each); waiting threads sleep instead.
 catch_discover_tests(pavetwin_tests TEST_SPEC "~[slow]" PROPERTIES LABELS fast ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 catch_discover_tests(pavetwin_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The domain decomposition's tests (PAVETWIN_MPI): the same binary under mpirun on 1, 2 and 4 ranks
+# (oversubscribed on a small machine), label `mpi`.
+if(PAVETWIN_MPI)
+  add_executable(pavetwin_mpi_tests mpi_main.cpp test_dem_domain.cpp)
+  pavetwin_target(pavetwin_mpi_tests)
+  target_link_libraries(pavetwin_mpi_tests PRIVATE twin_dem_mpi Catch2::Catch2)
+  foreach(ranks 1 2 4)
+    add_test(NAME mpi_domain_${ranks}_ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --bind-to none
+                     $<TARGET_FILE:pavetwin_mpi_tests>)
+    set_tests_properties(mpi_domain_${ranks}_ranks PROPERTIES LABELS mpi TIMEOUT 900
+      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+endif()

@@ -1,0 +1,404 @@
+// Slab decomposition over MPI: the cuts, the hand-over at rebuilds, the ghosts' refresh and the wall
+// sums (dem/domain.h says how they fit together).
+#include "dem/domain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "common/errors.h"
+#include "dem/bond_io.h"
+
+namespace pavetwin::dem {
+
+namespace {
+
+int comm_rank(MPI_Comm c) {
+  int r = 0;
+  MPI_Comm_rank(c, &r);
+  return r;
+}
+
+int comm_size(MPI_Comm c) {
+  int n = 1;
+  MPI_Comm_size(c, &n);
+  return n;
+}
+
+// Exclusive prefix sums of `count` into `displ`; returns the total.
+int displacements(const std::vector<int>& count, std::vector<int>& displ) {
+  displ.resize(count.size());
+  int at = 0;
+  for (std::size_t q = 0; q < count.size(); ++q) {
+    displ[q] = at;
+    at += count[q];
+  }
+  return at;
+}
+
+// The slabs' interior cuts at particle-count quantiles of the coordinates `c` (sorted here).
+std::vector<double> quantile_cuts(std::vector<double>& c, int ranks) {
+  std::sort(c.begin(), c.end());
+  std::vector<double> cuts;
+  const std::size_t n = c.size();
+  for (int q = 1; q < ranks; ++q) {
+    const std::size_t k = n * static_cast<std::size_t>(q) / static_cast<std::size_t>(ranks);
+    cuts.push_back(0.5 * (c[k - 1] + c[k]));
+  }
+  return cuts;
+}
+
+}  // namespace
+
+Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options)
+    : comm_(comm), rank_(comm_rank(comm)), ranks_(comm_size(comm)) {
+  if (ranks_ == 1) {
+    options.halo = nullptr;
+    system_ = std::make_unique<System>(std::move(model), all, std::move(walls), std::move(options));
+    return;
+  }
+  const std::size_t n = all.size();
+  if (n < static_cast<std::size_t>(ranks_)) {
+    throw InputError(fmt::format("{} ranks for {} particles would leave a rank without a domain; run on at most {} ranks",
+                                 ranks_, n, n));
+  }
+  if (all.has_clumps()) {
+    throw InputError("the domain decomposition does not split clumps yet; run this scene on one rank (with OpenMP threads)");
+  }
+  // The skin every rank uses (System's own default picks it from the smallest radius it holds).
+  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+  Vec3 lo = all.x[0], hi = all.x[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    rmin = std::min(rmin, all.radius[i]);
+    rmax = std::max(rmax, all.radius[i]);
+    lo = lo.cwiseMin(all.x[i]);
+    hi = hi.cwiseMax(all.x[i]);
+  }
+  if (options.skin_m <= 0.0) options.skin_m = 0.2 * rmin;
+  (hi - lo).maxCoeff(&axis_);
+  ghost_width_m_ = 2.0 * rmax + options.skin_m + (model.any_evcm() ? rmax : 0.0);
+  morton_cell_m_ = 2.0 * rmax;
+  has_core_ = !all.core_radius.empty();
+  has_weight_mass_ = !all.weight_mass.empty();
+  has_load_ = !all.load.empty();
+  nw_ = walls.size();
+  wall_shear_ = nw_ > 0 && model.any_tangential();
+  for (const auto m : all.material) {
+    for (const Wall& w : walls) wall_bonds_ = wall_bonds_ || model.law(m, w.material).normal == NormalLaw::evcm;
+  }
+  std::vector<double> c(n);
+  for (std::size_t i = 0; i < n; ++i) c[i] = all.x[i][axis_];
+  cuts_ = quantile_cuts(c, ranks_);
+  // This rank's own particles, in Morton order; the System's construction asks for its ghosts
+  // (redistribute) before its first forces.
+  Particles own;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (slab_of(all.x[i][axis_]) == rank_) own_.append(all, i);
+  }
+  NeighborList::morton_order(own_.x, morton_cell_m_, order_, code_);
+  for (const std::uint32_t i : order_) own.append(own_, i);
+  options.halo = this;
+  options.ghosts_before = options.ghosts_after = 0;
+  send_.resize(static_cast<std::size_t>(ranks_));
+  ghost_slots_.resize(static_cast<std::size_t>(ranks_));
+  system_ = std::make_unique<System>(std::move(model), std::move(own), std::move(walls), std::move(options));
+}
+
+int Domain::slab_of(double c) const {
+  return static_cast<int>(std::upper_bound(cuts_.begin(), cuts_.end(), c) - cuts_.begin());
+}
+
+bool Domain::in_ghost_region(double c, int q) const {
+  const double lo = q == 0 ? -std::numeric_limits<double>::infinity() : cuts_[static_cast<std::size_t>(q) - 1];
+  const double hi = q == ranks_ - 1 ? std::numeric_limits<double>::infinity() : cuts_[static_cast<std::size_t>(q)];
+  return c >= lo - ghost_width_m_ && c < hi + ghost_width_m_;
+}
+
+void Domain::pack(BinaryWriter& w, const Particles& p, std::size_t i) const {
+  w.put(p.x[i]);
+  w.put(p.v[i]);
+  w.put(p.omega[i]);
+  w.put(p.force[i]);
+  w.put(p.torque[i]);
+  w.put(p.radius[i]);
+  w.put(p.mass[i]);
+  w.put(p.inv_mass[i]);
+  w.put(p.inv_inertia[i]);
+  w.put(p.material[i]);
+  w.put(p.id[i]);
+  if (has_core_) w.put(p.core_radius[i]);
+  if (has_weight_mass_) w.put(p.weight_mass[i]);
+  if (has_load_) w.put(p.load[i]);
+}
+
+void Domain::unpack(BinaryReader& r, Particles& p) const {
+  p.x.push_back(r.get<Vec3>());
+  p.v.push_back(r.get<Vec3>());
+  p.omega.push_back(r.get<Vec3>());
+  p.force.push_back(r.get<Vec3>());
+  p.torque.push_back(r.get<Vec3>());
+  p.radius.push_back(r.get<double>());
+  p.mass.push_back(r.get<double>());
+  p.inv_mass.push_back(r.get<double>());
+  p.inv_inertia.push_back(r.get<double>());
+  p.material.push_back(r.get<std::uint16_t>());
+  p.id.push_back(r.get<std::int64_t>());
+  if (has_core_) p.core_radius.push_back(r.get<double>());
+  if (has_weight_mass_) p.weight_mass.push_back(r.get<double>());
+  if (has_load_) p.load.push_back(r.get<std::int32_t>());
+}
+
+void Domain::exchange(std::vector<std::string_view>& from) {
+  const auto R = static_cast<std::size_t>(ranks_);
+  send_count_.resize(R);
+  recv_count_.resize(R);
+  for (std::size_t q = 0; q < R; ++q) send_count_[q] = static_cast<int>(send_[q].bytes().size());
+  MPI_Alltoall(send_count_.data(), 1, MPI_INT, recv_count_.data(), 1, MPI_INT, comm_);
+  send_all_.resize(static_cast<std::size_t>(displacements(send_count_, send_displ_)));
+  for (std::size_t q = 0; q < R; ++q) std::copy(send_[q].bytes().begin(), send_[q].bytes().end(), send_all_.begin() + send_displ_[q]);
+  recv_.resize(static_cast<std::size_t>(displacements(recv_count_, recv_displ_)));
+  MPI_Alltoallv(send_all_.data(), send_count_.data(), send_displ_.data(), MPI_BYTE, recv_.data(), recv_count_.data(),
+                recv_displ_.data(), MPI_BYTE, comm_);
+  from.resize(R);
+  for (std::size_t q = 0; q < R; ++q) from[q] = std::string_view(recv_).substr(static_cast<std::size_t>(recv_displ_[q]),
+                                                                              static_cast<std::size_t>(recv_count_[q]));
+}
+
+void Domain::recut(const System& s) {
+  // Load balance by particle count: new cuts when a rank holds more than 5 % above the mean.
+  const Particles& p = s.particles();
+  const int own = static_cast<int>(s.owned_end() - s.owned_begin());
+  std::vector<int> counts(static_cast<std::size_t>(ranks_));
+  MPI_Allgather(&own, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+  const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
+  if (*std::max_element(counts.begin(), counts.end()) <= 1.05 * total / ranks_ + 1.0) return;
+  std::vector<double> mine;
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) mine.push_back(p.x[i][axis_]);
+  std::vector<int> displ;
+  std::vector<double> c(static_cast<std::size_t>(displacements(counts, displ)));
+  MPI_Allgatherv(mine.data(), own, MPI_DOUBLE, c.data(), counts.data(), displ.data(), MPI_DOUBLE, comm_);
+  cuts_ = quantile_cuts(c, ranks_);
+}
+
+void Domain::redistribute(System& s) {
+  const auto R = static_cast<std::size_t>(ranks_);
+  recut(s);
+  const Particles& p = s.particles();
+  // 1. Particles that left this slab go to their new owners with their wall rows and the histories of
+  //    their pairs (this rank holds every pair of its own particles).
+  s.export_history(histories_);
+  for (auto& w : send_) w.clear();
+  own_.clear();
+  own_shear_.clear();
+  own_bonds_.clear();
+  migrant_to_.clear();
+  auto keep_walls = [&](std::size_t i) {
+    const auto sh = s.wall_shear_of(i);
+    own_shear_.insert(own_shear_.end(), sh.begin(), sh.end());
+    const auto bo = s.wall_bonds_of(i);
+    own_bonds_.insert(own_bonds_.end(), bo.begin(), bo.end());
+  };
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
+    const int q = slab_of(p.x[i][axis_]);
+    if (q == rank_) {
+      own_.append(p, i);
+      keep_walls(i);
+      continue;
+    }
+    BinaryWriter& w = send_[static_cast<std::size_t>(q)];
+    pack(w, p, i);
+    for (const Vec3& v : s.wall_shear_of(i)) w.put(v);
+    for (const BondState& b : s.wall_bonds_of(i)) put_bond(w, b);
+    migrant_to_.emplace_back(p.id[i], q);
+    ++handed_over_;
+  }
+  std::sort(migrant_to_.begin(), migrant_to_.end());
+  auto destination = [this](std::int64_t id) {
+    const auto it = std::lower_bound(migrant_to_.begin(), migrant_to_.end(), std::pair<std::int64_t, int>{id, -1});
+    return it != migrant_to_.end() && it->first == id ? it->second : -1;
+  };
+  // Each rank's part: its migrants, then their pairs' histories (a count first).
+  std::vector<std::vector<std::uint32_t>> pairs_to(R);
+  for (std::size_t h = 0; h < histories_.size(); ++h) {
+    const int qa = destination(histories_[h].first), qb = destination(histories_[h].second);
+    if (qa >= 0) pairs_to[static_cast<std::size_t>(qa)].push_back(static_cast<std::uint32_t>(h));
+    if (qb >= 0 && qb != qa) pairs_to[static_cast<std::size_t>(qb)].push_back(static_cast<std::uint32_t>(h));
+  }
+  std::vector<BinaryWriter> framed(R);
+  for (std::size_t q = 0; q < R; ++q) {
+    BinaryWriter& w = framed[q];
+    w.put(send_[q].bytes());
+    w.put<std::uint64_t>(pairs_to[q].size());
+    for (const std::uint32_t h : pairs_to[q]) {
+      const System::PairHistory& ph = histories_[h];
+      w.put(ph.first);
+      w.put(ph.second);
+      w.put(ph.shear);
+      put_bond(w, ph.bond);
+    }
+  }
+  std::swap(send_, framed);
+  std::vector<std::string_view> from;
+  exchange(from);
+  for (std::size_t q = 0; q < R; ++q) {
+    if (from[q].empty()) continue;
+    BinaryReader r(from[q], fmt::format("rank {}'s hand-over", q));
+    const std::string migrants = r.get_string();
+    BinaryReader m(migrants, fmt::format("rank {}'s migrants", q));
+    while (!m.done()) {
+      unpack(m, own_);
+      for (std::size_t w = 0; w < (wall_shear_ ? nw_ : 0); ++w) own_shear_.push_back(m.get<Vec3>());
+      for (std::size_t w = 0; w < (wall_bonds_ ? nw_ : 0); ++w) own_bonds_.push_back(get_bond(m));
+    }
+    const auto count = r.get<std::uint64_t>();
+    for (std::uint64_t h = 0; h < count; ++h) {
+      System::PairHistory ph;
+      ph.first = r.get<std::int64_t>();
+      ph.second = r.get<std::int64_t>();
+      ph.shear = r.get<Vec3>();
+      ph.bond = get_bond(r);
+      histories_.push_back(ph);
+    }
+  }
+  // 2. The new own set in Morton order, then the ghosts each rank needs of it.
+  NeighborList::morton_order(own_.x, morton_cell_m_, order_, code_);
+  for (auto& w : send_) w.clear();
+  for (auto& g : ghost_slots_) g.clear();
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    const std::size_t i = order_[k];
+    const double c = own_.x[i][axis_];
+    for (int q = 0; q < ranks_; ++q) {
+      if (q == rank_ || !in_ghost_region(c, q)) continue;
+      pack(send_[static_cast<std::size_t>(q)], own_, i);
+      ghost_slots_[static_cast<std::size_t>(q)].push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+  exchange(from);
+  next_.clear();
+  for (int q = 0; q < rank_; ++q) {
+    BinaryReader r(from[static_cast<std::size_t>(q)], fmt::format("rank {}'s ghosts", q));
+    while (!r.done()) unpack(r, next_);
+  }
+  const std::size_t before = next_.size();
+  next_shear_.assign(before * (wall_shear_ ? nw_ : 0), Vec3::Zero());
+  next_bonds_.assign(before * (wall_bonds_ ? nw_ : 0), BondState{});
+  for (const std::uint32_t i : order_) {
+    next_.append(own_, i);
+    if (wall_shear_) next_shear_.insert(next_shear_.end(), own_shear_.begin() + i * nw_, own_shear_.begin() + (i + 1) * nw_);
+    if (wall_bonds_) next_bonds_.insert(next_bonds_.end(), own_bonds_.begin() + i * nw_, own_bonds_.begin() + (i + 1) * nw_);
+  }
+  const std::size_t own_end = next_.size();
+  for (int q = rank_ + 1; q < ranks_; ++q) {
+    BinaryReader r(from[static_cast<std::size_t>(q)], fmt::format("rank {}'s ghosts", q));
+    while (!r.done()) unpack(r, next_);
+  }
+  const std::size_t after = next_.size() - own_end;
+  next_shear_.resize(next_.size() * (wall_shear_ ? nw_ : 0), Vec3::Zero());
+  next_bonds_.resize(next_.size() * (wall_bonds_ ? nw_ : 0), BondState{});
+  // The refresh's counts: 9 doubles a ghost each way; own slots shift by the ghosts before them.
+  refresh_send_count_.assign(R, 0);
+  refresh_recv_count_.assign(R, 0);
+  for (std::size_t q = 0; q < R; ++q) {
+    for (auto& k : ghost_slots_[q]) k += static_cast<std::uint32_t>(before);
+    refresh_send_count_[q] = static_cast<int>(9 * ghost_slots_[q].size());
+  }
+  MPI_Alltoall(refresh_send_count_.data(), 1, MPI_INT, refresh_recv_count_.data(), 1, MPI_INT, comm_);
+  refresh_send_.resize(static_cast<std::size_t>(displacements(refresh_send_count_, refresh_send_displ_)));
+  refresh_recv_.resize(static_cast<std::size_t>(displacements(refresh_recv_count_, refresh_recv_displ_)));
+  s.adopt(next_, before, after, histories_, next_shear_, next_bonds_);
+}
+
+void Domain::refresh(System& s) {
+  Particles& p = s.particles();
+  double* out = refresh_send_.data();
+  for (const auto& slots : ghost_slots_) {
+    for (const std::uint32_t i : slots) {
+      for (const Vec3* v : {&p.x[i], &p.v[i], &p.omega[i]}) {
+        std::copy(v->data(), v->data() + 3, out);
+        out += 3;
+      }
+    }
+  }
+  MPI_Alltoallv(refresh_send_.data(), refresh_send_count_.data(), refresh_send_displ_.data(), MPI_DOUBLE, refresh_recv_.data(),
+                refresh_recv_count_.data(), refresh_recv_displ_.data(), MPI_DOUBLE, comm_);
+  // Ghosts arrive in rank order: those of lower ranks fill the slots before the own ones, the rest those after.
+  const double* in = refresh_recv_.data();
+  const std::size_t ghosts = refresh_recv_.size() / 9;
+  for (std::size_t g = 0; g < ghosts; ++g) {
+    const std::size_t i = g < s.owned_begin() ? g : s.owned_end() + (g - s.owned_begin());
+    for (Vec3* v : {&p.x[i], &p.v[i], &p.omega[i]}) {
+      std::copy(in, in + 3, v->data());
+      in += 3;
+    }
+  }
+}
+
+bool Domain::any(bool local) {
+  int flag = local ? 1 : 0, all = 0;
+  MPI_Allreduce(&flag, &all, 1, MPI_INT, MPI_LOR, comm_);
+  return all != 0;
+}
+
+void Domain::sum_walls(std::vector<Wall>& walls) {
+  std::vector<double> mine(6 * walls.size()), every(6 * walls.size() * static_cast<std::size_t>(ranks_));
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    std::copy(walls[w].force.data(), walls[w].force.data() + 3, mine.begin() + 6 * w);
+    std::copy(walls[w].torque.data(), walls[w].torque.data() + 3, mine.begin() + 6 * w + 3);
+  }
+  MPI_Allgather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, every.data(), static_cast<int>(mine.size()), MPI_DOUBLE, comm_);
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::size_t q = 0; q < static_cast<std::size_t>(ranks_); ++q) {
+      const double* at = every.data() + q * mine.size() + 6 * w;
+      f += Vec3(at[0], at[1], at[2]);
+      t += Vec3(at[3], at[4], at[5]);
+    }
+    walls[w].force = f;
+    walls[w].torque = t;
+  }
+}
+
+Particles Domain::gather() const {
+  const System& s = *system_;
+  if (ranks_ == 1) {
+    Particles all;
+    std::vector<std::uint32_t> order(s.particles().size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return s.particles().id[a] < s.particles().id[b]; });
+    for (const auto i : order) all.append(s.particles(), i);
+    return all;
+  }
+  BinaryWriter w;
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) pack(w, s.particles(), i);
+  const int mine = static_cast<int>(w.bytes().size());
+  std::vector<int> counts(static_cast<std::size_t>(ranks_)), displ;
+  MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+  std::string bytes(static_cast<std::size_t>(displacements(counts, displ)), '\0');
+  MPI_Allgatherv(w.bytes().data(), mine, MPI_BYTE, bytes.data(), counts.data(), displ.data(), MPI_BYTE, comm_);
+  Particles unsorted, all;
+  BinaryReader r(bytes, "the gathered particles");
+  while (!r.done()) unpack(r, unsorted);
+  std::vector<std::uint32_t> order(unsorted.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return unsorted.id[a] < unsorted.id[b]; });
+  for (const auto i : order) all.append(unsorted, i);
+  return all;
+}
+
+long long Domain::handed_over() const {
+  long long all = 0;
+  MPI_Allreduce(&handed_over_, &all, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+  return all;
+}
+
+std::size_t Domain::particle_count() const {
+  const System& s = *system_;
+  unsigned long long mine = s.owned_end() - s.owned_begin(), all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
+  return static_cast<std::size_t>(all);
+}
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,94 @@
+// Spatial domain decomposition over MPI (the PAVETWIN_MPI build), as LIGGGHTS and LAMMPS do it: the
+// bed is cut into slabs along its longest extent, one per rank, at particle-count quantiles (recut
+// when a rank holds more than 5 % above the mean). Each rank's System integrates the particles in its
+// slab; around them it keeps ghosts, copies of the particles of other ranks within the ghost width
+// (twice the largest radius plus the Verlet skin, plus a radius of bond stretch with the EVCM). Per
+// step the ghosts' positions, velocities and spins travel from their owners (72 bytes a ghost); at
+// each neighbour-list rebuild (agreed by all ranks) particles that left their slab move to their new
+// owner with their wall histories and their pairs' histories (tangential springs, Burgers bond
+// states), and the ghosts are chosen afresh. A pair across ranks is computed on both from identical
+// copies in the same orientation (ghosts from lower ranks sit before a rank's own particles, those from
+// higher ranks after), so the ranks' halves of its force are exact opposites and its histories agree
+// without being sent back. Walls are replicated: their forces are summed over the ranks in rank order,
+// so a servo ram or a floating drum moves identically everywhere.
+// One rank runs the System without a halo: bit for bit the build without MPI.
+// Not decomposed yet (InputError): clumps, energy terms, a watched pair.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <mpi.h>
+
+#include "dem/binary_io.h"
+#include "dem/system.h"
+
+namespace pavetwin::dem {
+
+class Domain final : public Halo {
+ public:
+  // Every rank passes the whole bed (the same on each); each builds its System from its slab.
+  // InputError for more ranks than particles or what the decomposition does not split.
+  Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options);
+  Domain(const Domain&) = delete;
+  Domain& operator=(const Domain&) = delete;
+
+  System& system() { return *system_; }
+  const System& system() const { return *system_; }
+  int rank() const { return rank_; }
+  int ranks() const { return ranks_; }
+  int axis() const { return axis_; }
+  double ghost_width_m() const { return ghost_width_m_; }
+  // Every rank's own particles, sorted by stable id, on every rank (collective).
+  Particles gather() const;
+  // Own particles over all ranks (collective).
+  std::size_t particle_count() const;
+  // Particles handed from one rank to another so far, over all ranks (collective).
+  long long handed_over() const;
+
+  // Halo (called by the System).
+  bool any(bool local) override;
+  void refresh(System& s) override;
+  void redistribute(System& s) override;
+  void sum_walls(std::vector<Wall>& walls) override;
+
+ private:
+  int slab_of(double c) const;
+  bool in_ghost_region(double c, int q) const;
+  void recut(const System& s);
+  void pack(BinaryWriter& w, const Particles& p, std::size_t i) const;
+  void unpack(BinaryReader& r, Particles& p) const;
+  // Sends each rank its writer's bytes; returns what each rank sent here, in rank order (recv_ holds them).
+  void exchange(std::vector<std::string_view>& from);
+
+  MPI_Comm comm_;
+  int rank_ = 0, ranks_ = 1;
+  int axis_ = 0;
+  double ghost_width_m_ = 0.0;
+  std::vector<double> cuts_;  // ranks - 1 interior cuts along axis_ [m], ascending
+  bool has_core_ = false, has_weight_mass_ = false, has_load_ = false;
+  std::size_t nw_ = 0;        // walls
+  bool wall_shear_ = false, wall_bonds_ = false;
+  double morton_cell_m_ = 0.0;
+  long long handed_over_ = 0;  // by this rank
+  std::unique_ptr<System> system_;
+  // Exchange buffers, kept between rebuilds.
+  std::vector<BinaryWriter> send_;
+  std::string send_all_, recv_;
+  std::vector<int> send_count_, send_displ_, recv_count_, recv_displ_;
+  // The rebuild's scratch: histories, migrants by id, the new own set and its wall rows.
+  std::vector<System::PairHistory> histories_;
+  std::vector<std::pair<std::int64_t, int>> migrant_to_;
+  Particles own_, next_;
+  std::vector<Vec3> own_shear_, next_shear_;
+  std::vector<BondState> own_bonds_, next_bonds_;
+  std::vector<std::uint32_t> order_;
+  std::vector<std::uint64_t> code_;
+  // The ghosts' refresh: own slots each rank gets (in order), and the counts of doubles each way.
+  std::vector<std::vector<std::uint32_t>> ghost_slots_;
+  std::vector<double> refresh_send_, refresh_recv_;
+  std::vector<int> refresh_send_count_, refresh_send_displ_, refresh_recv_count_, refresh_recv_displ_;
+};
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,154 @@
+// The MPI domain decomposition (dem/domain.h), run by pavetwin_mpi_tests under mpirun on 1, 2 and 4
+// ranks: one rank is the System without MPI byte for byte; on several ranks every particle is kept
+// exactly once with its exact mass, momentum is conserved to rounding while particles cross between
+// ranks with their contact histories, walls moved by their own force (a servo lid) stay the same on
+// every rank, and a settling bed ends where one rank's ends, within what rounding-level differences
+// grow to. Every check reads collective results, so a failure fails on every rank and none hangs.
+#include <iomanip>
+#include <random>
+
+#include <catch2/catch.hpp>
+#include <mpi.h>
+
+#include "common/errors.h"
+#include "dem/domain.h"
+#include "dem_fixtures.h"
+
+using namespace pavetwin;
+using namespace pavetwin::dem;
+
+namespace {
+
+int world_size() {
+  int n = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+// Soft spheres (1.5-2.5 mm, E = 10 MPa) on a jittered grid of nx x ny x nz, 5.2 mm apart from
+// `origin`, with random velocities up to `speed` [m/s] per component: a gas that collides for a few
+// hundred steps of 10 us. The same on every rank (fixed seed).
+Particles gas(int nx, int ny, int nz, double speed, const Vec3& origin = Vec3::Zero()) {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Particles p;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      for (int k = 0; k < nz; ++k) {
+        const Vec3 at = origin + 5.2e-3 * Vec3(i + 0.5, j + 0.5, k + 0.5) + 0.1e-3 * Vec3(u(rng), u(rng), u(rng));
+        const double r = 2.0e-3 + 0.5e-3 * u(rng);
+        p.add(at, r, 2500.0, 0, speed * Vec3(u(rng), u(rng), u(rng)));
+      }
+    }
+  }
+  return p;
+}
+
+Material soft() { return {"soft", 2500.0, 1e7, 0.25}; }
+
+SystemOptions plain(double dt, bool gravity) {
+  SystemOptions o = test::options(dt, gravity);
+  o.track_energy = false;
+  return o;
+}
+
+Vec3 momentum(const Particles& p) {
+  Vec3 m = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) m += p.mass[i] * p.v[i];
+  return m;
+}
+
+double momentum_scale(const Particles& p) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.v[i].norm();
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("domain: one rank is the System without MPI, byte for byte", "[mpi]") {
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  const Particles bed = gas(6, 5, 5, 0.5);
+  Domain one(MPI_COMM_SELF, model, bed, test::servo_lid_box(0.04), plain(1e-5, true));
+  System plain_system(model, bed, test::servo_lid_box(0.04), plain(1e-5, true));
+  one.system().run(1500);
+  plain_system.run(1500);
+  CHECK(one.system().save_state() == plain_system.save_state());
+}
+
+TEST_CASE("domain: ranks keep every particle and conserve momentum while particles cross", "[mpi]") {
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  const Particles start = gas(16, 4, 4, 0.5);
+  Domain domain(MPI_COMM_WORLD, model, start, {}, plain(1e-5, false));
+  CHECK(domain.ranks() == world_size());
+  const Vec3 p0 = momentum(start);
+  const double scale = momentum_scale(start);
+  long long contacts = 0;
+  for (int block = 0; block < 30; ++block) {
+    domain.system().run(100);
+    long long mine = static_cast<long long>(domain.system().contact_count()), all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+    contacts += all;
+  }
+  const Particles end = domain.gather();
+  REQUIRE(end.size() == start.size());
+  double mass0 = 0.0, mass1 = 0.0;
+  bool ids = true;
+  for (std::size_t i = 0; i < end.size(); ++i) {
+    ids = ids && end.id[i] == start.id[i];
+    mass0 += start.mass[i];
+    mass1 += end.mass[i];
+  }
+  CHECK(ids);
+  CHECK(mass1 == mass0);
+  CHECK(domain.particle_count() == start.size());
+  // The gas collided (contacts counted across ranks) and particles changed ranks.
+  CHECK(contacts > 100);
+  if (domain.ranks() > 1) CHECK(domain.handed_over() > 0);
+  const double drift = (momentum(end) - p0).norm() / scale;
+  INFO("momentum change relative to sum m|v|: " << drift);
+  CHECK(drift < 1e-12);
+}
+
+TEST_CASE("domain: a bed settling under a servo lid ends where one rank's does", "[mpi]") {
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  const Particles bed = gas(7, 7, 4, 0.2, Vec3(0.0015, 0.0015, 0.0015));
+  const double L = 0.04;
+  Domain many(MPI_COMM_WORLD, model, bed, test::servo_lid_box(L), plain(1e-5, true));
+  Domain one(MPI_COMM_SELF, model, bed, test::servo_lid_box(L), plain(1e-5, true));
+  for (int block = 0; block < 20; ++block) {
+    many.system().run(200);
+    one.system().run(200);
+  }
+  // The lid is the same on every rank (its force summed in rank order).
+  const double lid = many.system().walls()[5].point.z();
+  double lo = 0.0, hi = 0.0;
+  MPI_Allreduce(&lid, &lo, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&lid, &hi, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  CHECK(lo == hi);
+  const Particles a = many.gather(), b = one.gather();
+  REQUIRE(a.size() == b.size());
+  double mean_a = 0.0, mean_b = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    mean_a += a.x[i].z() / static_cast<double>(a.size());
+    mean_b += b.x[i].z() / static_cast<double>(b.size());
+  }
+  const double lid_one = one.system().walls()[5].point.z();
+  INFO(std::setprecision(10) << "lid " << lid << " m against one rank's " << lid_one << "; mean height " << mean_a << " against " << mean_b);
+  // Rounding-level differences (the sums on a particle run in another order) grow in a settling
+  // packing; the outcome stays within a hundredth of a radius.
+  CHECK(std::abs(lid - lid_one) < 2e-5);
+  CHECK(std::abs(mean_a - mean_b) < 2e-5);
+  CHECK(lid < L - 0.005);  // the lid came down onto the bed
+}
+
+TEST_CASE("domain: what it cannot split is refused with a message", "[mpi]") {
+  if (world_size() == 1) return;
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  Particles lone;
+  lone.add(Vec3::Zero(), 1e-3, 2500.0, 0);
+  CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, lone, {}, plain(1e-5, false)), InputError);
+  SystemOptions energy = plain(1e-5, false);
+  energy.track_energy = true;
+  CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, gas(8, 2, 2, 0.1), {}, energy), InputError);
+}
