@@ -5,7 +5,6 @@ cmake_minimum_required(VERSION 3.25)
 project(pavetwin VERSION 0.1.0 DESCRIPTION "Digital twin of asphalt compaction" LANGUAGES C CXX)
 
 option(PAVETWIN_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(PAVETWIN_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 # -march=native for the project's own code: 10-15 % faster DEM on the bench host (bench/README.md),
 # but the binaries then run only on CPUs like the build machine's, and results differ from a generic
 # build in the last bits (fused multiply-adds); they stay independent of the thread count (tests/test_dem_threads.cpp).
@@ -42,6 +41,6 @@ if(PAVETWIN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(PAVETWIN_BUILD_BENCH)
+if(PAVETWIN_MPI)
   add_subdirectory(bench)
 endif()

@@ -16,25 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 which="${1:-all}"
 repeats="${2:-3}"
-shared="${PAVETWIN_SHARED:-../shared}"
-command -v liggghts >/dev/null || { echo "run_bench: needs LIGGGHTS: apt-get install --no-install-recommends liggghts" >&2; exit 1; }
-[[ -x build/apps/pavetwin ]] || { echo "run_bench: build first (scripts/build.sh)" >&2; exit 1; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cp bench/liggghts/*.in "$work/"
-python3 bench/liggghts/bed_to_data.py "$shared/bench/lab_bed_3054.csv" "$work/lab_bed.data" -0.08 0.08 -0.08 0.08 -0.001 0.2
-python3 bench/liggghts/bed_to_data.py "$shared/bench/field_bed_60321.csv" "$work/field_bed.data" -0.001 0.601 -0.001 0.401 -0.001 0.3
-
-rate_of() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_s'])" "$1/summary.json"; }
-pavetwin_rate() {  # bench-scene threads -> particle-steps/s
-  ./build/apps/pavetwin -q simulate "bench/$1.yaml" --threads "$2" --out "$work/out_$1" >/dev/null
-  rate_of "$work/out_$1"
-}
-liggghts_rate() {  # scene threads steps -> particle-steps/s
-  local log
-  log=$(cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$2" liggghts -in "$1.in" -var steps "$3" -log none -echo none 2>&1)
-  echo "$log" | awk '/^Loop time of/ {print $9 * $12 / $4}'
-}
+source bench/rates.sh
 resumed_rate() {  # scene-file start-folder threads -> particle-steps/s of 5000 steps from the folder's checkpoint
   rm -rf "$work/resumed" && cp -r "$2" "$work/resumed"
   ./build/apps/pavetwin -q simulate "$1" --threads "$3" --out "$work/resumed" --resume --max-steps 5000 >/dev/null

@@ -162,6 +162,7 @@ void Domain::exchange(std::vector<std::string_view>& from) {
   recv_.resize(static_cast<std::size_t>(displacements(recv_count_, recv_displ_)));
   MPI_Alltoallv(send_all_.data(), send_count_.data(), send_displ_.data(), MPI_BYTE, recv_.data(), recv_count_.data(),
                 recv_displ_.data(), MPI_BYTE, comm_);
+  traffic_.handover_bytes += static_cast<double>(send_all_.size());
   from.resize(R);
   for (std::size_t q = 0; q < R; ++q) from[q] = std::string_view(recv_).substr(static_cast<std::size_t>(recv_displ_[q]),
                                                                               static_cast<std::size_t>(recv_count_[q]));
@@ -185,6 +186,8 @@ void Domain::recut(const System& s) {
 
 void Domain::redistribute(System& s) {
   const auto R = static_cast<std::size_t>(ranks_);
+  const double t0 = MPI_Wtime();
+  ++traffic_.redistributions;
   recut(s);
   const Particles& p = s.particles();
   // 1. Particles that left this slab go to their new owners with their wall rows and the histories of
@@ -308,10 +311,14 @@ void Domain::redistribute(System& s) {
   MPI_Alltoall(refresh_send_count_.data(), 1, MPI_INT, refresh_recv_count_.data(), 1, MPI_INT, comm_);
   refresh_send_.resize(static_cast<std::size_t>(displacements(refresh_send_count_, refresh_send_displ_)));
   refresh_recv_.resize(static_cast<std::size_t>(displacements(refresh_recv_count_, refresh_recv_displ_)));
+  traffic_.exchange_s += MPI_Wtime() - t0;
   s.adopt(next_, before, after, histories_, next_shear_, next_bonds_);
 }
 
 void Domain::refresh(System& s) {
+  const double t0 = MPI_Wtime();
+  ++traffic_.refreshes;
+  traffic_.refresh_bytes += static_cast<double>(refresh_send_.size() * sizeof(double));
   Particles& p = s.particles();
   double* out = refresh_send_.data();
   for (const auto& slots : ghost_slots_) {
@@ -334,16 +341,23 @@ void Domain::refresh(System& s) {
       in += 3;
     }
   }
+  traffic_.exchange_s += MPI_Wtime() - t0;
 }
 
 bool Domain::any(bool local) {
+  const double t0 = MPI_Wtime();
   int flag = local ? 1 : 0, all = 0;
   MPI_Allreduce(&flag, &all, 1, MPI_INT, MPI_LOR, comm_);
+  traffic_.exchange_s += MPI_Wtime() - t0;
   return all != 0;
 }
 
 void Domain::sum_walls(std::vector<Wall>& walls) {
-  std::vector<double> mine(6 * walls.size()), every(6 * walls.size() * static_cast<std::size_t>(ranks_));
+  const double t0 = MPI_Wtime();
+  std::vector<double>& mine = wall_mine_;
+  std::vector<double>& every = wall_every_;
+  mine.resize(6 * walls.size());
+  every.resize(6 * walls.size() * static_cast<std::size_t>(ranks_));
   for (std::size_t w = 0; w < walls.size(); ++w) {
     std::copy(walls[w].force.data(), walls[w].force.data() + 3, mine.begin() + 6 * w);
     std::copy(walls[w].torque.data(), walls[w].torque.data() + 3, mine.begin() + 6 * w + 3);
@@ -359,6 +373,7 @@ void Domain::sum_walls(std::vector<Wall>& walls) {
     walls[w].force = f;
     walls[w].torque = t;
   }
+  traffic_.exchange_s += MPI_Wtime() - t0;
 }
 
 Particles Domain::gather() const {
@@ -392,6 +407,12 @@ long long Domain::handed_over() const {
   long long all = 0;
   MPI_Allreduce(&handed_over_, &all, 1, MPI_LONG_LONG, MPI_SUM, comm_);
   return all;
+}
+
+Domain::Traffic Domain::traffic() const {
+  double mine[3] = {traffic_.refresh_bytes, traffic_.handover_bytes, traffic_.exchange_s}, all[3] = {};
+  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_SUM, comm_);
+  return {all[0], all[1], all[2], traffic_.refreshes, traffic_.redistributions};
 }
 
 std::size_t Domain::particle_count() const {

@@ -46,6 +46,14 @@ class Domain final : public Halo {
   std::size_t particle_count() const;
   // Particles handed from one rank to another so far, over all ranks (collective).
   long long handed_over() const;
+  // What the exchanges cost so far, summed over the ranks (collective): bytes sent by the ghosts'
+  // refreshes and by the rebuilds' hand-overs (ghosts and migrants), their counts, and the seconds the
+  // ranks spent in those exchanges and the wall sums (waiting for the slowest rank included).
+  struct Traffic {
+    double refresh_bytes = 0.0, handover_bytes = 0.0, exchange_s = 0.0;
+    long long refreshes = 0, redistributions = 0;
+  };
+  Traffic traffic() const;
 
   // Halo (called by the System).
   bool any(bool local) override;
@@ -72,6 +80,7 @@ class Domain final : public Halo {
   bool wall_shear_ = false, wall_bonds_ = false;
   double morton_cell_m_ = 0.0;
   long long handed_over_ = 0;  // by this rank
+  Traffic traffic_;            // this rank's
   std::unique_ptr<System> system_;
   // Exchange buffers, kept between rebuilds.
   std::vector<BinaryWriter> send_;
@@ -88,6 +97,7 @@ class Domain final : public Halo {
   // The ghosts' refresh: own slots each rank gets (in order), and the counts of doubles each way.
   std::vector<std::vector<std::uint32_t>> ghost_slots_;
   std::vector<double> refresh_send_, refresh_recv_;
+  std::vector<double> wall_mine_, wall_every_;  // the wall sums' buffers
   std::vector<int> refresh_send_count_, refresh_send_displ_, refresh_recv_count_, refresh_recv_displ_;
 };
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds pavetwin (Release) in ./build with every core. Extra arguments go to CMake's
-# configure step, e.g. scripts/build.sh -DPAVETWIN_BUILD_BENCH=ON; PAVETWIN_TARGET=pavetwin builds
+# configure step, e.g. scripts/build.sh -DPAVETWIN_MPI=ON; PAVETWIN_TARGET=pavetwin builds
 # the command alone (no test suite).
 set -euo pipefail
 cd "$(dirname "$0")/.."

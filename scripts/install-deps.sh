@@ -11,6 +11,8 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-photo-dev
   libvtk9-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libgdcm-dev
+  # the MPI domain decomposition (PAVETWIN_MPI=ON, built and tested by scripts/test.sh)
+  libopenmpi-dev openmpi-bin
   # tests
   catch2
 )

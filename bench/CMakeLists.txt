@@ -1,0 +1,7 @@
+# bench/'s own programs: the MPI domain decomposition's throughput driver (PAVETWIN_MPI builds only);
+# the rest of bench/ runs the pavetwin command and LIGGGHTS from scripts.
+if(PAVETWIN_MPI)
+  add_executable(pavetwin_domain_bench domain_bed.cpp)
+  pavetwin_target(pavetwin_domain_bench)
+  target_link_libraries(pavetwin_domain_bench PRIVATE twin_dem_mpi twin_common)
+endif()

@@ -1,0 +1,58 @@
+// Throughput of the MPI domain decomposition on a bench scene (bench/run_domain_bench.sh): every rank
+// reads the scene, the Domain splits its bed into slabs, and the ranks run STEPS steps after WARMUP
+// steps. Rank 0 prints one line of key=value pairs: particle-steps per second, and per step the bytes
+// the ghosts' refreshes and the rebuilds' hand-overs sent and the seconds spent in exchanges (per rank).
+// Usage: mpirun -np R pavetwin_domain_bench SCENE.yaml STEPS [WARMUP]   (OMP_NUM_THREADS threads a rank)
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+#include <mpi.h>
+#include <omp.h>
+
+#include "common/config.h"
+#include "dem/domain.h"
+#include "dem/scene.h"
+
+using namespace pavetwin;
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (argc < 3) {
+    if (rank == 0) std::fprintf(stderr, "usage: mpirun -np R %s SCENE.yaml STEPS [WARMUP]\n", argv[0]);
+    MPI_Finalize();
+    return 2;
+  }
+  try {
+    const auto doc = config::Document::load(argv[1]);
+    dem::Scene scene = dem::read_scene(doc);
+    const long long steps = std::atoll(argv[2]);
+    const long long warmup = argc > 3 ? std::atoll(argv[3]) : 200;
+    dem::Domain domain(MPI_COMM_WORLD, scene.model, scene.particles, scene.walls, scene.options);
+    domain.system().run(warmup);
+    const dem::Domain::Traffic before = domain.traffic();
+    MPI_Barrier(MPI_COMM_WORLD);
+    const double t0 = MPI_Wtime();
+    domain.system().run(steps);
+    MPI_Barrier(MPI_COMM_WORLD);
+    const double seconds = MPI_Wtime() - t0;
+    const dem::Domain::Traffic after = domain.traffic();
+    const auto n = static_cast<double>(domain.particle_count());
+    if (rank == 0) {
+      const double s = static_cast<double>(steps);
+      std::printf("ranks=%d threads=%d particles=%.0f steps=%lld seconds=%.3f particle_steps_per_s=%.4g "
+                  "refresh_bytes_per_step=%.4g handover_bytes_per_step=%.4g exchange_s_per_step_per_rank=%.4g rebuilds=%lld\n",
+                  ranks, omp_get_max_threads(), n, steps, seconds, n * s / seconds, (after.refresh_bytes - before.refresh_bytes) / s,
+                  (after.handover_bytes - before.handover_bytes) / s, (after.exchange_s - before.exchange_s) / s / ranks,
+                  after.redistributions - before.redistributions);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rank %d: %s\n", rank, e.what());
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  MPI_Finalize();
+  return 0;
+}

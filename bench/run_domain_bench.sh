@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The MPI domain decomposition's throughput (issue 20) on the shared settled beds, in one run: pavetwin
+# on 2 MPI ranks of 1 thread (bench/domain_bed.cpp), pavetwin on 2 OpenMP threads (`pavetwin simulate`),
+# pavetwin's Domain on 1 rank (the plain System), and LIGGGHTS 3.8 on 2 MPI ranks; the four alternate,
+# REPEATS times each, best and worst kept. Also the exchanges' volume and time per step at 2 ranks.
+# Usage: bench/run_domain_bench.sh [REPEATS]   (from the repository root, after scripts/build.sh -DPAVETWIN_MPI=ON,
+#   which scripts/test.sh runs)
+# Writes bench/results/domain.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repeats="${1:-3}"
+driver=build/bench/pavetwin_domain_bench
+[[ -x $driver ]] || { echo "run_domain_bench: build $driver first (see the header)" >&2; exit 1; }
+source bench/rates.sh
+export OMP_WAIT_POLICY=PASSIVE
+domain_line() {  # scene ranks steps -> the driver's key=value line
+  OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np "$2" --bind-to none "$driver" "bench/$1.yaml" "$3" 100
+}
+rows=()
+for scene in lab_bed field_bed; do
+  steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
+  d2=(); d1=(); t2=(); l2=(); line=""
+  for ((i = 0; i < repeats; i++)); do
+    line=$(domain_line "$scene" 2 "$steps"); d2+=("$(echo "$line" | sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p')")
+    t2+=("$(pavetwin_rate "$scene" 2)")
+    d1+=("$(domain_line "$scene" 1 "$steps" | sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p')")
+    l2+=("$(liggghts_rate "$scene" 2 "$steps")")
+  done
+  rows+=("$scene|${d2[*]}|${t2[*]}|${d1[*]}|${l2[*]}|$line")
+done
+python3 - "$repeats" "${rows[@]}" <<'PY'
+import sys
+repeats = sys.argv[1]
+out = ["# MPI domain decomposition: throughput on the shared beds", "",
+       f"Command: `bash bench/run_domain_bench.sh {repeats}` (the four alternate; best and worst of {repeats}). Particle-steps per",
+       "second of the time loop, same physics, time step and skin as bench/results/throughput.md. One machine,",
+       "2 cores: 2 ranks of 1 thread against 2 OpenMP threads of one process and LIGGGHTS on 2 ranks.", "",
+       "| bed | pavetwin 2 ranks | pavetwin 2 threads | pavetwin 1 rank | LIGGGHTS 2 ranks | 2 ranks / 1 rank | 2 ranks / LIGGGHTS |",
+       "|---|---|---|---|---|---|---|"]
+notes = []
+for row in sys.argv[2:]:
+    scene, d2, t2, d1, l2, line = row.split("|")
+    v = [list(map(float, x.split())) for x in (d2, t2, d1, l2)]
+    cell = lambda x: f"{max(x):.3g} ({min(x):.3g})"
+    out.append(f"| {scene} | {' | '.join(cell(x) for x in v)} | {max(v[0]) / max(v[2]):.2f} | {max(v[0]) / max(v[3]):.2f} |")
+    kv = dict(p.split("=") for p in line.split())
+    notes.append(f"- {scene}, 2 ranks (last run): {float(kv['refresh_bytes_per_step']) / 1e3:.1f} kB a step in the ghosts' refresh, "
+                 f"{float(kv['handover_bytes_per_step']) / 1e3:.2f} kB a step in the rebuilds' hand-overs ({kv['rebuilds']} rebuilds "
+                 f"in {kv['steps']} steps), {float(kv['exchange_s_per_step_per_rank']) * 1e6:.0f} µs a step per rank in exchanges "
+                 f"(of {float(kv['seconds']) / float(kv['steps']) * 1e6:.0f} µs a step).")
+open("bench/results/domain.md", "w").write("\n".join(out + [""] + notes) + "\n")
+PY
+cat bench/results/domain.md
