@@ -273,9 +273,13 @@ std::size_t System::wall_contact_count() const {
 }
 
 std::size_t System::bond_count() const {
+  // Under a domain decomposition each bond counts on one rank: the owner of its first particle (of a
+  // pair across ranks, the lower rank's), and of a wall bond its particle's.
   std::size_t n = 0;
-  for (const auto& b : bonds_) n += b.bonded;
-  for (const auto& b : wall_bonds_) n += b.bonded;
+  const auto& first = neighbors_.first();
+  for (std::size_t k = 0; k < bonds_.size(); ++k) n += bonds_[k].bonded && owns(first[k]);
+  const std::size_t nw = walls_.size();
+  for (std::size_t k = 0; k < wall_bonds_.size(); ++k) n += wall_bonds_[k].bonded && owns(k / nw);
   return n;
 }
 

@@ -118,7 +118,8 @@ class System {
   void restore_state(std::string_view bytes, const std::string& name);
   // A change of the mortar's temperature: its Burgers constants and the bond strengths at T.
   void set_mortar(const BurgersMaterial& mortar, double temperature_K) { model_.update_mortar(mortar, temperature_K); }
-  // EVCM bonds intact at the last force computation (between particles and to walls).
+  // EVCM bonds intact at the last force computation (between particles and to walls; with a halo,
+  // those this rank counts, dem/halo.h).
   std::size_t bond_count() const;
   // The force and moments between the pair (a, b) by stable id, for probes such as the plate test:
   // zero forces when the pair is not in the list. The pair must be SystemOptions::watched_pair

@@ -4,6 +4,7 @@
 // ranks with their contact histories, walls moved by their own force (a servo lid) stay the same on
 // every rank, and a settling bed ends where one rank's ends, within what rounding-level differences
 // grow to. Every check reads collective results, so a failure fails on every rank and none hangs.
+#include <cmath>
 #include <iomanip>
 #include <random>
 
@@ -11,7 +12,10 @@
 #include <mpi.h>
 
 #include "common/errors.h"
+#include "common/config.h"
 #include "dem/domain.h"
+#include "dem/scene.h"
+#include "dem/time_step.h"
 #include "dem_fixtures.h"
 
 using namespace pavetwin;
@@ -151,4 +155,86 @@ TEST_CASE("domain: what it cannot split is refused with a message", "[mpi]") {
   SystemOptions energy = plain(1e-5, false);
   energy.track_energy = true;
   CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, gas(8, 2, 2, 0.1), {}, energy), InputError);
+}
+
+namespace {
+
+// A block of nx x ny x nz coated grains (EVCM at 150 C: 4 mm cores, coat factor 1.085) whose coats
+// overlap their neighbours', so that every neighbour pair bonds at t = 0; the block drifts along x at
+// `drift` [m/s] with random velocities up to 0.05 m/s on top, so it crosses the ranks' cuts with its bonds.
+struct BondedBlock {
+  ContactModel model{{}};
+  Particles particles;
+  double dt_s = 0.0;
+};
+
+BondedBlock bonded_block(int nx, int ny, int nz, double drift) {
+  const std::string text = R"(name: bonded_block
+materials:
+  - {name: grain, density: 2650 kg/m^3, youngs_modulus: 52 MPa, poisson_ratio: 0.3}
+temperature: 150 C
+interactions:
+  - {between: [grain, grain], normal: evcm, restitution: 0.3, friction: 0.7, bond_damping: 0.1}
+particles:
+  spheres:
+    - {centre: [0 m, 0 m, 0 m], radius: 4.34 mm, material: grain, coat_factor: 1.085}
+gravity: [0 m/s^2, 0 m/s^2, 0 m/s^2]
+time: {step: 1e-6 s}
+stages:
+  - {name: run, duration: 1 ms}
+output: {folder: out/bonded_block}
+)";
+  const Scene scene = read_scene(config::Document::parse(text, "bonded_block.yaml"));
+  BondedBlock b;
+  b.model = scene.model;
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double core = 4e-3, coat = 1.085 * core, spacing = 2.0 * coat * 0.98;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      for (int k = 0; k < nz; ++k) {
+        const std::size_t s = b.particles.add(spacing * Vec3(i, j, k), coat, 2650.0, 0,
+                                              Vec3(drift, 0.0, 0.0) + 0.05 * Vec3(u(rng), u(rng), u(rng)));
+        b.particles.set_core(s, core);
+      }
+    }
+  }
+  b.dt_s = 0.2 * critical_time_step(b.particles, b.model, {}, {}).dt_s;
+  return b;
+}
+
+long long global_bonds(const Domain& d) {
+  long long mine = static_cast<long long>(d.system().bond_count()), all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  return all;
+}
+
+}  // namespace
+
+TEST_CASE("domain: EVCM bonds cross ranks whole, with their Burgers states", "[mpi]") {
+  const BondedBlock b = bonded_block(12, 3, 3, 0.3);
+  Domain many(MPI_COMM_WORLD, b.model, b.particles, {}, plain(b.dt_s, false));
+  Domain one(MPI_COMM_SELF, b.model, b.particles, {}, plain(b.dt_s, false));
+  const long long bonds0 = global_bonds(many);
+  CHECK(bonds0 == static_cast<long long>(one.system().bond_count()));
+  CHECK(bonds0 > 200);  // every neighbour pair of the block: 11*3*3 + 12*2*3 * 2 = 243
+  // The block moves about two core diameters along x, across the cuts.
+  const long long steps = static_cast<long long>(std::ceil(0.016 / 0.3 / b.dt_s));
+  many.system().run(steps);
+  one.system().run(steps);
+  const long long bonds1 = global_bonds(many);
+  INFO("bonds " << bonds0 << " -> " << bonds1 << " on " << many.ranks() << " ranks, " << one.system().bond_count()
+                << " on one; " << steps << " steps of " << b.dt_s << " s");
+  CHECK(bonds1 == static_cast<long long>(one.system().bond_count()));
+  if (many.ranks() > 1) CHECK(many.handed_over() > 50);
+  const Particles a = many.gather(), c = one.gather();
+  REQUIRE(a.size() == c.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a.x[i] - c.x[i]).norm());
+  INFO("largest position difference to one rank: " << worst << " m");
+  // The bonds' Burgers states travelled with them: the block's shape matches one rank's to rounding.
+  CHECK(worst < 1e-9);
+  const double drift = (momentum(a) - momentum(b.particles)).norm() / momentum_scale(b.particles);
+  INFO("momentum change relative to sum m|v|: " << drift);
+  CHECK(drift < 1e-12);
 }
