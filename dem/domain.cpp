@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
-#include "dem/bond_io.h"
+#include "dem/state_io.h"
 
 namespace pavetwin::dem {
 
@@ -55,6 +55,14 @@ std::vector<double> quantile_cuts(std::vector<double>& c, int ranks) {
 
 Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options)
     : comm_(comm), rank_(comm_rank(comm)), ranks_(comm_size(comm)) {
+  layout_.core = !all.core_radius.empty();
+  layout_.weight_mass = !all.weight_mass.empty();
+  layout_.load = !all.load.empty();
+  layout_.walls = walls.size();
+  layout_.wall_shear = !walls.empty() && model.any_tangential();
+  for (const auto m : all.material) {
+    for (const Wall& w : walls) layout_.wall_bonds = layout_.wall_bonds || model.law(m, w.material).normal == NormalLaw::evcm;
+  }
   if (ranks_ == 1) {
     options.halo = nullptr;
     system_ = std::make_unique<System>(std::move(model), all, std::move(walls), std::move(options));
@@ -81,14 +89,6 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   (hi - lo).maxCoeff(&axis_);
   ghost_width_m_ = 2.0 * rmax + options.skin_m + (model.any_evcm() ? rmax : 0.0);
   morton_cell_m_ = 2.0 * rmax;
-  has_core_ = !all.core_radius.empty();
-  has_weight_mass_ = !all.weight_mass.empty();
-  has_load_ = !all.load.empty();
-  nw_ = walls.size();
-  wall_shear_ = nw_ > 0 && model.any_tangential();
-  for (const auto m : all.material) {
-    for (const Wall& w : walls) wall_bonds_ = wall_bonds_ || model.law(m, w.material).normal == NormalLaw::evcm;
-  }
   std::vector<double> c(n);
   for (std::size_t i = 0; i < n; ++i) c[i] = all.x[i][axis_];
   cuts_ = quantile_cuts(c, ranks_);
@@ -117,7 +117,7 @@ bool Domain::in_ghost_region(double c, int q) const {
   return c >= lo - ghost_width_m_ && c < hi + ghost_width_m_;
 }
 
-void Domain::pack(BinaryWriter& w, const Particles& p, std::size_t i) const {
+void Domain::pack(BinaryWriter& w, const Particles& p, std::size_t i, const Layout& layout) {
   w.put(p.x[i]);
   w.put(p.v[i]);
   w.put(p.omega[i]);
@@ -129,12 +129,12 @@ void Domain::pack(BinaryWriter& w, const Particles& p, std::size_t i) const {
   w.put(p.inv_inertia[i]);
   w.put(p.material[i]);
   w.put(p.id[i]);
-  if (has_core_) w.put(p.core_radius[i]);
-  if (has_weight_mass_) w.put(p.weight_mass[i]);
-  if (has_load_) w.put(p.load[i]);
+  if (layout.core) w.put(p.core_radius[i]);
+  if (layout.weight_mass) w.put(p.weight_mass[i]);
+  if (layout.load) w.put(p.load[i]);
 }
 
-void Domain::unpack(BinaryReader& r, Particles& p) const {
+void Domain::unpack(BinaryReader& r, Particles& p, const Layout& layout) {
   p.x.push_back(r.get<Vec3>());
   p.v.push_back(r.get<Vec3>());
   p.omega.push_back(r.get<Vec3>());
@@ -146,9 +146,9 @@ void Domain::unpack(BinaryReader& r, Particles& p) const {
   p.inv_inertia.push_back(r.get<double>());
   p.material.push_back(r.get<std::uint16_t>());
   p.id.push_back(r.get<std::int64_t>());
-  if (has_core_) p.core_radius.push_back(r.get<double>());
-  if (has_weight_mass_) p.weight_mass.push_back(r.get<double>());
-  if (has_load_) p.load.push_back(r.get<std::int32_t>());
+  if (layout.core) p.core_radius.push_back(r.get<double>());
+  if (layout.weight_mass) p.weight_mass.push_back(r.get<double>());
+  if (layout.load) p.load.push_back(r.get<std::int32_t>());
 }
 
 void Domain::exchange(std::vector<std::string_view>& from) {
@@ -253,8 +253,8 @@ void Domain::redistribute(System& s) {
     BinaryReader m(migrants, fmt::format("rank {}'s migrants", q));
     while (!m.done()) {
       unpack(m, own_);
-      for (std::size_t w = 0; w < (wall_shear_ ? nw_ : 0); ++w) own_shear_.push_back(m.get<Vec3>());
-      for (std::size_t w = 0; w < (wall_bonds_ ? nw_ : 0); ++w) own_bonds_.push_back(get_bond(m));
+      for (std::size_t w = 0; w < (layout_.wall_shear ? layout_.walls : 0); ++w) own_shear_.push_back(m.get<Vec3>());
+      for (std::size_t w = 0; w < (layout_.wall_bonds ? layout_.walls : 0); ++w) own_bonds_.push_back(get_bond(m));
     }
     const auto count = r.get<std::uint64_t>();
     for (std::uint64_t h = 0; h < count; ++h) {
@@ -286,12 +286,12 @@ void Domain::redistribute(System& s) {
     while (!r.done()) unpack(r, next_);
   }
   const std::size_t before = next_.size();
-  next_shear_.assign(before * (wall_shear_ ? nw_ : 0), Vec3::Zero());
-  next_bonds_.assign(before * (wall_bonds_ ? nw_ : 0), BondState{});
+  next_shear_.assign(before * (layout_.wall_shear ? layout_.walls : 0), Vec3::Zero());
+  next_bonds_.assign(before * (layout_.wall_bonds ? layout_.walls : 0), BondState{});
   for (const std::uint32_t i : order_) {
     next_.append(own_, i);
-    if (wall_shear_) next_shear_.insert(next_shear_.end(), own_shear_.begin() + i * nw_, own_shear_.begin() + (i + 1) * nw_);
-    if (wall_bonds_) next_bonds_.insert(next_bonds_.end(), own_bonds_.begin() + i * nw_, own_bonds_.begin() + (i + 1) * nw_);
+    if (layout_.wall_shear) next_shear_.insert(next_shear_.end(), own_shear_.begin() + i * layout_.walls, own_shear_.begin() + (i + 1) * layout_.walls);
+    if (layout_.wall_bonds) next_bonds_.insert(next_bonds_.end(), own_bonds_.begin() + i * layout_.walls, own_bonds_.begin() + (i + 1) * layout_.walls);
   }
   const std::size_t own_end = next_.size();
   for (int q = rank_ + 1; q < ranks_; ++q) {
@@ -299,8 +299,8 @@ void Domain::redistribute(System& s) {
     while (!r.done()) unpack(r, next_);
   }
   const std::size_t after = next_.size() - own_end;
-  next_shear_.resize(next_.size() * (wall_shear_ ? nw_ : 0), Vec3::Zero());
-  next_bonds_.resize(next_.size() * (wall_bonds_ ? nw_ : 0), BondState{});
+  next_shear_.resize(next_.size() * (layout_.wall_shear ? layout_.walls : 0), Vec3::Zero());
+  next_bonds_.resize(next_.size() * (layout_.wall_bonds ? layout_.walls : 0), BondState{});
   // The refresh's counts: 9 doubles a ghost each way; own slots shift by the ghosts before them.
   refresh_send_count_.assign(R, 0);
   refresh_recv_count_.assign(R, 0);
@@ -376,31 +376,172 @@ void Domain::sum_walls(std::vector<Wall>& walls) {
   traffic_.exchange_s += MPI_Wtime() - t0;
 }
 
+namespace {
+
+// Every rank's bytes, concatenated in rank order, on every rank (`all`) or on rank 0 only.
+std::string gather_bytes(MPI_Comm comm, const std::string& mine, bool all) {
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(static_cast<std::size_t>(comm_size(comm))), displ;
+  if (all) {
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  } else {
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  }
+  std::string bytes(static_cast<std::size_t>(displacements(counts, displ)), '\0');
+  if (all) {
+    MPI_Allgatherv(mine.data(), n, MPI_BYTE, bytes.data(), counts.data(), displ.data(), MPI_BYTE, comm);
+  } else {
+    MPI_Gatherv(mine.data(), n, MPI_BYTE, bytes.data(), counts.data(), displ.data(), MPI_BYTE, 0, comm);
+  }
+  return bytes;
+}
+
+// The particles of `p` in the order of their stable ids.
+std::vector<std::uint32_t> by_id(const Particles& p) {
+  std::vector<std::uint32_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  return order;
+}
+
+constexpr std::uint32_t kDomainStateVersion = 1;
+
+}  // namespace
+
 Particles Domain::gather() const {
   const System& s = *system_;
-  if (ranks_ == 1) {
-    Particles all;
-    std::vector<std::uint32_t> order(s.particles().size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return s.particles().id[a] < s.particles().id[b]; });
-    for (const auto i : order) all.append(s.particles(), i);
-    return all;
-  }
   BinaryWriter w;
   for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) pack(w, s.particles(), i);
-  const int mine = static_cast<int>(w.bytes().size());
-  std::vector<int> counts(static_cast<std::size_t>(ranks_)), displ;
-  MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
-  std::string bytes(static_cast<std::size_t>(displacements(counts, displ)), '\0');
-  MPI_Allgatherv(w.bytes().data(), mine, MPI_BYTE, bytes.data(), counts.data(), displ.data(), MPI_BYTE, comm_);
+  const std::string bytes = gather_bytes(comm_, w.bytes(), true);
   Particles unsorted, all;
   BinaryReader r(bytes, "the gathered particles");
   while (!r.done()) unpack(r, unsorted);
-  std::vector<std::uint32_t> order(unsorted.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return unsorted.id[a] < unsorted.id[b]; });
-  for (const auto i : order) all.append(unsorted, i);
+  for (const auto i : by_id(unsorted)) all.append(unsorted, i);
   return all;
+}
+
+// What a checkpoint holds beyond the bed: the clock, the walls, the wall rows by particle and the
+// pair histories.
+struct Domain::Restart {
+  double time_s = 0.0;
+  long long step = 0;
+  std::vector<Wall> walls;
+  Particles particles;                 // sorted by id
+  std::vector<Vec3> wall_shear;        // rows of layout.walls per particle, in that order
+  std::vector<BondState> wall_bonds;
+  std::vector<System::PairHistory> histories;
+};
+
+std::string Domain::save_state() const {
+  const System& s = *system_;
+  const Particles& p = s.particles();
+  BinaryWriter parts, pairs;
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
+    pack(parts, p, i);
+    for (const Vec3& v : s.wall_shear_of(i)) parts.put(v);
+    for (const BondState& b : s.wall_bonds_of(i)) put_bond(parts, b);
+  }
+  std::vector<System::PairHistory> histories;
+  s.export_history(histories);
+  for (const System::PairHistory& h : histories) {
+    pairs.put(h.first);
+    pairs.put(h.second);
+    pairs.put(h.shear);
+    put_bond(pairs, h.bond);
+  }
+  const std::string all_parts = gather_bytes(comm_, parts.bytes(), false);
+  const std::string all_pairs = gather_bytes(comm_, pairs.bytes(), false);
+  if (rank_ != 0) return {};
+  BinaryWriter w;
+  w.put(kDomainStateVersion);
+  w.put(s.options().dt_s);
+  w.put(s.time_s());
+  w.put(s.step_count());
+  for (const bool f : {layout_.core, layout_.weight_mass, layout_.load, layout_.wall_shear, layout_.wall_bonds}) w.put(f);
+  w.put<std::uint64_t>(s.walls().size());
+  for (const Wall& wall : s.walls()) put_wall_state(w, wall);
+  w.put(all_parts);
+  w.put(all_pairs);
+  return w.bytes();
+}
+
+std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::string_view bytes, std::vector<Wall> walls,
+                                        SystemOptions options, const std::string& name) {
+  BinaryReader r(bytes, name);
+  if (r.get<std::uint32_t>() != kDomainStateVersion) throw InputError(fmt::format("{}: a domain checkpoint of another version", name));
+  const double dt = r.get<double>();
+  Restart restart;
+  restart.time_s = r.get<double>();
+  restart.step = r.get<long long>();
+  Layout layout;
+  for (bool* f : {&layout.core, &layout.weight_mass, &layout.load, &layout.wall_shear, &layout.wall_bonds}) *f = r.get<bool>();
+  layout.walls = walls.size();
+  if (dt != options.dt_s || r.get<std::uint64_t>() != walls.size()) {
+    throw InputError(fmt::format("{}: checkpoint of another scene (time step {} s, or its walls); delete it or use the scene it "
+                                 "was written for",
+                                 name, dt));
+  }
+  for (Wall& wall : walls) get_wall_state(r, wall);
+  restart.walls = walls;
+  Particles unsorted;
+  std::vector<Vec3> shear;
+  std::vector<BondState> bonds;
+  {
+    const std::string parts = r.get_string();
+    BinaryReader pr(parts, name);
+    while (!pr.done()) {
+      unpack(pr, unsorted, layout);
+      for (std::size_t w = 0; w < (layout.wall_shear ? layout.walls : 0); ++w) shear.push_back(pr.get<Vec3>());
+      for (std::size_t w = 0; w < (layout.wall_bonds ? layout.walls : 0); ++w) bonds.push_back(get_bond(pr));
+    }
+  }
+  const std::size_t ns = layout.wall_shear ? layout.walls : 0, nb = layout.wall_bonds ? layout.walls : 0;
+  for (const auto i : by_id(unsorted)) {
+    restart.particles.append(unsorted, i);
+    restart.wall_shear.insert(restart.wall_shear.end(), shear.begin() + i * ns, shear.begin() + (i + 1) * ns);
+    restart.wall_bonds.insert(restart.wall_bonds.end(), bonds.begin() + i * nb, bonds.begin() + (i + 1) * nb);
+  }
+  {
+    const std::string pairs = r.get_string();
+    BinaryReader hr(pairs, name);
+    while (!hr.done()) {
+      System::PairHistory h;
+      h.first = hr.get<std::int64_t>();
+      h.second = hr.get<std::int64_t>();
+      h.shear = hr.get<Vec3>();
+      h.bond = get_bond(hr);
+      restart.histories.push_back(h);
+    }
+  }
+  auto domain = std::make_unique<Domain>(comm, std::move(model), restart.particles, std::move(walls), std::move(options));
+  domain->apply(restart);
+  return domain;
+}
+
+void Domain::apply(const Restart& restart) {
+  // The System was built from the checkpoint's bed, its forces computed afresh; the checkpoint's
+  // forces, wall rows, histories and clock replace them, so the next step continues the saved one.
+  System& s = *system_;
+  const Particles& saved = restart.particles;
+  const std::size_t ns = layout_.wall_shear ? layout_.walls : 0, nb = layout_.wall_bonds ? layout_.walls : 0;
+  next_.clear();
+  next_shear_.clear();
+  next_bonds_.clear();
+  for (std::size_t i = 0; i < s.particles().size(); ++i) {
+    const auto at = std::lower_bound(saved.id.begin(), saved.id.end(), s.particles().id[i]);
+    const auto k = static_cast<std::size_t>(at - saved.id.begin());
+    next_.append(saved, k);
+    next_shear_.insert(next_shear_.end(), restart.wall_shear.begin() + k * ns, restart.wall_shear.begin() + (k + 1) * ns);
+    next_bonds_.insert(next_bonds_.end(), restart.wall_bonds.begin() + k * nb, restart.wall_bonds.begin() + (k + 1) * nb);
+  }
+  histories_ = restart.histories;
+  const std::size_t n = next_.size();
+  s.adopt(next_, s.owned_begin(), n - s.owned_end(), histories_, next_shear_, next_bonds_);
+  s.resume_at(restart.time_s, restart.step);
+  for (std::size_t w = 0; w < s.walls().size(); ++w) {
+    s.walls()[w].force = restart.walls[w].force;
+    s.walls()[w].torque = restart.walls[w].torque;
+  }
 }
 
 long long Domain::handed_over() const {

@@ -160,6 +160,11 @@ class System {
   // with an own particle lost its partner (a bond stretched beyond the ghost layer).
   void adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_after, std::vector<PairHistory>& histories,
              std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds);
+  // Sets the clock of a restart from a domain checkpoint (after adopt).
+  void resume_at(double t_s, long long step) {
+    time_s_ = force_time_s_ = t_s;
+    step_ = step;
+  }
 
  private:
   void rebuild();

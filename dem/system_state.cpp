@@ -5,7 +5,7 @@
 
 #include "common/errors.h"
 #include "dem/binary_io.h"
-#include "dem/bond_io.h"
+#include "dem/state_io.h"
 
 namespace pavetwin::dem {
 
@@ -47,29 +47,7 @@ std::string System::save_state() const {
     w.put(Vec3(q.x(), q.y(), q.z()));
     w.put(q.w());
   }
-  for (const Wall& wall : walls_) {
-    w.put(wall.point);
-    w.put(wall.axis);
-    w.put(wall.velocity);
-    w.put(wall.omega);
-    w.put(wall.servo);
-    w.put(wall.servo_target_N);
-    w.put(wall.servo_gain_m_per_Ns);
-    w.put(wall.servo_max_speed_m_s);
-    w.put(wall.servo_integral_time_s);
-    w.put(wall.servo_integral_Ns);
-    w.put(wall.force);
-    w.put(wall.torque);
-    w.put(wall.gyrating);
-    w.put(wall.gyration_up);
-    w.put(wall.gyration_ref);
-    for (const double v : {wall.gyration_tilt_rad, wall.gyration_rate_rad_s, wall.gyration_phase_rad}) w.put(v);
-    w.put(wall.floating);
-    w.put(wall.float_axis);
-    w.put(wall.float_mass_kg);
-    w.put(wall.float_load_N);
-    w.put(wall.path_time_s);
-  }
+  for (const Wall& wall : walls_) put_wall_state(w, wall);
   neighbors_.save(w);
   w.put(shear_);
   w.put(wall_shear_);
@@ -126,29 +104,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
     q = Quat(r.get<double>(), xyz.x(), xyz.y(), xyz.z());
   }
   index_members();
-  for (Wall& wall : walls_) {
-    wall.point = r.get<Vec3>();
-    wall.axis = r.get<Vec3>();
-    wall.velocity = r.get<Vec3>();
-    wall.omega = r.get<Vec3>();
-    wall.servo = r.get<bool>();
-    wall.servo_target_N = r.get<double>();
-    wall.servo_gain_m_per_Ns = r.get<double>();
-    wall.servo_max_speed_m_s = r.get<double>();
-    wall.servo_integral_time_s = r.get<double>();
-    wall.servo_integral_Ns = r.get<double>();
-    wall.force = r.get<Vec3>();
-    wall.torque = r.get<Vec3>();
-    wall.gyrating = r.get<bool>();
-    wall.gyration_up = r.get<Vec3>();
-    wall.gyration_ref = r.get<Vec3>();
-    for (double* v : {&wall.gyration_tilt_rad, &wall.gyration_rate_rad_s, &wall.gyration_phase_rad}) *v = r.get<double>();
-    wall.floating = r.get<bool>();
-    wall.float_axis = r.get<Vec3>();
-    wall.float_mass_kg = r.get<double>();
-    wall.float_load_N = r.get<double>();
-    wall.path_time_s = r.get<double>();
-  }
+  for (Wall& wall : walls_) get_wall_state(r, wall);
   neighbors_.restore(r);
   r.get(shear_);
   r.get(wall_shear_);

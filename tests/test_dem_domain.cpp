@@ -238,3 +238,50 @@ TEST_CASE("domain: EVCM bonds cross ranks whole, with their Burgers states", "[m
   INFO("momentum change relative to sum m|v|: " << drift);
   CHECK(drift < 1e-12);
 }
+
+TEST_CASE("domain: a checkpoint written on two ranks resumes on one rank and on all of them", "[mpi]") {
+  // Ranks 0-1 (and 2-3) each run the same job on two ranks (one rank when the world has one).
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm writers;
+  MPI_Comm_split(MPI_COMM_WORLD, rank / 2, rank, &writers);
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  const Particles bed = gas(7, 7, 4, 0.2, Vec3(0.0015, 0.0015, 0.0015));
+  const double L = 0.04;
+  {
+    Domain first(writers, model, bed, test::servo_lid_box(L), plain(1e-5, true));
+    first.system().run(1500);
+    const double saved_at = first.system().time_s();
+    std::string bytes = first.save_state();
+    // World rank 0 wrote it (rank 0 of the first pair); every rank gets the same bytes.
+    unsigned long long size = bytes.size();
+    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    bytes.resize(size);
+    MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+    first.system().run(1500);
+    const Particles reference = first.gather();
+    const double lid = first.system().walls()[5].point.z();
+    auto one = Domain::restore(MPI_COMM_SELF, model, bytes, test::servo_lid_box(L), plain(1e-5, true), "checkpoint");
+    auto all = Domain::restore(MPI_COMM_WORLD, model, bytes, test::servo_lid_box(L), plain(1e-5, true), "checkpoint");
+    CHECK(one->system().step_count() == 1500);
+    CHECK(all->system().time_s() == saved_at);
+    one->system().run(1500);
+    all->system().run(1500);
+    for (Domain* resumed : {one.get(), all.get()}) {
+      const Particles p = resumed->gather();
+      REQUIRE(p.size() == reference.size());
+      double worst = 0.0;
+      for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, (p.x[i] - reference.x[i]).norm());
+      const double lid_resumed = resumed->system().walls()[5].point.z();
+      INFO("resumed on " << resumed->ranks() << " rank(s): largest position difference " << worst << " m, lid "
+                         << std::setprecision(12) << lid_resumed << " against " << lid);
+      // Rounding-level differences only: the resumed run builds its own neighbour list.
+      CHECK(worst < 1e-7);
+      CHECK(std::abs(lid_resumed - lid) < 1e-7);
+      CHECK(lid_resumed < L - 0.005);
+    }
+  }
+  MPI_Comm_free(&writers);
+  CHECK_THROWS_AS(Domain::restore(MPI_COMM_SELF, model, "nonsense", test::servo_lid_box(L), plain(1e-5, true), "bad.bin"),
+                  InputError);
+}
