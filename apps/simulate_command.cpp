@@ -1,5 +1,6 @@
 // `pavetwin simulate SCENE.yaml`: runs a DEM scene and writes its outputs and a summary.json.
 #include <algorithm>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "apps/stages.h"
 #include "common/atomic_file.h"
 #include "common/config.h"
+#include "common/errors.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
 #include "dem/laws/bond.h"
@@ -84,9 +86,30 @@ nlohmann::json sample_summary(const dem::SampleInfo& s) {
   return j;
 }
 
+// The number of processes an MPI launcher started this one among (Open MPI, MPICH and Slurm's PMI
+// set these), 1 when run on its own.
+int launched_ranks() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+    if (const char* v = std::getenv(name)) {
+      try {
+        return std::max(1, std::stoi(v));
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  return 1;
+}
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
+  // N copies of one run would each compute the whole scene and write the same files over each other.
+  if (const int ranks = launched_ranks(); ranks > 1) {
+    throw InputError(fmt::format("pavetwin simulate was started as one of {} MPI ranks, but it does not split a scene over ranks "
+                                 "yet (the engine's domain decomposition is in docs/mpi.md); run it as one process, "
+                                 "with --threads for the cores",
+                                 ranks));
+  }
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const auto doc = config::Document::load(opt.scene);
   dem::SceneOverrides overrides;

@@ -16,8 +16,8 @@ struct Result {
   int code;
   std::string output;
 };
-Result run(const std::string& args) {
-  const std::string cmd = std::string(PAVETWIN_EXE) + " " + args + " 2>&1";
+Result run_in_env(const std::string& env, const std::string& args) {
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(PAVETWIN_EXE) + " " + args + " 2>&1";
   std::FILE* p = ::popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::string out;
@@ -26,6 +26,7 @@ Result run(const std::string& args) {
   const int status = ::pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+Result run(const std::string& args) { return run_in_env("", args); }
 }  // namespace
 
 TEST_CASE("cli: --version and --help", "[cli]") {
@@ -119,6 +120,13 @@ TEST_CASE("cli: bad options and missing subcommand exit 1", "[cli]") {
   const auto r = run("tables --data /nonexistent");
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Contains("/nonexistent"));
+}
+
+TEST_CASE("cli: simulate started as several MPI ranks refuses, instead of N copies writing the same files", "[cli]") {
+  const std::string scene = std::string(PAVETWIN_TEST_DATA_DIR) + "/scenes/drop_box.yaml";
+  const auto r = run_in_env("OMPI_COMM_WORLD_SIZE=2", "simulate " + scene + " --out " + (std::filesystem::temp_directory_path() / "pavetwin_cli_mpi").string());
+  CHECK(r.code == 1);
+  CHECK_THAT(r.output, Contains("one of 2 MPI ranks") && Contains("docs/mpi.md"));
 }
 
 TEST_CASE("cli: tables writes the derived sizes", "[cli]") {

@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 #include <mpi.h>
+#include <omp.h>
 
 #include "common/errors.h"
 #include "common/config.h"
@@ -284,4 +285,24 @@ TEST_CASE("domain: a checkpoint written on two ranks resumes on one rank and on 
   MPI_Comm_free(&writers);
   CHECK_THROWS_AS(Domain::restore(MPI_COMM_SELF, model, "nonsense", test::servo_lid_box(L), plain(1e-5, true), "bad.bin"),
                   InputError);
+}
+
+TEST_CASE("domain: hybrid ranks and threads: the threads of a rank do not change its bytes", "[mpi]") {
+  // 1280 spheres: above the one-thread size on each of 2 ranks. Within a rank any split over threads
+  // gives the same bytes (tests/test_dem_threads.cpp), so the whole decomposed run does too.
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  const Particles bed = gas(20, 8, 8, 0.3);
+  auto run_with = [&](int threads) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Domain d(MPI_COMM_WORLD, model, bed, test::servo_lid_box(0.11), plain(1e-5, true));
+    d.system().run(800);
+    omp_set_num_threads(before);
+    return d.gather();
+  };
+  const Particles one = run_with(1), two = run_with(2);
+  REQUIRE(one.size() == two.size());
+  bool same = true;
+  for (std::size_t i = 0; i < one.size(); ++i) same = same && one.x[i] == two.x[i] && one.v[i] == two.v[i];
+  CHECK(same);
 }
