@@ -70,7 +70,7 @@ std::uint64_t spread_bits(std::uint64_t v) {
 
 void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach, double skin_m,
                          std::span<const std::int32_t> clump,
-                         std::span<const std::pair<std::uint32_t, std::uint32_t>> keep) {
+                         std::span<const std::pair<std::uint32_t, std::uint32_t>> keep, std::pair<std::size_t, std::size_t> own) {
   const std::size_t n = x.size();
   skin_m_ = skin_m;
   ++builds_;
@@ -119,6 +119,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const double ri = reach[i];
+      const bool ghost = i < own.first || i >= own.second;
       const long s = static_cast<long>(std::ceil((2.0 * ri + skin_m) / g.h));
       const long cx = g.coord(x[i].x(), g.lo.x(), g.nx), cy = g.coord(x[i].y(), g.lo.y(), g.ny),
                  cz = g.coord(x[i].z(), g.lo.z(), g.nz);
@@ -131,6 +132,7 @@ void NeighborList::build(std::span<const Vec3> x, std::span<const double> reach,
               const double rj = reach[j];
               if (rj > ri || (rj == ri && j <= i)) continue;
               if (!clump.empty() && clump[i] >= 0 && clump[i] == clump[j]) continue;
+              if (ghost && (j < own.first || j >= own.second)) continue;
               const double cut = ri + rj + skin_m;
               if ((x[j] - x[i]).squaredNorm() < cut * cut) {
                 local.push_back(static_cast<std::uint32_t>(std::min<std::size_t>(i, j)));

@@ -22,9 +22,11 @@ class NeighborList {
   // Builds the list for centres `x` and reaches `reach` [m] with Verlet skin `skin` [m]. Spheres of
   // the same clump (`clump`, empty without clumps; -1 for free spheres) never pair.
   // `keep` lists pairs (a < b) that must be in the list whatever their distance (EVCM bonds).
+  // Pairs with neither sphere in [own.first, own.second) are left out (a domain's ghosts, dem/halo.h).
   void build(std::span<const Vec3> x, std::span<const double> reach, double skin_m,
              std::span<const std::int32_t> clump = {},
-             std::span<const std::pair<std::uint32_t, std::uint32_t>> keep = {});
+             std::span<const std::pair<std::uint32_t, std::uint32_t>> keep = {},
+             std::pair<std::size_t, std::size_t> own = {0, static_cast<std::size_t>(-1)});
   // Centres at the last build; the list must be rebuilt once one has moved more than skin/2
   // (squared distance rebuild_distance2()).
   const std::vector<Vec3>& reference_positions() const { return x_at_build_; }

@@ -93,7 +93,7 @@ void System::build_with_history(bool sorted) {
   for (std::size_t q = 0; q < old_bonds_.size(); ++q) {
     if (old_bonds_[q].bonded) keep_pairs_.emplace_back(old_first_[q], old_second_[q]);
   }
-  neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_);
+  neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_, {own_begin_, own_end_});
   reset_pair_slots();
   const std::size_t np = neighbors_.pair_count();
   assign_grown(touching_, np, Touch::no);
