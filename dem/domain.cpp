@@ -344,12 +344,12 @@ void Domain::refresh(System& s) {
   traffic_.exchange_s += MPI_Wtime() - t0;
 }
 
-bool Domain::any(bool local) {
+unsigned Domain::any(unsigned flags) {
   const double t0 = MPI_Wtime();
-  int flag = local ? 1 : 0, all = 0;
-  MPI_Allreduce(&flag, &all, 1, MPI_INT, MPI_LOR, comm_);
+  unsigned all = 0;
+  MPI_Allreduce(&flags, &all, 1, MPI_UNSIGNED, MPI_BOR, comm_);
   traffic_.exchange_s += MPI_Wtime() - t0;
-  return all != 0;
+  return all;
 }
 
 void Domain::sum_walls(std::vector<Wall>& walls) {

@@ -65,7 +65,7 @@ class Domain final : public Halo {
   Traffic traffic() const;
 
   // Halo (called by the System).
-  bool any(bool local) override;
+  unsigned any(unsigned flags) override;
   void refresh(System& s) override;
   void redistribute(System& s) override;
   void sum_walls(std::vector<Wall>& walls) override;

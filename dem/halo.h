@@ -18,8 +18,9 @@ struct Wall;
 class Halo {
  public:
   virtual ~Halo() = default;
-  // True on every rank when `local` is true on some rank (the neighbour-list check).
-  virtual bool any(bool local) = 0;
+  // The bitwise OR of every rank's `flags`, on every rank (the neighbour-list check, a blow-up found
+  // on some rank: every rank then stops with it, none waits for the others).
+  virtual unsigned any(unsigned flags) = 0;
   // The ghosts' positions, velocities and spins from their owners (after the drift of a step without a rebuild).
   virtual void refresh(System& s) = 0;
   // At a rebuild: particles that left this rank's domain go to their new owners with their histories,

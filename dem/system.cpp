@@ -154,25 +154,26 @@ void System::step() {
       blown_up = blown_up || !std::isfinite(d2);
     }
     };
-  const unsigned moved = over_ranges(part_, [&](std::size_t t) {
+  unsigned moved = over_ranges(part_, [&](std::size_t t) {
     bool far = false, blown = false;
     kick_drift(t, far, blown);
     return (far ? 1u : 0u) | (blown ? 2u : 0u);
   });
+  // Under a domain decomposition every rank learns of a rebuild or a blow-up anywhere.
+  if (halo_ != nullptr) moved = halo_->any(moved | (rebuild_needed ? 1u : 0u));
   rebuild_needed = rebuild_needed || (moved & 1u) != 0;
-  const bool blown_up = (moved & 2u) != 0;
-  if (blown_up) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
+  if ((moved & 2u) != 0) {
+    const std::string why = fmt::format("the run blew up; reduce the time step ({:.3g} s) below the critical one (or the stiffness)", dt);
+    for (std::size_t i = own_begin_; i < own_end_; ++i) {
       if (!p.x[i].allFinite()) {
-        throw InputError(fmt::format("particle {} has a non-finite position at step {}: the run blew up; "
-                                     "reduce the time step ({:.3g} s) below the critical one (or the stiffness)",
-                                     p.id[i], step_, dt));
+        throw InputError(fmt::format("particle {} has a non-finite position at step {}: {}", p.id[i], step_, why));
       }
     }
+    throw InputError(fmt::format("a particle of another rank has a non-finite position at step {}: {}", step_, why));
   }
   for (Wall& w : walls_) advance_wall(w, dt);
   if (halo_ != nullptr) {
-    if (halo_->any(rebuild_needed)) {
+    if (rebuild_needed) {
       halo_->redistribute(*this);
     } else {
       halo_->refresh(*this);

@@ -185,6 +185,7 @@ class System {
   // deep as the coats reach) without its aggregate touching; cores overlapping by more than the
   // smaller core radius is a blow-up.
   void report_deep_overlap() const;
+  std::string deep_overlap() const;  // the message of the first overlap beyond a core radius ("": none)
   bool cores_too_deep(std::size_t a, std::size_t b, double dist) const {
     const double ca = particles_.core(a), cb = particles_.core(b);
     return ca + cb - dist > std::min(ca, cb);

@@ -348,6 +348,7 @@ void System::forces() {
   }
   if (halo_ != nullptr) halo_->sum_walls(walls_);
   if (has_clumps) reduce_to_clumps();
+  if (halo_ != nullptr) too_deep = halo_->any(too_deep ? 1u : 0u) != 0;
   if (too_deep) report_deep_overlap();
 }
 
@@ -367,6 +368,16 @@ void System::reduce_to_clumps() {
 }
 
 void System::report_deep_overlap() const {
+  const std::string found = deep_overlap();
+  // Under a domain decomposition every rank stops: the one that found it with the particles' ids.
+  const bool anywhere = halo_ != nullptr ? halo_->any(found.empty() ? 0u : 1u) != 0 : !found.empty();
+  if (!found.empty()) throw InputError(found);
+  if (anywhere) throw InputError(fmt::format("particles of another rank overlap by more than a core radius at step {}: the run "
+                                             "blew up; reduce the time step ({:.3g} s) below the critical one (or the stiffness)",
+                                             step_ + 1, options_.dt_s));
+}
+
+std::string System::deep_overlap() const {
   const Particles& p = particles_;
   // The constructor's forces are those of the given positions; a step's come after it moved them
   // (force_time_s_ is then a step ahead), so an overlap there is a blow-up, even in the first step.
@@ -382,18 +393,19 @@ void System::report_deep_overlap() const {
     const auto a = first[k], b = second[k];
     const double dist = (p.x[b] - p.x[a]).norm();
     if (cores_too_deep(a, b, dist)) {
-      throw InputError(fmt::format("particles {} and {} overlap by {:.3g} m (their cores by {:.3g} m), more than a core radius, {}", p.id[a],
-                                   p.id[b], p.radius[a] + p.radius[b] - dist, p.core(a) + p.core(b) - dist, why));
+      return fmt::format("particles {} and {} overlap by {:.3g} m (their cores by {:.3g} m), more than a core radius, {}", p.id[a],
+                         p.id[b], p.radius[a] + p.radius[b] - dist, p.core(a) + p.core(b) - dist, why);
     }
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (const Wall& w : walls_) {
       WallTouch t;
       if (touch_wall(w, p.x[i], p.radius[i], 0.0, t) && t.overlap_m - (p.radius[i] - p.core(i)) > p.core(i)) {
-        throw InputError(fmt::format("particle {} is {:.3g} m deep in wall '{}', its core more than its radius, {}", p.id[i],
-                                     t.overlap_m, w.name, why));
+        return fmt::format("particle {} is {:.3g} m deep in wall '{}', its core more than its radius, {}", p.id[i], t.overlap_m,
+                           w.name, why);
       }
     }
   }
+  return {};
 }
 }  // namespace pavetwin::dem

@@ -306,3 +306,11 @@ TEST_CASE("domain: hybrid ranks and threads: the threads of a rank do not change
   for (std::size_t i = 0; i < one.size(); ++i) same = same && one.x[i] == two.x[i] && one.v[i] == two.v[i];
   CHECK(same);
 }
+
+TEST_CASE("domain: an overlap beyond a radius on one rank stops every rank", "[mpi]") {
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  Particles bed = gas(16, 4, 4, 0.1);
+  // A sphere almost on top of the first one (the lowest x: the first rank's slab).
+  bed.add(bed.x[0] + Vec3(0.2e-3, 0.0, 0.0), 2e-3, 2500.0, 0);
+  CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, bed, {}, plain(1e-5, false)), InputError);
+}
