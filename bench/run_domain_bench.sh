@@ -12,8 +12,7 @@ repeats="${1:-3}"
 driver=build/bench/pavetwin_domain_bench
 [[ -x $driver ]] || { echo "run_domain_bench: build $driver first (see the header)" >&2; exit 1; }
 source bench/rates.sh
-export OMP_WAIT_POLICY=PASSIVE
-domain_line() {  # scene ranks steps -> the driver's key=value line
+domain_line() {  # scene ranks steps -> the driver's key=value line (the OpenMP runs keep the default wait policy)
   OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np "$2" --bind-to none "$driver" "bench/$1.yaml" "$3" 100
 }
 rows=()
