@@ -2,15 +2,20 @@
 // reads the scene, the Domain splits its bed into slabs, and the ranks run STEPS steps after WARMUP
 // steps. Rank 0 prints one line of key=value pairs: particle-steps per second, and per step the bytes
 // the ghosts' refreshes and the rebuilds' hand-overs sent and the seconds spent in exchanges (per rank).
-// Usage: mpirun -np R pavetwin_domain_bench SCENE.yaml STEPS [WARMUP]   (OMP_NUM_THREADS threads a rank)
+// With CHECKPOINT (a `pavetwin simulate` run's checkpoint.bin of the same scene), the bed starts from
+// it: each rank restores it into a one-rank System and hands it to the decomposition through a domain
+// checkpoint (the walls' motions, bonds and springs included), as a scene's later stages do.
+// Usage: mpirun -np R pavetwin_domain_bench SCENE.yaml STEPS [WARMUP [CHECKPOINT]]   (OMP_NUM_THREADS threads a rank)
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <memory>
 
 #include <mpi.h>
 #include <omp.h>
 
 #include "common/config.h"
+#include "dem/checkpoint.h"
 #include "dem/domain.h"
 #include "dem/scene.h"
 
@@ -22,7 +27,7 @@ int main(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   if (argc < 3) {
-    if (rank == 0) std::fprintf(stderr, "usage: mpirun -np R %s SCENE.yaml STEPS [WARMUP]\n", argv[0]);
+    if (rank == 0) std::fprintf(stderr, "usage: mpirun -np R %s SCENE.yaml STEPS [WARMUP [CHECKPOINT]]\n", argv[0]);
     MPI_Finalize();
     return 2;
   }
@@ -31,7 +36,16 @@ int main(int argc, char** argv) {
     dem::Scene scene = dem::read_scene(doc);
     const long long steps = std::atoll(argv[2]);
     const long long warmup = argc > 3 ? std::atoll(argv[3]) : 200;
-    dem::Domain domain(MPI_COMM_WORLD, scene.model, scene.particles, scene.walls, scene.options);
+    std::unique_ptr<dem::Domain> from;
+    if (argc > 4) {
+      dem::Domain one(MPI_COMM_SELF, scene.model, scene.particles, scene.walls, scene.options);
+      dem::RunProgress progress;
+      dem::read_checkpoint(argv[4], one.system(), progress);
+      from = dem::Domain::restore(MPI_COMM_WORLD, scene.model, one.save_state(), scene.walls, scene.options, argv[4]);
+    } else {
+      from = std::make_unique<dem::Domain>(MPI_COMM_WORLD, scene.model, scene.particles, scene.walls, scene.options);
+    }
+    dem::Domain& domain = *from;
     domain.system().run(warmup);
     const dem::Domain::Traffic before = domain.traffic();
     MPI_Barrier(MPI_COMM_WORLD);

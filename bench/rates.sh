@@ -20,3 +20,8 @@ liggghts_rate() {  # scene ranks steps -> particle-steps/s
   log=$(cd "$work" && mpirun --allow-run-as-root --oversubscribe -np "$2" liggghts -in "$1.in" -var steps "$3" -log none -echo none 2>&1)
   echo "$log" | awk '/^Loop time of/ {print $9 * $12 / $4}'
 }
+resumed_rate() {  # scene-file start-folder threads -> particle-steps/s of 5000 steps from the folder's checkpoint
+  rm -rf "$work/resumed" && cp -r "$2" "$work/resumed"
+  ./build/apps/pavetwin -q simulate "$1" --threads "$3" --out "$work/resumed" --resume --max-steps 5000 >/dev/null
+  rate_of "$work/resumed"
+}

@@ -17,11 +17,6 @@ cd "$(dirname "$0")/.."
 which="${1:-all}"
 repeats="${2:-3}"
 source bench/rates.sh
-resumed_rate() {  # scene-file start-folder threads -> particle-steps/s of 5000 steps from the folder's checkpoint
-  rm -rf "$work/resumed" && cp -r "$2" "$work/resumed"
-  ./build/apps/pavetwin -q simulate "$1" --threads "$3" --out "$work/resumed" --resume --max-steps 5000 >/dev/null
-  rate_of "$work/resumed"
-}
 
 csv=bench/results/throughput.csv
 [[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q pavetwin_best || echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio" > "$csv"

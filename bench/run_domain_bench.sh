@@ -3,6 +3,9 @@
 # on 2 MPI ranks of 1 thread (bench/domain_bed.cpp), pavetwin on 2 OpenMP threads (`pavetwin simulate`),
 # pavetwin's Domain on 1 rank (the plain System), and LIGGGHTS 3.8 on 2 MPI ranks; the four alternate,
 # REPEATS times each, best and worst kept. Also the exchanges' volume and time per step at 2 ranks.
+# evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml) for 5000 steps from its
+# t = 0.6 s checkpoint (made first, about 2 minutes; bonds formed, ram seating), the same with
+# `pavetwin simulate --resume` on 2 threads (LIGGGHTS has no Burgers bonds: no LIGGGHTS column).
 # Usage: bench/run_domain_bench.sh [REPEATS]   (from the repository root, after scripts/build.sh -DPAVETWIN_MPI=ON,
 #   which scripts/test.sh runs)
 # Writes bench/results/domain.md.
@@ -15,15 +18,25 @@ source bench/rates.sh
 domain_line() {  # scene ranks steps -> the driver's key=value line (the OpenMP runs keep the default wait policy)
   OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np "$2" --bind-to none "$driver" "bench/$1.yaml" "$3" 100
 }
+rate_in() { sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p'; }
+./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --out "$work/evcm_start" --max-steps 430000 >/dev/null
 rows=()
-for scene in lab_bed field_bed; do
+for scene in lab_bed field_bed gyratory_lab_evcm; do
   steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
   d2=(); d1=(); t2=(); l2=(); line=""
   for ((i = 0; i < repeats; i++)); do
-    line=$(domain_line "$scene" 2 "$steps"); d2+=("$(echo "$line" | sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p')")
-    t2+=("$(pavetwin_rate "$scene" 2)")
-    d1+=("$(domain_line "$scene" 1 "$steps" | sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p')")
-    l2+=("$(liggghts_rate "$scene" 2 "$steps")")
+    if [[ $scene == gyratory_lab_evcm ]]; then
+      from=(data/scenes/gyratory_lab.yaml 5000 100 "$work/evcm_start/checkpoint.bin")
+      line=$(OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 2 --bind-to none "$driver" "${from[@]}"); d2+=("$(echo "$line" | rate_in)")
+      t2+=("$(resumed_rate data/scenes/gyratory_lab.yaml "$work/evcm_start" 2)")
+      d1+=("$(OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 1 --bind-to none "$driver" "${from[@]}" | rate_in)")
+      l2+=(0)
+    else
+      line=$(domain_line "$scene" 2 "$steps"); d2+=("$(echo "$line" | rate_in)")
+      t2+=("$(pavetwin_rate "$scene" 2)")
+      d1+=("$(domain_line "$scene" 1 "$steps" | rate_in)")
+      l2+=("$(liggghts_rate "$scene" 2 "$steps")")
+    fi
   done
   rows+=("$scene|${d2[*]}|${t2[*]}|${d1[*]}|${l2[*]}|$line")
 done
@@ -33,15 +46,19 @@ repeats = sys.argv[1]
 out = ["# MPI domain decomposition: throughput on the shared beds", "",
        f"Command: `bash bench/run_domain_bench.sh {repeats}` (the four alternate; best and worst of {repeats}). Particle-steps per",
        "second of the time loop, same physics, time step and skin as bench/results/throughput.md. One machine,",
-       "2 cores: 2 ranks of 1 thread against 2 OpenMP threads of one process and LIGGGHTS on 2 ranks.", "",
+       "2 cores: 2 ranks of 1 thread against 2 OpenMP threads of one process and LIGGGHTS on 2 ranks.",
+       "gyratory_lab_evcm: the paper-size EVCM gyratory, 5000 steps from its t = 0.6 s checkpoint (bonded, ram",
+       "seating); its 2-thread figure is `pavetwin simulate --resume` (the device's recorder and the history",
+       "included), the ranks' the time loop alone.", "",
        "| bed | pavetwin 2 ranks | pavetwin 2 threads | pavetwin 1 rank | LIGGGHTS 2 ranks | 2 ranks / 1 rank | 2 ranks / LIGGGHTS |",
        "|---|---|---|---|---|---|---|"]
 notes = []
 for row in sys.argv[2:]:
     scene, d2, t2, d1, l2, line = row.split("|")
     v = [list(map(float, x.split())) for x in (d2, t2, d1, l2)]
-    cell = lambda x: f"{max(x):.3g} ({min(x):.3g})"
-    out.append(f"| {scene} | {' | '.join(cell(x) for x in v)} | {max(v[0]) / max(v[2]):.2f} | {max(v[0]) / max(v[3]):.2f} |")
+    cell = lambda x: f"{max(x):.3g} ({min(x):.3g})" if max(x) > 0 else "(none)"
+    versus = f"{max(v[0]) / max(v[3]):.2f}" if max(v[3]) > 0 else "(no Burgers bonds)"
+    out.append(f"| {scene} | {' | '.join(cell(x) for x in v)} | {max(v[0]) / max(v[2]):.2f} | {versus} |")
     kv = dict(p.split("=") for p in line.split())
     notes.append(f"- {scene}, 2 ranks (last run): {float(kv['refresh_bytes_per_step']) / 1e3:.1f} kB a step in the ghosts' refresh, "
                  f"{float(kv['handover_bytes_per_step']) / 1e3:.2f} kB a step in the rebuilds' hand-overs ({kv['rebuilds']} rebuilds "

@@ -513,6 +513,7 @@ std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::
       restart.histories.push_back(h);
     }
   }
+  options.warn_overlaps = false;
   auto domain = std::make_unique<Domain>(comm, std::move(model), restart.particles, std::move(walls), std::move(options));
   domain->apply(restart);
   return domain;

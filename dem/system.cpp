@@ -84,7 +84,7 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   }
   force_time_s_ = time_s_;
   compute_forces();
-  warn_initial_overlaps();
+  if (options_.warn_overlaps) warn_initial_overlaps();
 }
 
 void System::warn_initial_overlaps() const {

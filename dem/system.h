@@ -57,6 +57,9 @@ struct SystemOptions {
   // Energy terms, clumps and a watched pair are not decomposed (InputError with a halo).
   Halo* halo = nullptr;
   std::size_t ghosts_before = 0, ghosts_after = 0;
+  // Warn at set-up about spheres that start overlapping (off for a restart, whose overlaps are the
+  // state it continues).
+  bool warn_overlaps = true;
 };
 
 // Energy terms [J]. The kinetic and potential terms always; the others with track_energy. Then
