@@ -172,7 +172,8 @@ void Domain::recut(const System& s) {
   // Load balance by particle count: new cuts when a rank holds more than 5 % above the mean.
   const Particles& p = s.particles();
   const int own = static_cast<int>(s.owned_end() - s.owned_begin());
-  std::vector<int> counts(static_cast<std::size_t>(ranks_));
+  std::vector<int>& counts = counts_;
+  counts.resize(static_cast<std::size_t>(ranks_));
   MPI_Allgather(&own, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
   const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
   if (*std::max_element(counts.begin(), counts.end()) <= 1.05 * total / ranks_ + 1.0) return;
@@ -224,18 +225,20 @@ void Domain::redistribute(System& s) {
     return it != migrant_to_.end() && it->first == id ? it->second : -1;
   };
   // Each rank's part: its migrants, then their pairs' histories (a count first).
-  std::vector<std::vector<std::uint32_t>> pairs_to(R);
+  pairs_to_.resize(R);
+  for (auto& list : pairs_to_) list.clear();
   for (std::size_t h = 0; h < histories_.size(); ++h) {
     const int qa = destination(histories_[h].first), qb = destination(histories_[h].second);
-    if (qa >= 0) pairs_to[static_cast<std::size_t>(qa)].push_back(static_cast<std::uint32_t>(h));
-    if (qb >= 0 && qb != qa) pairs_to[static_cast<std::size_t>(qb)].push_back(static_cast<std::uint32_t>(h));
+    if (qa >= 0) pairs_to_[static_cast<std::size_t>(qa)].push_back(static_cast<std::uint32_t>(h));
+    if (qb >= 0 && qb != qa) pairs_to_[static_cast<std::size_t>(qb)].push_back(static_cast<std::uint32_t>(h));
   }
-  std::vector<BinaryWriter> framed(R);
+  framed_.resize(R);
   for (std::size_t q = 0; q < R; ++q) {
-    BinaryWriter& w = framed[q];
+    BinaryWriter& w = framed_[q];
+    w.clear();
     w.put(send_[q].bytes());
-    w.put<std::uint64_t>(pairs_to[q].size());
-    for (const std::uint32_t h : pairs_to[q]) {
+    w.put<std::uint64_t>(pairs_to_[q].size());
+    for (const std::uint32_t h : pairs_to_[q]) {
       const System::PairHistory& ph = histories_[h];
       w.put(ph.first);
       w.put(ph.second);
@@ -243,8 +246,8 @@ void Domain::redistribute(System& s) {
       put_bond(w, ph.bond);
     }
   }
-  std::swap(send_, framed);
-  std::vector<std::string_view> from;
+  std::swap(send_, framed_);
+  auto& from = from_;
   exchange(from);
   for (std::size_t q = 0; q < R; ++q) {
     if (from[q].empty()) continue;
@@ -253,8 +256,8 @@ void Domain::redistribute(System& s) {
     BinaryReader m(migrants, fmt::format("rank {}'s migrants", q));
     while (!m.done()) {
       unpack(m, own_);
-      for (std::size_t w = 0; w < (layout_.wall_shear ? layout_.walls : 0); ++w) own_shear_.push_back(m.get<Vec3>());
-      for (std::size_t w = 0; w < (layout_.wall_bonds ? layout_.walls : 0); ++w) own_bonds_.push_back(get_bond(m));
+      for (std::size_t w = 0; w < layout_.shear_rows(); ++w) own_shear_.push_back(m.get<Vec3>());
+      for (std::size_t w = 0; w < layout_.bond_rows(); ++w) own_bonds_.push_back(get_bond(m));
     }
     const auto count = r.get<std::uint64_t>();
     for (std::uint64_t h = 0; h < count; ++h) {
@@ -286,8 +289,8 @@ void Domain::redistribute(System& s) {
     while (!r.done()) unpack(r, next_);
   }
   const std::size_t before = next_.size();
-  next_shear_.assign(before * (layout_.wall_shear ? layout_.walls : 0), Vec3::Zero());
-  next_bonds_.assign(before * (layout_.wall_bonds ? layout_.walls : 0), BondState{});
+  next_shear_.assign(before * layout_.shear_rows(), Vec3::Zero());
+  next_bonds_.assign(before * layout_.bond_rows(), BondState{});
   for (const std::uint32_t i : order_) {
     next_.append(own_, i);
     if (layout_.wall_shear) next_shear_.insert(next_shear_.end(), own_shear_.begin() + i * layout_.walls, own_shear_.begin() + (i + 1) * layout_.walls);
@@ -299,8 +302,8 @@ void Domain::redistribute(System& s) {
     while (!r.done()) unpack(r, next_);
   }
   const std::size_t after = next_.size() - own_end;
-  next_shear_.resize(next_.size() * (layout_.wall_shear ? layout_.walls : 0), Vec3::Zero());
-  next_bonds_.resize(next_.size() * (layout_.wall_bonds ? layout_.walls : 0), BondState{});
+  next_shear_.resize(next_.size() * layout_.shear_rows(), Vec3::Zero());
+  next_bonds_.resize(next_.size() * layout_.bond_rows(), BondState{});
   // The refresh's counts: 9 doubles a ghost each way; own slots shift by the ghosts before them.
   refresh_send_count_.assign(R, 0);
   refresh_recv_count_.assign(R, 0);
@@ -352,16 +355,18 @@ unsigned Domain::any(unsigned flags) {
   return all;
 }
 
-void Domain::sum_walls(std::vector<Wall>& walls) {
+unsigned Domain::sum_walls(std::vector<Wall>& walls, unsigned flags) {
   const double t0 = MPI_Wtime();
+  // Per rank: six doubles a wall, then the flags (a small integer, exact as a double).
   std::vector<double>& mine = wall_mine_;
   std::vector<double>& every = wall_every_;
-  mine.resize(6 * walls.size());
-  every.resize(6 * walls.size() * static_cast<std::size_t>(ranks_));
+  mine.resize(6 * walls.size() + 1);
+  every.resize(mine.size() * static_cast<std::size_t>(ranks_));
   for (std::size_t w = 0; w < walls.size(); ++w) {
     std::copy(walls[w].force.data(), walls[w].force.data() + 3, mine.begin() + 6 * w);
     std::copy(walls[w].torque.data(), walls[w].torque.data() + 3, mine.begin() + 6 * w + 3);
   }
+  mine.back() = static_cast<double>(flags);
   MPI_Allgather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, every.data(), static_cast<int>(mine.size()), MPI_DOUBLE, comm_);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -373,7 +378,10 @@ void Domain::sum_walls(std::vector<Wall>& walls) {
     walls[w].force = f;
     walls[w].torque = t;
   }
+  unsigned all = 0;
+  for (std::size_t q = 0; q < static_cast<std::size_t>(ranks_); ++q) all |= static_cast<unsigned>(every[(q + 1) * mine.size() - 1]);
   traffic_.exchange_s += MPI_Wtime() - t0;
+  return all;
 }
 
 namespace {
@@ -491,11 +499,11 @@ std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::
     BinaryReader pr(parts, name);
     while (!pr.done()) {
       unpack(pr, unsorted, layout);
-      for (std::size_t w = 0; w < (layout.wall_shear ? layout.walls : 0); ++w) shear.push_back(pr.get<Vec3>());
-      for (std::size_t w = 0; w < (layout.wall_bonds ? layout.walls : 0); ++w) bonds.push_back(get_bond(pr));
+      for (std::size_t w = 0; w < layout.shear_rows(); ++w) shear.push_back(pr.get<Vec3>());
+      for (std::size_t w = 0; w < layout.bond_rows(); ++w) bonds.push_back(get_bond(pr));
     }
   }
-  const std::size_t ns = layout.wall_shear ? layout.walls : 0, nb = layout.wall_bonds ? layout.walls : 0;
+  const std::size_t ns = layout.shear_rows(), nb = layout.bond_rows();
   for (const auto i : by_id(unsorted)) {
     restart.particles.append(unsorted, i);
     restart.wall_shear.insert(restart.wall_shear.end(), shear.begin() + i * ns, shear.begin() + (i + 1) * ns);
@@ -524,7 +532,7 @@ void Domain::apply(const Restart& restart) {
   // forces, wall rows, histories and clock replace them, so the next step continues the saved one.
   System& s = *system_;
   const Particles& saved = restart.particles;
-  const std::size_t ns = layout_.wall_shear ? layout_.walls : 0, nb = layout_.wall_bonds ? layout_.walls : 0;
+  const std::size_t ns = layout_.shear_rows(), nb = layout_.bond_rows();
   next_.clear();
   next_shear_.clear();
   next_bonds_.clear();

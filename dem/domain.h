@@ -68,7 +68,7 @@ class Domain final : public Halo {
   unsigned any(unsigned flags) override;
   void refresh(System& s) override;
   void redistribute(System& s) override;
-  void sum_walls(std::vector<Wall>& walls) override;
+  unsigned sum_walls(std::vector<Wall>& walls, unsigned flags) override;
 
  private:
   int slab_of(double c) const;
@@ -79,6 +79,8 @@ class Domain final : public Halo {
     bool core = false, weight_mass = false, load = false;
     std::size_t walls = 0;
     bool wall_shear = false, wall_bonds = false;
+    std::size_t shear_rows() const { return wall_shear ? walls : 0; }  // wall rows a particle carries
+    std::size_t bond_rows() const { return wall_bonds ? walls : 0; }
   };
   static void pack(BinaryWriter& w, const Particles& p, std::size_t i, const Layout& layout);
   static void unpack(BinaryReader& r, Particles& p, const Layout& layout);
@@ -107,6 +109,10 @@ class Domain final : public Halo {
   // The rebuild's scratch: histories, migrants by id, the new own set and its wall rows.
   std::vector<System::PairHistory> histories_;
   std::vector<std::pair<std::int64_t, int>> migrant_to_;
+  std::vector<std::vector<std::uint32_t>> pairs_to_;  // per rank: the histories going with its migrants
+  std::vector<BinaryWriter> framed_;                   // per rank: migrants and histories in one message
+  std::vector<std::string_view> from_;                 // per rank: what it sent here
+  std::vector<int> counts_;                            // per rank: own particles (the recut's check)
   Particles own_, next_;
   std::vector<Vec3> own_shear_, next_shear_;
   std::vector<BondState> own_bonds_, next_bonds_;

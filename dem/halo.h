@@ -26,8 +26,10 @@ class Halo {
   // At a rebuild: particles that left this rank's domain go to their new owners with their histories,
   // the ghosts are chosen afresh, and the System takes the new set (System::adopt), building its list.
   virtual void redistribute(System& s) = 0;
-  // Each wall's force and torque summed over the ranks, in rank order (every rank gets the same bytes).
-  virtual void sum_walls(std::vector<Wall>& walls) = 0;
+  // Each wall's force and torque summed over the ranks, in rank order (every rank gets the same
+  // bytes); returns the bitwise OR of the ranks' `flags` (a deep overlap found anywhere), which
+  // travel with the sums.
+  virtual unsigned sum_walls(std::vector<Wall>& walls, unsigned flags) = 0;
 };
 
 }  // namespace pavetwin::dem

@@ -346,9 +346,8 @@ void System::forces() {
     wall.force = f;
     wall.torque = tq;
   }
-  if (halo_ != nullptr) halo_->sum_walls(walls_);
+  if (halo_ != nullptr) too_deep = halo_->sum_walls(walls_, too_deep ? 1u : 0u) != 0;
   if (has_clumps) reduce_to_clumps();
-  if (halo_ != nullptr) too_deep = halo_->any(too_deep ? 1u : 0u) != 0;
   if (too_deep) report_deep_overlap();
 }
 
