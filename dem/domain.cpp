@@ -291,10 +291,11 @@ void Domain::redistribute(System& s) {
   const std::size_t before = next_.size();
   next_shear_.assign(before * layout_.shear_rows(), Vec3::Zero());
   next_bonds_.assign(before * layout_.bond_rows(), BondState{});
+  const std::size_t ns = layout_.shear_rows(), nb = layout_.bond_rows();
   for (const std::uint32_t i : order_) {
     next_.append(own_, i);
-    if (layout_.wall_shear) next_shear_.insert(next_shear_.end(), own_shear_.begin() + i * layout_.walls, own_shear_.begin() + (i + 1) * layout_.walls);
-    if (layout_.wall_bonds) next_bonds_.insert(next_bonds_.end(), own_bonds_.begin() + i * layout_.walls, own_bonds_.begin() + (i + 1) * layout_.walls);
+    next_shear_.insert(next_shear_.end(), own_shear_.begin() + i * ns, own_shear_.begin() + (i + 1) * ns);
+    next_bonds_.insert(next_bonds_.end(), own_bonds_.begin() + i * nb, own_bonds_.begin() + (i + 1) * nb);
   }
   const std::size_t own_end = next_.size();
   for (int q = rank_ + 1; q < ranks_; ++q) {
@@ -302,8 +303,8 @@ void Domain::redistribute(System& s) {
     while (!r.done()) unpack(r, next_);
   }
   const std::size_t after = next_.size() - own_end;
-  next_shear_.resize(next_.size() * layout_.shear_rows(), Vec3::Zero());
-  next_bonds_.resize(next_.size() * layout_.bond_rows(), BondState{});
+  next_shear_.resize(next_.size() * ns, Vec3::Zero());
+  next_bonds_.resize(next_.size() * nb, BondState{});
   // The refresh's counts: 9 doubles a ghost each way; own slots shift by the ghosts before them.
   refresh_send_count_.assign(R, 0);
   refresh_recv_count_.assign(R, 0);
