@@ -60,9 +60,7 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   layout_.load = !all.load.empty();
   layout_.walls = walls.size();
   layout_.wall_shear = !walls.empty() && model.any_tangential();
-  for (const auto m : all.material) {
-    for (const Wall& w : walls) layout_.wall_bonds = layout_.wall_bonds || model.law(m, w.material).normal == NormalLaw::evcm;
-  }
+  layout_.wall_bonds = !walls.empty() && System::bonds_to_walls(model, all.material, walls);
   if (ranks_ == 1) {
     options.halo = nullptr;
     system_ = std::make_unique<System>(std::move(model), all, std::move(walls), std::move(options));
@@ -76,16 +74,15 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   if (all.has_clumps()) {
     throw InputError("the domain decomposition does not split clumps yet; run this scene on one rank (with OpenMP threads)");
   }
-  // The skin every rank uses (System's own default picks it from the smallest radius it holds).
-  double rmin = std::numeric_limits<double>::infinity(), rmax = 0.0;
+  // The skin every rank uses: System's default from the whole bed, not from a rank's part of it.
+  if (options.skin_m <= 0.0) options.skin_m = System::default_skin_m(all);
+  double rmax = 0.0;
   Vec3 lo = all.x[0], hi = all.x[0];
   for (std::size_t i = 0; i < n; ++i) {
-    rmin = std::min(rmin, all.radius[i]);
     rmax = std::max(rmax, all.radius[i]);
     lo = lo.cwiseMin(all.x[i]);
     hi = hi.cwiseMax(all.x[i]);
   }
-  if (options.skin_m <= 0.0) options.skin_m = 0.2 * rmin;
   (hi - lo).maxCoeff(&axis_);
   ghost_width_m_ = 2.0 * rmax + options.skin_m + (model.any_evcm() ? rmax : 0.0);
   morton_cell_m_ = 2.0 * rmax;

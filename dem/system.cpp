@@ -48,22 +48,12 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
       throw InputError(fmt::format("particle {} has a non-finite position or velocity", particles_.id[i]));
     }
   }
-  if (options_.skin_m <= 0.0) {
-    double rmin = std::numeric_limits<double>::infinity();
-    for (double r : particles_.radius) rmin = std::min(rmin, r);
-    options_.skin_m = std::isfinite(rmin) ? 0.2 * rmin : 1e-3;
-  }
+  if (options_.skin_m <= 0.0) options_.skin_m = default_skin_m(particles_);
   model_.prepare_bonds(options_.dt_s);
   history_ = model_.any_tangential();
   evcm_ = model_.any_evcm();
   if (history_) wall_shear_.assign(particles_.size() * walls_.size(), Vec3::Zero());
-  for (const auto m : particles_.material) {
-    for (const Wall& w : walls_) {
-      if (model_.law(m, w.material).normal == NormalLaw::evcm && wall_bonds_.empty()) {
-        wall_bonds_.assign(particles_.size() * walls_.size(), BondState{});
-      }
-    }
-  }
+  if (bonds_to_walls(model_, particles_.material, walls_)) wall_bonds_.assign(particles_.size() * walls_.size(), BondState{});
   if (clumps_.size() > 0 && !particles_.has_clumps()) throw InputError("clumps given without their member spheres");
   halo_ = options_.halo;
   if (options_.ghosts_before + options_.ghosts_after > particles_.size()) {
@@ -85,6 +75,21 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   force_time_s_ = time_s_;
   compute_forces();
   if (options_.warn_overlaps) warn_initial_overlaps();
+}
+
+double System::default_skin_m(const Particles& p) {
+  double rmin = std::numeric_limits<double>::infinity();
+  for (double r : p.radius) rmin = std::min(rmin, r);
+  return std::isfinite(rmin) ? 0.2 * rmin : 1e-3;
+}
+
+bool System::bonds_to_walls(const ContactModel& model, std::span<const std::uint16_t> materials, const std::vector<Wall>& walls) {
+  for (const auto m : materials) {
+    for (const Wall& w : walls) {
+      if (model.law(m, w.material).normal == NormalLaw::evcm) return true;
+    }
+  }
+  return false;
 }
 
 void System::warn_initial_overlaps() const {

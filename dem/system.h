@@ -139,6 +139,11 @@ class System {
     const PairReading r = pair_reading(a, b);
     return {r.normal_force_N, r.overlap_m};
   }
+  // The Verlet skin when none is given: 0.2 x the smallest radius (1 mm without particles).
+  static double default_skin_m(const Particles& p);
+  // Whether particles of these materials keep EVCM bonds with these walls (a bond state per
+  // particle and wall then exists).
+  static bool bonds_to_walls(const ContactModel& model, std::span<const std::uint16_t> materials, const std::vector<Wall>& walls);
   // Slot of the particle with stable id `id` (linear search).
   std::size_t slot_of(std::int64_t id) const;
 
@@ -159,7 +164,8 @@ class System {
   // A domain's hand-over at a rebuild: `p` (swapped in) becomes the particle set, its first and last
   // ghosts the ghosts, and the neighbour list is built; the histories of pairs with both particles
   // present and one owned go to their pairs (the others are dropped). `wall_shear` and `wall_bonds`
-  // hold each new slot's wall rows (empty when the scene keeps none). InputError when a bonded pair
+  // hold each new slot's wall rows (empty when the scene keeps none; a rank that started without
+  // particles takes the rows it is given). InputError when a bonded pair
   // with an own particle lost its partner (a bond stretched beyond the ghost layer).
   void adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_after, std::vector<PairHistory>& histories,
              std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds);

@@ -39,16 +39,18 @@ void System::adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_a
                    std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds) {
   const std::size_t n = p.size();
   const std::size_t rows = n * walls_.size();
-  if (ghosts_before + ghosts_after > n || (!wall_shear_.empty() && wall_shear.size() != rows) ||
-      (!wall_bonds_.empty() && wall_bonds.size() != rows)) {
+  // Wall rows: every slot's, or none when the scene keeps none. A rank whose System started without
+  // particles has no rows yet and takes the ones it is given.
+  auto fits = [rows](std::size_t given, std::size_t held) { return given == rows || (given == 0 && held == 0); };
+  if (ghosts_before + ghosts_after > n || !fits(wall_shear.size(), wall_shear_.size()) || !fits(wall_bonds.size(), wall_bonds_.size())) {
     throw InputError(fmt::format("domain hand-over: {} particles with {} + {} ghosts and {} / {} wall rows do not fit", n,
                                  ghosts_before, ghosts_after, wall_shear.size(), wall_bonds.size()));
   }
   std::swap(particles_, p);
   own_begin_ = ghosts_before;
   own_end_ = n - ghosts_after;
-  if (!wall_shear_.empty()) wall_shear_.swap(wall_shear);
-  if (!wall_bonds_.empty()) wall_bonds_.swap(wall_bonds);
+  wall_shear_.swap(wall_shear);
+  wall_bonds_.swap(wall_bonds);
   old_first_.clear();
   old_second_.clear();
   old_shear_.clear();

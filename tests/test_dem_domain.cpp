@@ -314,3 +314,47 @@ TEST_CASE("domain: an overlap beyond a radius on one rank stops every rank", "[m
   bed.add(bed.x[0] + Vec3(0.2e-3, 0.0, 0.0), 2e-3, 2500.0, 0);
   CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, bed, {}, plain(1e-5, false)), InputError);
 }
+
+TEST_CASE("domain: a rank whose slab starts empty takes particles later, with their wall histories", "[mpi]") {
+  // Two columns of 48 spheres at x = 10 and 50 mm: on 4 ranks the count quantiles fall on equal
+  // coordinates and two slabs start empty. The columns fly apart at 0.5 m/s into the frictional
+  // walls of a box; particles reach a rank that started empty, which must then hold their wall springs.
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  Particles bed;
+  for (int column = 0; column < 2; ++column) {
+    for (int k = 0; k < 48; ++k) {
+      const double x = column == 0 ? 0.01 : 0.05;
+      bed.add(Vec3(x, 0.005 + 0.0052 * (k % 6), 0.005 + 0.0052 * (k / 6)), 2e-3, 2500.0, 0,
+              Vec3(column == 0 ? -0.5 : 0.5, 0.1 * (k % 3 - 1), 0.0));
+    }
+  }
+  Domain many(MPI_COMM_WORLD, model, bed, test::box_walls(0.06), plain(1e-5, true));
+  Domain one(MPI_COMM_SELF, model, bed, test::box_walls(0.06), plain(1e-5, true));
+  auto own_count = [](const System& s) { return static_cast<int>(s.owned_end() - s.owned_begin()); };
+  const bool started_empty = own_count(many.system()) == 0;
+  int most = 0;
+  for (int block = 0; block < 30; ++block) {
+    many.system().run(100);
+    one.system().run(100);
+    most = std::max(most, own_count(many.system()));
+  }
+  // Some rank that started empty later held particles (on 4 ranks).
+  int filled = started_empty && most > 0 ? 1 : 0, any_filled = 0;
+  MPI_Allreduce(&filled, &any_filled, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (many.ranks() == 4) CHECK(any_filled == 1);
+  const Particles a = many.gather(), b = one.gather();
+  REQUIRE(a.size() == b.size());
+  double mean_a = 0.0, mean_b = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    mean_a += a.x[i].z() / static_cast<double>(a.size());
+    mean_b += b.x[i].z() / static_cast<double>(b.size());
+  }
+  INFO("mean height " << mean_a << " m against one rank's " << mean_b);
+  CHECK(std::abs(mean_a - mean_b) < 2e-5);
+  // Every rank holds its own particles' wall springs, the one that started empty included.
+  const System& s = many.system();
+  int rows_ok = 1, all_ok = 0;
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) rows_ok = rows_ok && s.wall_shear_of(i).size() == 6;
+  MPI_Allreduce(&rows_ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  CHECK(all_ok == 1);
+}
