@@ -63,6 +63,12 @@ Vec3 momentum(const Particles& p) {
   return m;
 }
 
+double mean_height(const Particles& p) {
+  double z = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) z += p.x[i].z() / static_cast<double>(p.size());
+  return z;
+}
+
 double momentum_scale(const Particles& p) {
   double s = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) s += p.mass[i] * p.v[i].norm();
@@ -133,11 +139,7 @@ TEST_CASE("domain: a bed settling under a servo lid ends where one rank's does",
   CHECK(lo == hi);
   const Particles a = many.gather(), b = one.gather();
   REQUIRE(a.size() == b.size());
-  double mean_a = 0.0, mean_b = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    mean_a += a.x[i].z() / static_cast<double>(a.size());
-    mean_b += b.x[i].z() / static_cast<double>(b.size());
-  }
+  const double mean_a = mean_height(a), mean_b = mean_height(b);
   const double lid_one = one.system().walls()[5].point.z();
   INFO(std::setprecision(10) << "lid " << lid << " m against one rank's " << lid_one << "; mean height " << mean_a << " against " << mean_b);
   // Rounding-level differences (the sums on a particle run in another order) grow in a settling
@@ -344,11 +346,7 @@ TEST_CASE("domain: a rank whose slab starts empty takes particles later, with th
   if (many.ranks() == 4) CHECK(any_filled == 1);
   const Particles a = many.gather(), b = one.gather();
   REQUIRE(a.size() == b.size());
-  double mean_a = 0.0, mean_b = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    mean_a += a.x[i].z() / static_cast<double>(a.size());
-    mean_b += b.x[i].z() / static_cast<double>(b.size());
-  }
+  const double mean_a = mean_height(a), mean_b = mean_height(b);
   INFO("mean height " << mean_a << " m against one rank's " << mean_b);
   CHECK(std::abs(mean_a - mean_b) < 2e-5);
   // Every rank holds its own particles' wall springs, the one that started empty included.
