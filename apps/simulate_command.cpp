@@ -18,6 +18,11 @@
 #include "dem/simulation.h"
 #include "dem/laws/bond.h"
 #include "dem/time_step.h"
+#ifdef PAVETWIN_MPI
+#include <mpi.h>
+
+#include "dem/domain_engine.h"
+#endif
 
 namespace pavetwin::app {
 namespace {
@@ -100,16 +105,66 @@ int launched_ranks() {
   return 1;
 }
 
+
+#ifdef PAVETWIN_MPI
+// MPI for the life of a decomposed run. A rank that fails alone (a file it cannot write, a bug)
+// aborts the job, since the others would wait for it in their next collective; a stop that every
+// rank agreed on (Ctrl-C, dem/engine.h's any) ends them all normally.
+class MpiRun {
+ public:
+  MpiRun() {
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+    if (rank_ != 0) spdlog::set_level(spdlog::level::err);  // one log: rank 0's
+  }
+  MpiRun(const MpiRun&) = delete;
+  MpiRun& operator=(const MpiRun&) = delete;
+  ~MpiRun() { MPI_Finalize(); }
+  [[noreturn]] void abort(const std::exception& e) const {
+    spdlog::error("rank {}: {}", rank_, e.what());
+    MPI_Abort(MPI_COMM_WORLD, dynamic_cast<const InputError*>(&e) != nullptr ? 1 : 2);
+    std::abort();
+  }
+
+ private:
+  int rank_ = 0;
+};
+#endif
+
+int run_decomposed_or_not(const SimulateOptions& opt, const GlobalOptions& global, int ranks);
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
+  const int ranks = launched_ranks();
+#ifdef PAVETWIN_MPI
+  if (ranks > 1) {
+    MpiRun mpi;
+    try {
+      return run_decomposed_or_not(opt, global, ranks);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception& e) {
+      mpi.abort(e);
+    }
+  }
+#else
   // N copies of one run would each compute the whole scene and write the same files over each other.
-  if (const int ranks = launched_ranks(); ranks > 1) {
-    throw InputError(fmt::format("pavetwin simulate was started as one of {} MPI ranks, but it does not split a scene over ranks "
-                                 "yet (the engine's domain decomposition is in docs/mpi.md); run it as one process, "
-                                 "with --threads for the cores",
+  if (ranks > 1) {
+    throw InputError(fmt::format("pavetwin simulate was started as one of {} MPI ranks, but this build has no MPI; build with "
+                                 "-DPAVETWIN_MPI=ON (bash scripts/build.sh -DPAVETWIN_MPI=ON, docs/mpi.md), or run it as one "
+                                 "process with --threads for the cores",
                                  ranks));
   }
+#endif
+  return run_decomposed_or_not(opt, global, 1);
+}
+
+namespace {
+
+// The run on this process, as one of `ranks` MPI ranks (1: the scene's System here).
+int run_decomposed_or_not(const SimulateOptions& opt, const GlobalOptions& global, int ranks) {
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const auto doc = config::Document::load(opt.scene);
   dem::SceneOverrides overrides;
@@ -120,11 +175,19 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   ro.progress = !global.quiet;
   ro.output_folder = opt.out;
   ro.max_steps = opt.max_steps;
+#ifdef PAVETWIN_MPI
+  if (ranks > 1) ro.engine = [](const dem::Scene& sc) { return dem::make_domain_engine(MPI_COMM_WORLD, sc); };
+#endif
   const dem::CriticalStep crit = dem::critical_time_step(scene.particles, scene.model, scene.walls, scene.clumps);
   spdlog::info("scene '{}': {} particles, {} walls, time step {:.4g} s ({:.3g} of the critical {:.4g} s: {})", scene.name,
                scene.particles.size(), scene.walls.size(), scene.options.dt_s, scene.options.dt_s / crit.dt_s, crit.dt_s,
                crit.limited_by);
   const dem::RunSummary s = dem::run_scene(scene, doc, ro);
+  int rank = 0;
+#ifdef PAVETWIN_MPI
+  if (ranks > 1) MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+#endif
+  if (rank != 0) return 0;  // rank 0 writes the summary
   nlohmann::json j;
   j["scene"] = scene.name;
   j["scene_file"] = opt.scene;
@@ -141,7 +204,8 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   const auto& m = s.memory;
   j["memory_bytes"] = {{"particles", m.particles},   {"coats", m.coats}, {"clumps", m.clumps}, {"neighbour_list", m.neighbour_list},
                        {"pair_forces", m.pair_forces}, {"tangential_history", m.tangential_history}, {"bonds", m.bonds}, {"total", m.total()}};
-  j["threads"] = omp_get_max_threads();
+  j["threads"] = omp_get_max_threads();  // per rank
+  j["ranks"] = ranks;
   j["resumed"] = s.resumed;
   if (scene.temperature_K) j["temperature_C"] = *scene.temperature_K - 273.15;
   if (const auto mortar = mortar_summary(scene); !mortar.is_null()) j["mortar"] = mortar;
@@ -186,10 +250,12 @@ int run_simulate(const SimulateOptions& opt, const GlobalOptions& global) {
   }
   for (const auto& st : s.stages) j["stages"].push_back({{"name", st.name}, {"end_time_s", st.end_time_s}, {"settled", st.settled}});
   write_file_atomically(s.folder / "summary.json", j.dump(2) + "\n");
-  spdlog::info("{} steps in {:.2f} s: {:.3g} particle-steps/s on {} threads; outputs in {}", s.steps, s.loop_wall_s,
-               s.particle_steps_per_s, omp_get_max_threads(), s.folder.string());
+  spdlog::info("{} steps in {:.2f} s: {:.3g} particle-steps/s on {} rank(s) of {} thread(s); outputs in {}", s.steps, s.loop_wall_s,
+               s.particle_steps_per_s, ranks, omp_get_max_threads(), s.folder.string());
   return 0;
 }
+
+}  // namespace
 
 void add_simulate_command(CLI::App& app, const GlobalOptions& global, Outcome& outcome) {
   auto opt = std::make_shared<SimulateOptions>();

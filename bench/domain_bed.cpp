@@ -38,10 +38,8 @@ int main(int argc, char** argv) {
     const long long warmup = argc > 3 ? std::atoll(argv[3]) : 200;
     std::unique_ptr<dem::Domain> from;
     if (argc > 4) {
-      dem::Domain one(MPI_COMM_SELF, scene.model, scene.particles, scene.walls, scene.options);
-      dem::RunProgress progress;
-      dem::read_checkpoint(argv[4], one.system(), progress);
-      from = dem::Domain::restore(MPI_COMM_WORLD, scene.model, one.save_state(), scene.walls, scene.options, argv[4]);
+      const dem::Checkpoint c = dem::read_checkpoint(argv[4]);
+      from = dem::Domain::restore(MPI_COMM_WORLD, scene.model, scene.particles, c.state, c.portable, scene.walls, scene.options, argv[4]);
     } else {
       from = std::make_unique<dem::Domain>(MPI_COMM_WORLD, scene.model, scene.particles, scene.walls, scene.options);
     }

@@ -20,10 +20,12 @@ add_library(twin_dem
   speedup.cpp
   simulation.cpp
   particles.cpp
+  portable_state.cpp
   roller.cpp
   system.cpp
   system_bonds.cpp
   system_domain.cpp
+  system_engine.cpp
   system_forces.cpp
   system_rebuild.cpp
   system_state.cpp
@@ -40,7 +42,7 @@ target_link_libraries(twin_dem PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json $
 
 if(PAVETWIN_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  add_library(twin_dem_mpi domain.cpp)
+  add_library(twin_dem_mpi domain.cpp domain_engine.cpp)
   pavetwin_target(twin_dem_mpi)
   target_link_libraries(twin_dem_mpi PUBLIC twin_dem MPI::MPI_CXX PRIVATE fmt::fmt)
 endif()

@@ -16,9 +16,10 @@
 
 namespace pavetwin::dem {
 
-// Types stored by their bytes: trivially copyable ones, and Eigen's Vector3d (three packed doubles).
+// Types stored by their bytes: trivially copyable ones, and Eigen's Vector3d (three packed doubles);
+// not a string_view (trivially copyable, but its bytes are a pointer: it is stored as a string).
 template <class T>
-concept RawBytes = std::is_trivially_copyable_v<T> || std::is_same_v<T, Vec3>;
+concept RawBytes = (std::is_trivially_copyable_v<T> && !std::is_same_v<T, std::string_view>) || std::is_same_v<T, Vec3>;
 static_assert(sizeof(Vec3) == 3 * sizeof(double));
 
 class BinaryWriter {
@@ -32,7 +33,7 @@ class BinaryWriter {
     put<std::uint64_t>(v.size());
     out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
-  void put(const std::string& s) {
+  void put(std::string_view s) {
     put<std::uint64_t>(s.size());
     out_.append(s);
   }

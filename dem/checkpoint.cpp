@@ -14,7 +14,8 @@ namespace pavetwin::dem {
 namespace {
 
 constexpr char kMagic[4] = {'P', 'T', 'C', 'K'};
-constexpr std::uint32_t kVersion = 2;
+// Version 2: progress, System state, device. Version 3 adds the portable flag before the state.
+constexpr std::uint32_t kVersion = 3;
 
 std::uint32_t crc(std::string_view bytes) {
   uLong c = crc32(0L, Z_NULL, 0);
@@ -29,12 +30,12 @@ std::uint32_t crc(std::string_view bytes) {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& file, const System& s, const RunProgress& progress,
-                      const std::string& device) {
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   BinaryWriter payload;
-  payload.put(progress);
-  payload.put(s.save_state());
-  payload.put(device);
+  payload.put(c.progress);
+  payload.put(c.portable);
+  payload.put(c.state);
+  payload.put(c.device);
   BinaryWriter head;
   head.put(kMagic);
   head.put(kVersion);
@@ -43,13 +44,14 @@ void write_checkpoint(const std::filesystem::path& file, const System& s, const 
   write_file_atomically(file, head.bytes() + payload.bytes());
 }
 
-std::string read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& progress) {
+Checkpoint read_checkpoint(const std::filesystem::path& file) {
   const std::string bytes = read_file(file);
   const std::string name = file.string();
   BinaryReader head(bytes, name);
   const auto magic = head.get<std::array<char, 4>>();
   if (std::memcmp(magic.data(), kMagic, 4) != 0) throw InputError(fmt::format("{}: not a pavetwin checkpoint", name));
-  if (head.get<std::uint32_t>() != kVersion) throw InputError(fmt::format("{}: checkpoint of another format version", name));
+  const auto version = head.get<std::uint32_t>();
+  if (version != kVersion && version != 2) throw InputError(fmt::format("{}: checkpoint of another format version", name));
   const auto length = head.get<std::uint64_t>();
   const auto sum = head.get<std::uint32_t>();
   const std::size_t header = 4 + 4 + 8 + 4;
@@ -60,12 +62,13 @@ std::string read_checkpoint(const std::filesystem::path& file, System& s, RunPro
   const std::string_view payload(bytes.data() + header, length);
   if (crc(payload) != sum) throw InputError(fmt::format("{}: checkpoint is corrupt (checksum mismatch); delete it to start over", name));
   BinaryReader r(payload, name);
-  progress = r.get<RunProgress>();
-  const std::string state = r.get_string();
-  s.restore_state(state, name);
-  std::string device = r.get_string();
+  Checkpoint c;
+  c.progress = r.get<RunProgress>();
+  if (version >= 3) c.portable = r.get<bool>();
+  c.state = r.get_string();
+  c.device = r.get_string();
   if (!r.done()) throw InputError(fmt::format("{}: checkpoint has trailing bytes; it is not one of this build", name));
-  return device;
+  return c;
 }
 
 }  // namespace pavetwin::dem

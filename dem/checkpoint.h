@@ -1,6 +1,7 @@
-// Checkpoints of a run: the System's full state plus where the run stands in its stages, written
+// Checkpoints of a run: the engine's full state plus where the run stands in its stages, written
 // atomically (temporary file, fsync, rename) with a CRC-32 of the payload, so a killed run resumes
-// from its last checkpoint and continues bit for bit (same build, same thread count).
+// from its last checkpoint and continues bit for bit (same build, same thread count; a portable
+// state of a decomposed run continues to rounding, on any rank count).
 #pragma once
 
 #include <cstdint>
@@ -21,11 +22,18 @@ struct RunProgress {
   double next_checkpoint_s = 0.0;
 };
 
-// `device`: the compaction device's recorder state (gyrations, passes), opaque here.
-void write_checkpoint(const std::filesystem::path& file, const System& s, const RunProgress& progress,
-                      const std::string& device = {});
-// Restores `s` and `progress` and returns the device state; throws InputError when the file is
-// corrupt (checksum), of another scene or of another version.
-std::string read_checkpoint(const std::filesystem::path& file, System& s, RunProgress& progress);
+// What a checkpoint holds: where the run stands, the engine's state (System::save_state, or with
+// `portable` a dem/portable_state.h state that any rank count reads) and the compaction device's
+// recorder state (gyrations, passes), opaque here.
+struct Checkpoint {
+  RunProgress progress;
+  std::string state;
+  bool portable = false;
+  std::string device;
+};
+
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c);
+// Throws InputError when the file is corrupt (checksum), truncated or of another format version.
+Checkpoint read_checkpoint(const std::filesystem::path& file);
 
 }  // namespace pavetwin::dem

@@ -55,12 +55,7 @@ std::vector<double> quantile_cuts(std::vector<double>& c, int ranks) {
 
 Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options)
     : comm_(comm), rank_(comm_rank(comm)), ranks_(comm_size(comm)) {
-  layout_.core = !all.core_radius.empty();
-  layout_.weight_mass = !all.weight_mass.empty();
-  layout_.load = !all.load.empty();
-  layout_.walls = walls.size();
-  layout_.wall_shear = !walls.empty() && model.any_tangential();
-  layout_.wall_bonds = !walls.empty() && System::bonds_to_walls(model, all.material, walls);
+  layout_ = ParticleLayout::of(model, all, walls);
   if (ranks_ == 1) {
     options.halo = nullptr;
     system_ = std::make_unique<System>(std::move(model), all, std::move(walls), std::move(options));
@@ -112,40 +107,6 @@ bool Domain::in_ghost_region(double c, int q) const {
   const double lo = q == 0 ? -std::numeric_limits<double>::infinity() : cuts_[static_cast<std::size_t>(q) - 1];
   const double hi = q == ranks_ - 1 ? std::numeric_limits<double>::infinity() : cuts_[static_cast<std::size_t>(q)];
   return c >= lo - ghost_width_m_ && c < hi + ghost_width_m_;
-}
-
-void Domain::pack(BinaryWriter& w, const Particles& p, std::size_t i, const Layout& layout) {
-  w.put(p.x[i]);
-  w.put(p.v[i]);
-  w.put(p.omega[i]);
-  w.put(p.force[i]);
-  w.put(p.torque[i]);
-  w.put(p.radius[i]);
-  w.put(p.mass[i]);
-  w.put(p.inv_mass[i]);
-  w.put(p.inv_inertia[i]);
-  w.put(p.material[i]);
-  w.put(p.id[i]);
-  if (layout.core) w.put(p.core_radius[i]);
-  if (layout.weight_mass) w.put(p.weight_mass[i]);
-  if (layout.load) w.put(p.load[i]);
-}
-
-void Domain::unpack(BinaryReader& r, Particles& p, const Layout& layout) {
-  p.x.push_back(r.get<Vec3>());
-  p.v.push_back(r.get<Vec3>());
-  p.omega.push_back(r.get<Vec3>());
-  p.force.push_back(r.get<Vec3>());
-  p.torque.push_back(r.get<Vec3>());
-  p.radius.push_back(r.get<double>());
-  p.mass.push_back(r.get<double>());
-  p.inv_mass.push_back(r.get<double>());
-  p.inv_inertia.push_back(r.get<double>());
-  p.material.push_back(r.get<std::uint16_t>());
-  p.id.push_back(r.get<std::int64_t>());
-  if (layout.core) p.core_radius.push_back(r.get<double>());
-  if (layout.weight_mass) p.weight_mass.push_back(r.get<double>());
-  if (layout.load) p.load.push_back(r.get<std::int32_t>());
 }
 
 void Domain::exchange(std::vector<std::string_view>& from) {
@@ -402,15 +363,6 @@ std::string gather_bytes(MPI_Comm comm, const std::string& mine, bool all) {
   return bytes;
 }
 
-// The particles of `p` in the order of their stable ids.
-std::vector<std::uint32_t> by_id(const Particles& p) {
-  std::vector<std::uint32_t> order(p.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
-  return order;
-}
-
-constexpr std::uint32_t kDomainStateVersion = 1;
 
 }  // namespace
 
@@ -428,127 +380,34 @@ Particles Domain::gather() const {
 
 // What a checkpoint holds beyond the bed: the clock, the walls, the wall rows by particle and the
 // pair histories.
-struct Domain::Restart {
-  double time_s = 0.0;
-  long long step = 0;
-  std::vector<Wall> walls;
-  Particles particles;                 // sorted by id
-  std::vector<Vec3> wall_shear;        // rows of layout.walls per particle, in that order
-  std::vector<BondState> wall_bonds;
-  std::vector<System::PairHistory> histories;
-};
-
 std::string Domain::save_state() const {
   const System& s = *system_;
-  const Particles& p = s.particles();
   BinaryWriter parts, pairs;
-  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
-    pack(parts, p, i);
-    for (const Vec3& v : s.wall_shear_of(i)) parts.put(v);
-    for (const BondState& b : s.wall_bonds_of(i)) put_bond(parts, b);
-  }
-  std::vector<System::PairHistory> histories;
-  s.export_history(histories);
-  for (const System::PairHistory& h : histories) {
-    pairs.put(h.first);
-    pairs.put(h.second);
-    pairs.put(h.shear);
-    put_bond(pairs, h.bond);
-  }
+  put_own_particles(s, layout_, parts);
+  put_pair_histories(s, pairs);
   const std::string all_parts = gather_bytes(comm_, parts.bytes(), false);
   const std::string all_pairs = gather_bytes(comm_, pairs.bytes(), false);
   if (rank_ != 0) return {};
-  BinaryWriter w;
-  w.put(kDomainStateVersion);
-  w.put(s.options().dt_s);
-  w.put(s.time_s());
-  w.put(s.step_count());
-  for (const bool f : {layout_.core, layout_.weight_mass, layout_.load, layout_.wall_shear, layout_.wall_bonds}) w.put(f);
-  w.put<std::uint64_t>(s.walls().size());
-  for (const Wall& wall : s.walls()) put_wall_state(w, wall);
-  w.put(all_parts);
-  w.put(all_pairs);
-  return w.bytes();
+  return portable_state(s, layout_, all_parts, all_pairs);
 }
 
 std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::string_view bytes, std::vector<Wall> walls,
                                         SystemOptions options, const std::string& name) {
-  BinaryReader r(bytes, name);
-  if (r.get<std::uint32_t>() != kDomainStateVersion) throw InputError(fmt::format("{}: a domain checkpoint of another version", name));
-  const double dt = r.get<double>();
-  Restart restart;
-  restart.time_s = r.get<double>();
-  restart.step = r.get<long long>();
-  Layout layout;
-  for (bool* f : {&layout.core, &layout.weight_mass, &layout.load, &layout.wall_shear, &layout.wall_bonds}) *f = r.get<bool>();
-  layout.walls = walls.size();
-  if (dt != options.dt_s || r.get<std::uint64_t>() != walls.size()) {
-    throw InputError(fmt::format("{}: checkpoint of another scene (time step {} s, or its walls); delete it or use the scene it "
-                                 "was written for",
-                                 name, dt));
-  }
-  for (Wall& wall : walls) get_wall_state(r, wall);
-  restart.walls = walls;
-  Particles unsorted;
-  std::vector<Vec3> shear;
-  std::vector<BondState> bonds;
-  {
-    const std::string parts = r.get_string();
-    BinaryReader pr(parts, name);
-    while (!pr.done()) {
-      unpack(pr, unsorted, layout);
-      for (std::size_t w = 0; w < layout.shear_rows(); ++w) shear.push_back(pr.get<Vec3>());
-      for (std::size_t w = 0; w < layout.bond_rows(); ++w) bonds.push_back(get_bond(pr));
-    }
-  }
-  const std::size_t ns = layout.shear_rows(), nb = layout.bond_rows();
-  for (const auto i : by_id(unsorted)) {
-    restart.particles.append(unsorted, i);
-    restart.wall_shear.insert(restart.wall_shear.end(), shear.begin() + i * ns, shear.begin() + (i + 1) * ns);
-    restart.wall_bonds.insert(restart.wall_bonds.end(), bonds.begin() + i * nb, bonds.begin() + (i + 1) * nb);
-  }
-  {
-    const std::string pairs = r.get_string();
-    BinaryReader hr(pairs, name);
-    while (!hr.done()) {
-      System::PairHistory h;
-      h.first = hr.get<std::int64_t>();
-      h.second = hr.get<std::int64_t>();
-      h.shear = hr.get<Vec3>();
-      h.bond = get_bond(hr);
-      restart.histories.push_back(h);
-    }
-  }
+  const PortableState state = read_portable_state(bytes, std::move(walls), options.dt_s, name);
   options.warn_overlaps = false;
-  auto domain = std::make_unique<Domain>(comm, std::move(model), restart.particles, std::move(walls), std::move(options));
-  domain->apply(restart);
+  auto domain = std::make_unique<Domain>(comm, std::move(model), state.particles, state.walls, std::move(options));
+  apply_portable_state(domain->system(), state);
   return domain;
 }
 
-void Domain::apply(const Restart& restart) {
-  // The System was built from the checkpoint's bed, its forces computed afresh; the checkpoint's
-  // forces, wall rows, histories and clock replace them, so the next step continues the saved one.
-  System& s = *system_;
-  const Particles& saved = restart.particles;
-  const std::size_t ns = layout_.shear_rows(), nb = layout_.bond_rows();
-  next_.clear();
-  next_shear_.clear();
-  next_bonds_.clear();
-  for (std::size_t i = 0; i < s.particles().size(); ++i) {
-    const auto at = std::lower_bound(saved.id.begin(), saved.id.end(), s.particles().id[i]);
-    const auto k = static_cast<std::size_t>(at - saved.id.begin());
-    next_.append(saved, k);
-    next_shear_.insert(next_shear_.end(), restart.wall_shear.begin() + k * ns, restart.wall_shear.begin() + (k + 1) * ns);
-    next_bonds_.insert(next_bonds_.end(), restart.wall_bonds.begin() + k * nb, restart.wall_bonds.begin() + (k + 1) * nb);
-  }
-  histories_ = restart.histories;
-  const std::size_t n = next_.size();
-  s.adopt(next_, s.owned_begin(), n - s.owned_end(), histories_, next_shear_, next_bonds_);
-  s.resume_at(restart.time_s, restart.step);
-  for (std::size_t w = 0; w < s.walls().size(); ++w) {
-    s.walls()[w].force = restart.walls[w].force;
-    s.walls()[w].torque = restart.walls[w].torque;
-  }
+std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, const ContactModel& model, const Particles& bed, std::string_view state,
+                                        bool portable, std::vector<Wall> walls, SystemOptions options, const std::string& name) {
+  if (portable) return restore(comm, model, state, std::move(walls), std::move(options), name);
+  SystemOptions one_options = options;
+  one_options.halo = nullptr;
+  System one(model, bed, walls, one_options);
+  one.restore_state(state, name);
+  return restore(comm, model, portable_state(one), std::move(walls), std::move(options), name);
 }
 
 long long Domain::handed_over() const {

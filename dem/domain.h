@@ -22,6 +22,7 @@
 #include <mpi.h>
 
 #include "dem/binary_io.h"
+#include "dem/portable_state.h"
 #include "dem/system.h"
 
 namespace pavetwin::dem {
@@ -43,14 +44,16 @@ class Domain final : public Halo {
   // Every rank's own particles, sorted by stable id, on every rank (collective).
   Particles gather() const;
   // A checkpoint that any rank count reads (collective; the bytes on rank 0, empty on the others):
-  // the clock, the walls' state, every particle with its wall histories and every pair history, by
-  // stable id. It holds no neighbour list: a resumed run builds its own, so it continues the same
-  // physics to rounding, not bit for bit (System::save_state is the bit-for-bit one-rank checkpoint).
+  // dem/portable_state.h, continued to rounding, not bit for bit.
   std::string save_state() const;
   // A domain from such bytes (every rank passes the same) with the scene's model, walls (their state
   // replaced by the checkpoint's) and options; InputError naming `name` for bytes of another scene.
   static std::unique_ptr<Domain> restore(MPI_Comm comm, ContactModel model, std::string_view bytes, std::vector<Wall> walls,
                                          SystemOptions options, const std::string& name);
+  // The same from a checkpoint's state of either form (dem/checkpoint.h): one process's
+  // System::save_state of the scene's bed `bed` is read into that System and made portable first.
+  static std::unique_ptr<Domain> restore(MPI_Comm comm, const ContactModel& model, const Particles& bed, std::string_view state,
+                                         bool portable, std::vector<Wall> walls, SystemOptions options, const std::string& name);
   // Own particles over all ranks (collective).
   std::size_t particle_count() const;
   // Particles handed from one rank to another so far, over all ranks (collective).
@@ -74,21 +77,8 @@ class Domain final : public Halo {
   int slab_of(double c) const;
   bool in_ghost_region(double c, int q) const;
   void recut(const System& s);
-  // Which optional particle properties and wall rows travel (the same on every rank: the scene's).
-  struct Layout {
-    bool core = false, weight_mass = false, load = false;
-    std::size_t walls = 0;
-    bool wall_shear = false, wall_bonds = false;
-    std::size_t shear_rows() const { return wall_shear ? walls : 0; }  // wall rows a particle carries
-    std::size_t bond_rows() const { return wall_bonds ? walls : 0; }
-  };
-  static void pack(BinaryWriter& w, const Particles& p, std::size_t i, const Layout& layout);
-  static void unpack(BinaryReader& r, Particles& p, const Layout& layout);
-  void pack(BinaryWriter& w, const Particles& p, std::size_t i) const { pack(w, p, i, layout_); }
-  void unpack(BinaryReader& r, Particles& p) const { unpack(r, p, layout_); }
-  // The restart's histories and states for the System just built from a checkpoint's bed.
-  struct Restart;
-  void apply(const Restart& restart);
+  void pack(BinaryWriter& w, const Particles& p, std::size_t i) const { pack_particle(w, p, i, layout_); }
+  void unpack(BinaryReader& r, Particles& p) const { unpack_particle(r, p, layout_); }
   // Sends each rank its writer's bytes; returns what each rank sent here, in rank order (recv_ holds them).
   void exchange(std::vector<std::string_view>& from);
 
@@ -97,7 +87,7 @@ class Domain final : public Halo {
   int axis_ = 0;
   double ghost_width_m_ = 0.0;
   std::vector<double> cuts_;  // ranks - 1 interior cuts along axis_ [m], ascending
-  Layout layout_;
+  ParticleLayout layout_;  // what a particle record holds
   double morton_cell_m_ = 0.0;
   long long handed_over_ = 0;  // by this rank
   Traffic traffic_;            // this rank's

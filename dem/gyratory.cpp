@@ -52,10 +52,11 @@ GyratorySpec read_gyratory(const config::Section& s, const std::vector<Wall>& wa
   return g;
 }
 
-GyrationRecorder::GyrationRecorder(GyratorySpec spec, std::filesystem::path file, std::string comment)
-    : spec_(spec), file_(std::move(file)), comment_(std::move(comment)) {}
+GyrationRecorder::GyrationRecorder(GyratorySpec spec, std::filesystem::path file, std::string comment, bool writes)
+    : spec_(spec), file_(std::move(file)), comment_(std::move(comment)), writes_(writes) {}
 
 void GyrationRecorder::write_table() const {
+  if (!writes_) return;
   std::string t = comment_ + "gyration,time [s],height [mm],mean_ram_pressure [kPa],air_void [%],temperature [C],escaped\n";
   for (const GyrationRow& r : rows_) {
     t += fmt::format("{},{:.6g},{:.4f},{:.3f},{:.3f},{},{}\n", r.gyration, r.time_s, r.height_m * 1e3, r.mean_pressure_Pa * 1e-3,
@@ -88,9 +89,9 @@ double GyrationRecorder::height_m(const System& s) const {
   return (s.walls()[spec_.ram].point - s.walls()[spec_.base].point).dot(spec_.up);
 }
 
-bool GyrationRecorder::after_step(const System& s, long max_gyrations, std::optional<double> stop_height_m,
-                                  double temperature_K) {
+bool GyrationRecorder::after_step(Engine& e, long max_gyrations, std::optional<double> stop_height_m, double temperature_K) {
   if (reached_) return true;
+  const System& s = e.system();
   const double dt = s.options().dt_s;
   const Wall& ram = s.walls()[spec_.ram];
   push_time_ += -ram.force.dot(ram.axis) * dt;
@@ -113,9 +114,9 @@ bool GyrationRecorder::after_step(const System& s, long max_gyrations, std::opti
   grid.cylinder_radius_m = r;
   grid.cylinder_x_m = base.x();
   grid.cylinder_y_m = base.y();
-  row.air_void = void_cells(s.particles(), grid).total_air_void();
+  const Particles& p = e.bed();
+  row.air_void = void_cells(p, grid).total_air_void();
   const Wall& ram_wall = s.walls()[spec_.ram];
-  const Particles& p = s.particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 rel = p.x[i] - mould.point;
     const double rho = (rel - rel.dot(mould.axis) * mould.axis).norm();

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "dem/engine.h"
 #include "dem/system.h"
 #include "dem/vec.h"
 
@@ -54,11 +55,13 @@ struct GyrationRow {
 // per gyration to `file` (CSV, `comment` lines first) and says when a stage is done. Its counters go into checkpoints.
 class GyrationRecorder {
  public:
-  GyrationRecorder(GyratorySpec spec, std::filesystem::path file, std::string comment);
+  // `writes`: this process writes the table (rank 0 of a decomposed run).
+  GyrationRecorder(GyratorySpec spec, std::filesystem::path file, std::string comment, bool writes = true);
   // At a gyrate stage's start (not again on resume): the mould gyrates, the ram holds the pressure.
   void start(System& s) const;
-  // After each step: true when the stage's gyrations are done or the stop height is reached.
-  bool after_step(const System& s, long max_gyrations, std::optional<double> stop_height_m, double temperature_K);
+  // After each step: true when the stage's gyrations are done or the stop height is reached. At a
+  // gyration's end it measures the whole bed (collective).
+  bool after_step(Engine& e, long max_gyrations, std::optional<double> stop_height_m, double temperature_K);
   void begin_stage();  // counts gyrations of the stage from here
   double height_m(const System& s) const;
   // The stop height was reached: later gyrate stages end at once.
@@ -73,6 +76,7 @@ class GyrationRecorder {
   GyratorySpec spec_;
   std::filesystem::path file_;
   std::string comment_;
+  bool writes_ = true;
   long done_ = 0;            // gyrations completed in the whole run
   long stage_first_ = 0;     // gyrations completed before this stage
   bool reached_ = false;

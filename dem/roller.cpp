@@ -55,16 +55,17 @@ RollerSpec read_roller(const config::Section& s, const std::vector<Wall>& walls,
   return r;
 }
 
-RollerRecorder::RollerRecorder(RollerSpec spec, std::filesystem::path folder, std::string comment)
-    : spec_(std::move(spec)), folder_(std::move(folder)), comment_(std::move(comment)) {}
+RollerRecorder::RollerRecorder(RollerSpec spec, std::filesystem::path folder, std::string comment, bool writes)
+    : spec_(std::move(spec)), folder_(std::move(folder)), comment_(std::move(comment)), writes_(writes) {}
 
-PassRow RollerRecorder::measure(const System& s, int pass, int direction, double temperature_K) const {
+PassRow RollerRecorder::measure(Engine& e, int pass, int direction, double temperature_K) const {
+  const System& s = e.system();
   PassRow row;
   row.pass = pass;
   row.direction = direction;
   row.temperature_K = temperature_K;
   row.drum_height_m = s.walls()[spec_.drum].point.dot(spec_.up);
-  if (tracked_id_ >= 0) row.tracked = s.particles().x[s.slot_of(tracked_id_)];
+  if (tracked_id_ >= 0) row.tracked = e.particle(tracked_id_).x;
   VoidGrid g;
   g.min = spec_.mat_min;
   g.max = spec_.mat_max;
@@ -72,17 +73,17 @@ PassRow RollerRecorder::measure(const System& s, int pass, int direction, double
   g.ny = static_cast<int>(spec_.sectors.size());
   g.nz = spec_.slices;
   g.voxel_m = spec_.voxel_m;
-  const VoidCells cells = void_cells(s.particles(), g);
+  const VoidCells cells = void_cells(e.bed(), g);
   row.air_void = cells.total_air_void();
   for (std::size_t c = 0; c < cells.solid_m3.size(); ++c) row.cell_air_void.push_back(cells.air_void(c));
   return row;
 }
 
-void RollerRecorder::place_drum_on_mat(System& s) const {
+void RollerRecorder::place_drum_on_mat(Engine& e) const {
   // Lower (or raise) the drum until its surface just meets the highest sphere under it, so the
   // first pass starts from rest on the loose mat instead of with a drop.
-  Wall& drum = s.walls()[spec_.drum];
-  const Particles& p = s.particles();
+  Wall& drum = e.system().walls()[spec_.drum];
+  const Particles& p = e.bed();
   for (int it = 0; it < 4; ++it) {
     double gap = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -96,10 +97,10 @@ void RollerRecorder::place_drum_on_mat(System& s) const {
   }
 }
 
-void RollerRecorder::start_pass(System& s, int direction, double temperature_K) {
+void RollerRecorder::start_pass(Engine& e, int direction, double temperature_K) {
   if (rows_.empty()) {
     if (spec_.track_point) {
-      const Particles& p = s.particles();
+      const Particles& p = e.bed();
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < p.size(); ++i) {
         const double d = (p.x[i] - *spec_.track_point).squaredNorm();
@@ -109,12 +110,12 @@ void RollerRecorder::start_pass(System& s, int direction, double temperature_K) 
         }
       }
     }
-    place_drum_on_mat(s);
-    rows_.push_back(measure(s, 0, 0, temperature_K));
+    place_drum_on_mat(e);
+    rows_.push_back(measure(e, 0, 0, temperature_K));
     write_tables();
   }
   direction_ = direction;
-  Wall& drum = s.walls()[spec_.drum];
+  Wall& drum = e.system().walls()[spec_.drum];
   const Vec3 v = (direction * spec_.speed_m_s) * Vec3::UnitX();
   const double vertical = drum.floating ? drum.velocity.dot(spec_.up) : 0.0;
   drum.velocity = v + vertical * spec_.up;
@@ -141,8 +142,8 @@ void RollerRecorder::after_step(const System& s) {
   }
 }
 
-void RollerRecorder::end_pass(const System& s, double temperature_K) {
-  PassRow row = measure(s, static_cast<int>(rows_.size()), direction_, temperature_K);
+void RollerRecorder::end_pass(Engine& e, double temperature_K) {
+  PassRow row = measure(e, static_cast<int>(rows_.size()), direction_, temperature_K);
   row.mean_contact_force_N = time_ > 0.0 ? force_time_ / time_ : 0.0;
   row.steady_contact_force_N = steady_time_ > 0.0 ? steady_force_time_ / steady_time_ : 0.0;
   rows_.push_back(row);
@@ -150,6 +151,7 @@ void RollerRecorder::end_pass(const System& s, double temperature_K) {
 }
 
 void RollerRecorder::write_tables() const {
+  if (!writes_) return;
   std::string passes = comment_ +
                        "pass,direction,temperature [C],mean_drum_contact_force [N],steady_drum_contact_force [N],drum_load [N],drum_centre_z [mm],"
                        "tracked_x [mm],tracked_y [mm],tracked_z [mm],air_void [%]\n";

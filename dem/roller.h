@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "dem/engine.h"
 #include "dem/system.h"
 #include "dem/vec.h"
 
@@ -57,26 +58,28 @@ struct PassRow {
 
 class RollerRecorder {
  public:
-  RollerRecorder(RollerSpec spec, std::filesystem::path folder, std::string comment);
+  // `writes`: this process writes the tables (rank 0 of a decomposed run).
+  RollerRecorder(RollerSpec spec, std::filesystem::path folder, std::string comment, bool writes = true);
   // At a pass stage's start (not again on resume). The first call also records pass 0 and places
-  // the drum on the mat (its surface touching the highest sphere under it).
-  void start_pass(System& s, int direction, double temperature_K);
+  // the drum on the mat (its surface touching the highest sphere under it). Collective.
+  void start_pass(Engine& e, int direction, double temperature_K);
   void after_step(const System& s);
-  // At the pass's end: measures and rewrites passes.csv and sector_voids.csv atomically.
-  void end_pass(const System& s, double temperature_K);
+  // At the pass's end: measures and rewrites passes.csv and sector_voids.csv atomically. Collective.
+  void end_pass(Engine& e, double temperature_K);
   const std::vector<PassRow>& rows() const { return rows_; }
   const RollerSpec& spec() const { return spec_; }
   std::string save() const;
   void restore(std::string_view bytes);
 
  private:
-  PassRow measure(const System& s, int pass, int direction, double temperature_K) const;
+  PassRow measure(Engine& e, int pass, int direction, double temperature_K) const;
   void write_tables() const;
-  void place_drum_on_mat(System& s) const;
+  void place_drum_on_mat(Engine& e) const;
 
   RollerSpec spec_;
   std::filesystem::path folder_;
   std::string comment_;
+  bool writes_ = true;
   std::int64_t tracked_id_ = -1;
   int direction_ = 0;
   double force_time_ = 0.0, time_ = 0.0;

@@ -15,7 +15,9 @@
 #include "common/cancel.h"
 #include "common/errors.h"
 #include "common/progress.h"
+#include "dem/binary_io.h"
 #include "dem/checkpoint.h"
+#include "dem/engine.h"
 #include "dem/insertion.h"
 #include "dem/time_step.h"
 #include "dem/vtk_output.h"
@@ -45,11 +47,14 @@ std::string history_header(const System& s, const OutputSettings& out) {
   return h + "\n";
 }
 
-std::string history_row(const System& s, const OutputSettings& out) {
+// A row of the history (collective: the energies, counts and tracked particles are the whole scene's).
+std::string history_row(Engine& engine, const OutputSettings& out) {
+  const System& s = engine.system();
   const auto& pair = out.pair;
-  const EnergyBalance e = s.energy();
+  const EnergyBalance e = engine.energy();
+  const Engine::Counts counts = engine.counts();
   std::string row = fmt::format("{},{:.9g},{:.9g},{:.9g},{},{}", s.step_count(), s.time_s(), e.kinetic, e.rotational,
-                                s.contact_count(), s.wall_contact_count());
+                                counts.contacts, counts.wall_contacts);
   if (s.options().track_energy) {
     row += fmt::format(",{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}", e.potential,
                        e.contact_elastic, e.bond_elastic, e.damping, e.friction, e.rolling, e.bond_viscosity, e.wall_work,
@@ -58,13 +63,12 @@ std::string history_row(const System& s, const OutputSettings& out) {
   if (pair.size() == 2) {
     const System::PairReading r = s.pair_reading(pair[0], pair[1]);
     row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}", r.normal_force_N, r.overlap_m, r.tangential_force_N,
-                       r.bending_moment_Nm, r.torsion_moment_Nm, s.bond_count());
+                       r.bending_moment_Nm, r.torsion_moment_Nm, counts.bonds);
   }
   for (const auto id : out.track) {
-    const std::size_t i = s.slot_of(id);
-    const auto& p = s.particles();
-    row += fmt::format(",{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}", p.x[i].x(), p.x[i].y(), p.x[i].z(),
-                       p.v[i].x(), p.v[i].y(), p.v[i].z(), p.omega[i].x(), p.omega[i].y(), p.omega[i].z());
+    const Engine::ParticleState p = engine.particle(id);
+    row += fmt::format(",{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}", p.x.x(), p.x.y(), p.x.z(), p.v.x(),
+                       p.v.y(), p.v.z(), p.omega.x(), p.omega.y(), p.omega.z());
   }
   for (const auto& w : s.walls()) {
     row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", w.point.x(), w.point.y(), w.point.z(), w.force.x(),
@@ -158,8 +162,8 @@ double max_density(const ContactModel& model) {
 // Inertial number of the device's loading (dem/speedup.h): the gyratory's shear rate is the tilt
 // times the gyration rate under the ram pressure; the roller's is the drum's rotation rate under
 // its load spread over the drum's width and a contact arc of a tenth of its radius (an estimate).
-double device_inertial_number(const Scene& scene, const System& sys) {
-  const double d = mean_diameter_m(sys.particles());
+double device_inertial_number(const Scene& scene, const System& sys, const Particles& bed) {
+  const double d = mean_diameter_m(bed);
   const double rho = max_density(sys.model());
   if (scene.gyratory) {
     return inertial_number(scene.gyratory->tilt_rad * scene.gyratory->rate_rad_s, d, rho, scene.gyratory->pressure_Pa);
@@ -179,15 +183,20 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   RunSummary summary;
   summary.folder = options.output_folder.empty() ? scene.output.folder : options.output_folder;
   const auto& folder = summary.folder;
-  std::filesystem::create_directories(folder);
-  doc.write_resolved(folder / (scene.name + ".resolved.yaml"));
-
-  System sys(scene.model, scene.particles, scene.walls, scene.options, scene.clumps);
-  const CriticalStep crit = critical_time_step(sys.particles(), sys.model(), sys.walls(), sys.clumps());
+  std::unique_ptr<Engine> engine = options.engine ? options.engine(scene) : make_system_engine(scene);
+  const bool root = engine->root();
+  if (root) {
+    std::filesystem::create_directories(folder);
+    doc.write_resolved(folder / (scene.name + ".resolved.yaml"));
+  }
+  {
+    const System& sys = engine->system();
+    const CriticalStep crit = critical_time_step(engine->bed(), sys.model(), sys.walls(), sys.clumps());
+    summary.critical_dt_s = crit.dt_s;
+    summary.critical_limited_by = crit.limited_by;
+  }
   summary.dt_s = scene.options.dt_s;
-  summary.critical_dt_s = crit.dt_s;
-  summary.critical_limited_by = crit.limited_by;
-  summary.particles = sys.particles().size();
+  summary.particles = scene.particles.size();
   const double dt = scene.options.dt_s;
 
   // The compaction device's recorder, when the scene has one.
@@ -195,12 +204,12 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
                                           scene.temperature_extrapolated ? "; mortar constants EXTRAPOLATED outside their table" : "");
   std::optional<GyrationRecorder> gyratory;
   std::optional<RollerRecorder> roller;
-  if (scene.gyratory) gyratory.emplace(*scene.gyratory, folder / "gyrations.csv", comment);
-  if (scene.roller) roller.emplace(*scene.roller, folder, comment);
+  if (scene.gyratory) gyratory.emplace(*scene.gyratory, folder / "gyrations.csv", comment, root);
+  if (scene.roller) roller.emplace(*scene.roller, folder, comment, root);
   auto device_state = [&] { return gyratory ? gyratory->save() : roller ? roller->save() : std::string(); };
   if (scene.gyratory || scene.roller) {
-    summary.inertial_number = device_inertial_number(scene, sys);
-    if (summary.inertial_number > kQuasiStaticInertialNumber) {
+    summary.inertial_number = device_inertial_number(scene, engine->system(), engine->bed());
+    if (root && summary.inertial_number > kQuasiStaticInertialNumber) {
       spdlog::warn("inertial number {:.2g} > {:g}: the loading is no longer quasi-static ({}); lower the time compression "
                    "or the density scale",
                    summary.inertial_number, kQuasiStaticInertialNumber, scene.speedup.describe());
@@ -211,42 +220,80 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   const auto history = folder / "history.csv";
   PvdSeries pvd(folder / "particles.pvd");
   RunProgress progress;
-  if (options.resume && std::filesystem::exists(checkpoint)) {
-    const std::string device = read_checkpoint(checkpoint, sys, progress);
+  // Whether to resume is the root's finding (only it reads the folder); the checkpoint's bytes travel from it.
+  std::string found(root && options.resume && std::filesystem::exists(checkpoint) ? 1 : 0, 'y');
+  engine->share(found);
+  if (!found.empty()) {
+    Checkpoint c;
+    std::string bytes;
+    if (root) {
+      c = read_checkpoint(checkpoint);
+      BinaryWriter w;
+      w.put(c.progress);
+      w.put(c.portable);
+      w.put(c.state);
+      w.put(c.device);
+      bytes = w.bytes();
+    }
+    engine->share(bytes);
+    if (!root) {
+      BinaryReader r(bytes, checkpoint.string());
+      c.progress = r.get<RunProgress>();
+      c.portable = r.get<bool>();
+      c.state = r.get_string();
+      c.device = r.get_string();
+    }
+    engine->restore_state(c.state, c.portable, checkpoint.string());
+    progress = c.progress;
     if (gyratory) {
-      gyratory->restore(device);
+      gyratory->restore(c.device);
       gyratory->write_table();
     }
-    if (roller) roller->restore(device);
+    if (roller) roller->restore(c.device);
+    System& sys = engine->system();
     reattach_paths(sys, scene, progress.stage);
-    pvd.load();
-    pvd.truncate_after(sys.time_s());
-    trim_history(history, sys.step_count());
+    if (root) {
+      pvd.load();
+      pvd.truncate_after(sys.time_s());
+      trim_history(history, sys.step_count());
+    }
     summary.resumed = true;
-    spdlog::info("resumed from {} at t = {:.6g} s (step {})", checkpoint.string(), sys.time_s(), sys.step_count());
+    if (root) spdlog::info("resumed from {} at t = {:.6g} s (step {})", checkpoint.string(), sys.time_s(), sys.step_count());
   } else {
-    write_file_atomically(history, history_header(sys, scene.output) + history_row(sys, scene.output));
+    const std::string row = history_row(*engine, scene.output);
+    if (root) write_file_atomically(history, history_header(engine->system(), scene.output) + row);
     const auto snap = folder / fmt::format("particles_{:05}.vtp", progress.snapshots++);
-    write_particles_vtp(snap, sys, scene.output.contacts);
-    pvd.add(sys.time_s(), snap);
+    engine->snapshot(snap, scene.output.contacts);
+    if (root) pvd.add(engine->system().time_s(), snap);
     progress.next_snapshot_s = scene.output.snapshot_every_s;
     progress.next_history_s = scene.output.history_every_s;
     progress.next_checkpoint_s = scene.output.checkpoint_every_s;
     if (gyratory) gyratory->write_table();
   }
-  std::ofstream history_out(history, std::ios::app);
+  System& sys = engine->system();  // after a restore, which may build it afresh
+  std::ofstream history_out;
+  if (root) history_out.open(history, std::ios::app);
+  auto history_line = [&] {
+    const std::string row = history_row(*engine, scene.output);
+    if (root) history_out << row;
+  };
 
   const long long first_step = sys.step_count();
   const auto t0 = std::chrono::steady_clock::now();
   auto snapshot = [&] {
     const auto snap = folder / fmt::format("particles_{:05}.vtp", progress.snapshots++);
-    write_particles_vtp(snap, sys, scene.output.contacts);
-    pvd.add(sys.time_s(), snap);
+    engine->snapshot(snap, scene.output.contacts);
+    if (root) pvd.add(sys.time_s(), snap);
   };
   auto save = [&] {
+    Checkpoint c;
+    c.state = engine->save_state(c.portable);
+    if (!root) return;
     history_out.flush();
     pvd.flush();
-    write_checkpoint(checkpoint, sys, progress, device_state());
+    c.progress = progress;
+    c.device = device_state();
+    write_checkpoint(checkpoint, c);
   };
   bool stopped = false;
   for (; progress.stage < scene.stages.size() && !stopped; ++progress.stage, progress.stage_started = false) {
@@ -255,8 +302,8 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     // On resume the temperature of the stage (or the last stage before it that set one) is set again.
     if (stage.temperature_K || (summary.resumed && scene.mortar_table && temperature_K != scene.temperature_K.value_or(0.0))) {
       const auto at = scene.mortar_table->at(temperature_K, scene.extrapolation);
-      if (at.extrapolated) spdlog::warn("stage '{}': {:.1f} C is outside the mortar table; its constants are extrapolated",
-                                        stage.name, temperature_K - 273.15);
+      if (root && at.extrapolated) spdlog::warn("stage '{}': {:.1f} C is outside the mortar table; its constants are extrapolated",
+                                                stage.name, temperature_K - 273.15);
       sys.set_mortar(scene.speedup.compress(at.burgers), temperature_K);
     }
     if (!progress.stage_started) {
@@ -265,24 +312,24 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
         gyratory->start(sys);
         gyratory->begin_stage();
       }
-      if (stage.pass != 0) roller->start_pass(sys, stage.pass, temperature_K);
+      if (stage.pass != 0) roller->start_pass(*engine, stage.pass, temperature_K);
       progress.stage_started = true;
       progress.stage_start_s = sys.time_s();
     }
     const double length = stage.settle ? stage.settle->max_time_s : stage.duration_s;
     const auto stage_steps = static_cast<long long>(std::llround(length / dt));
     const long long start_step = static_cast<long long>(std::llround(progress.stage_start_s / dt));
-    Progress bar(fmt::format("{}: {}", scene.name, stage.name), static_cast<double>(stage_steps), "steps", options.progress);
+    Progress bar(fmt::format("{}: {}", scene.name, stage.name), static_cast<double>(stage_steps), "steps", options.progress && root);
     StageResult result{stage.name, 0.0, false};
     while (sys.step_count() - start_step < stage_steps) {
       sys.step();
       // The device sees every step before any checkpoint of it, so a resumed run sums the same.
-      if (stage.gyrations > 0 && gyratory->after_step(sys, stage.gyrations, stage.stop_height_m, temperature_K)) break;
+      if (stage.gyrations > 0 && gyratory->after_step(*engine, stage.gyrations, stage.stop_height_m, temperature_K)) break;
       if (stage.pass != 0) roller->after_step(sys);
       const long long taken = sys.step_count() - start_step;
       const bool every_100 = sys.step_count() % 100 == 0;
       if (scene.output.history_every_s > 0 ? sys.time_s() >= progress.next_history_s - 0.5 * dt : every_100) {
-        history_out << history_row(sys, scene.output);
+        history_line();
         progress.next_history_s += scene.output.history_every_s;
       }
       if (scene.output.snapshot_every_s > 0 && sys.time_s() >= progress.next_snapshot_s - 0.5 * dt) {
@@ -295,11 +342,11 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
       }
       if (every_100) bar.update(static_cast<double>(taken));
       if (stage.settle && taken % stage.settle->check_every == 0 && static_cast<double>(taken) * dt >= stage.settle->min_time_s &&
-          kinetic_ratio(sys) < stage.settle->kinetic_ratio) {
+          engine->kinetic_ratio() < stage.settle->kinetic_ratio) {
         result.settled = true;
         break;
       }
-      if (every_100 && cancel_requested()) {
+      if (every_100 && engine->any(cancel_requested())) {
         save();
         throw Cancelled(fmt::format("stopped at t = {:.6g} s; checkpoint {}; continue with --resume", sys.time_s(),
                                     checkpoint.string()));
@@ -312,13 +359,14 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     bar.finish();
     if (stopped) break;
     if (stage.settle && !result.settled) {
-      spdlog::warn("stage '{}' did not settle within {} s (kinetic ratio {:.3g} > {:.3g})", stage.name, length,
-                   kinetic_ratio(sys), stage.settle->kinetic_ratio);
+      const double ratio = engine->kinetic_ratio();
+      if (root) spdlog::warn("stage '{}' did not settle within {} s (kinetic ratio {:.3g} > {:.3g})", stage.name, length, ratio,
+                             stage.settle->kinetic_ratio);
     }
-    if (stage.pass != 0) roller->end_pass(sys, temperature_K);
+    if (stage.pass != 0) roller->end_pass(*engine, temperature_K);
     result.end_time_s = sys.time_s();
     summary.stages.push_back(result);
-    spdlog::info("stage '{}' done at t = {:.6g} s", stage.name, sys.time_s());
+    if (root) spdlog::info("stage '{}' done at t = {:.6g} s", stage.name, sys.time_s());
   }
   summary.loop_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.steps = sys.step_count() - first_step;
@@ -336,25 +384,28 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     summary.sample_top_m = sys.walls()[g.ram].point.dot(g.up);
   }
   if (roller) summary.passes = roller->rows();
-  summary.memory = sys.memory();
+  summary.memory = engine->memory();
   summary.particle_steps_per_s =
       summary.loop_wall_s > 0 ? static_cast<double>(summary.steps) * static_cast<double>(summary.particles) / summary.loop_wall_s : 0.0;
   if (stopped) {
     // Where a killed run would be: the last checkpoint stays as it was written.
     return summary;
   }
-  history_out << history_row(sys, scene.output);
-  history_out.flush();
+  history_line();
+  if (root) history_out.flush();
   snapshot();
   // The final packing as a table (compare/ reads it): coats and aggregate cores, velocities and spins.
-  const Particles& p = sys.particles();
-  std::string packing = "id,x [m],y [m],z [m],radius [m],core_radius [m],clump,vx [m/s],vy [m/s],vz [m/s],wx [rad/s],wy [rad/s],wz [rad/s]\n";
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    packing += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n", p.id[i],
-                           p.x[i].x(), p.x[i].y(), p.x[i].z(), p.radius[i], p.core(i), p.clump.empty() ? -1 : p.clump[i],
-                           p.v[i].x(), p.v[i].y(), p.v[i].z(), p.omega[i].x(), p.omega[i].y(), p.omega[i].z());
+  const Particles& p = engine->bed();
+  if (root) {
+    std::string packing =
+        "id,x [m],y [m],z [m],radius [m],core_radius [m],clump,vx [m/s],vy [m/s],vz [m/s],wx [rad/s],wy [rad/s],wz [rad/s]\n";
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      packing += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g}\n", p.id[i],
+                             p.x[i].x(), p.x[i].y(), p.x[i].z(), p.radius[i], p.core(i), p.clump.empty() ? -1 : p.clump[i],
+                             p.v[i].x(), p.v[i].y(), p.v[i].z(), p.omega[i].x(), p.omega[i].y(), p.omega[i].z());
+    }
+    write_file_atomically(folder / "particles_final.csv", packing);
   }
-  write_file_atomically(folder / "particles_final.csv", packing);
   save();
   return summary;
 }

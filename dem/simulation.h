@@ -6,10 +6,13 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "common/config.h"
+#include "dem/engine.h"
 #include "dem/scene.h"
 
 namespace pavetwin::dem {
@@ -20,6 +23,9 @@ struct RunOptions {
   std::filesystem::path output_folder;  // empty: the scene's output folder
   // Stop after this many steps in total (tests of kill and resume); 0: no limit.
   long long max_steps = 0;
+  // The engine that runs the scene (dem/engine.h); empty: the scene's System in this process. Under
+  // MPI every rank calls run_scene with a decomposed one; the root writes the outputs.
+  std::function<std::unique_ptr<Engine>(const Scene&)> engine;
 };
 
 struct StageResult {

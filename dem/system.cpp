@@ -271,7 +271,12 @@ EnergyBalance System::energy() const {
 }
 
 std::size_t System::contact_count() const {
-  return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), Touch::yes));
+  // Under a domain decomposition a pair across ranks counts on the lower rank (bond_count's rule).
+  if (options_.halo == nullptr) return static_cast<std::size_t>(std::count(touching_.begin(), touching_.end(), Touch::yes));
+  const auto& first = neighbors_.first();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < touching_.size(); ++k) n += touching_[k] == Touch::yes && owns(first[k]);
+  return n;
 }
 
 std::size_t System::wall_contact_count() const {

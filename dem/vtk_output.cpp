@@ -35,7 +35,10 @@ vtkNew<vtkDoubleArray> vector_array(const char* name, const std::vector<Vec3>& v
 }  // namespace
 
 void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts) {
-  const Particles& p = s.particles();
+  write_particles_vtp(file, s.particles(), contacts ? &s.neighbors() : nullptr);
+}
+
+void write_particles_vtp(const std::filesystem::path& file, const Particles& p, const NeighborList* contacts) {
   vtkNew<vtkPolyData> poly;
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -75,7 +78,7 @@ void write_particles_vtp(const std::filesystem::path& file, const System& s, boo
     vtkNew<vtkCellArray> lines;
     vtkNew<vtkDoubleArray> gap;
     gap->SetName("overlap_m");
-    const auto& nl = s.neighbors();
+    const auto& nl = *contacts;
     for (std::size_t k = 0; k < nl.pair_count(); ++k) {
       const auto a = nl.first()[k], b = nl.second()[k];
       const double overlap = p.radius[a] + p.radius[b] - (p.x[a] - p.x[b]).norm();

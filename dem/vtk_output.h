@@ -12,6 +12,8 @@
 namespace pavetwin::dem {
 
 void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts);
+// The same of a particle set, with the touching pairs of `contacts` as lines when given.
+void write_particles_vtp(const std::filesystem::path& file, const Particles& p, const NeighborList* contacts = nullptr);
 
 // A time series of files for ParaView (.pvd), rewritten atomically after each snapshot.
 class PvdSeries {

@@ -48,6 +48,9 @@ target_compile_definitions(pavetwin_tests PRIVATE
   PAVETWIN_TEST_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   PAVETWIN_EXE="$<TARGET_FILE:pavetwin>")
 add_dependencies(pavetwin_tests pavetwin)
+if(PAVETWIN_MPI)
+  target_compile_definitions(pavetwin_tests PRIVATE PAVETWIN_EXE_HAS_MPI)
+endif()
 
 # ctest -j runs several multi-threaded tests on the same cores: OpenMP threads that spin while
 # they wait at a barrier then take the cores from each other (two thread tests side by side, with a

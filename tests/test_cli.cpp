@@ -122,12 +122,14 @@ TEST_CASE("cli: bad options and missing subcommand exit 1", "[cli]") {
   CHECK_THAT(r.output, Contains("/nonexistent"));
 }
 
-TEST_CASE("cli: simulate started as several MPI ranks refuses, instead of N copies writing the same files", "[cli]") {
+#ifndef PAVETWIN_EXE_HAS_MPI
+TEST_CASE("cli: simulate started as several MPI ranks without MPI refuses, instead of N copies writing the same files", "[cli]") {
   const std::string scene = std::string(PAVETWIN_TEST_DATA_DIR) + "/scenes/drop_box.yaml";
   const auto r = run_in_env("OMPI_COMM_WORLD_SIZE=2", "simulate " + scene + " --out " + (std::filesystem::temp_directory_path() / "pavetwin_cli_mpi").string());
   CHECK(r.code == 1);
-  CHECK_THAT(r.output, Contains("one of 2 MPI ranks") && Contains("docs/mpi.md"));
+  CHECK_THAT(r.output, Contains("one of 2 MPI ranks") && Contains("-DPAVETWIN_MPI=ON"));
 }
+#endif
 
 TEST_CASE("cli: tables writes the derived sizes", "[cli]") {
   const std::string out = "/tmp/pavetwin_test_cli_tables";

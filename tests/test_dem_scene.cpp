@@ -170,18 +170,17 @@ TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][check
   const Scene sc = read_scene(config::Document::parse(small_scene(), "scene.yaml"));
   System a(sc.model, sc.particles, sc.walls, sc.options);
   a.run(10);
-  write_checkpoint(dir / "c.bin", a, RunProgress{});
+  write_checkpoint(dir / "c.bin", Checkpoint{RunProgress{}, a.save_state(), false, {}});
   std::string bytes = read_file(dir / "c.bin");
   bytes[bytes.size() / 2] ^= 0x5a;
   write_file_atomically(dir / "bad.bin", bytes);
-  RunProgress p;
-  CHECK_THROWS_WITH(read_checkpoint(dir / "bad.bin", a, p), Contains("corrupt"));
+  CHECK_THROWS_WITH(read_checkpoint(dir / "bad.bin"), Contains("corrupt"));
   write_file_atomically(dir / "short.bin", bytes.substr(0, 100));
-  CHECK_THROWS_WITH(read_checkpoint(dir / "short.bin", a, p), Contains("truncated"));
+  CHECK_THROWS_WITH(read_checkpoint(dir / "short.bin"), Contains("truncated"));
   Scene other = sc;
   other.particles.add(Vec3(0.02, 0.02, 0.028), 0.001, 2650, 0);
   System b(other.model, other.particles, other.walls, other.options);
-  CHECK_THROWS_WITH(read_checkpoint(dir / "c.bin", b, p), Contains("another scene"));
+  CHECK_THROWS_WITH(b.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin"), Contains("another scene"));
 }
 
 TEST_CASE("scene: physics a scene does not declare holds no memory", "[dem][scene]") {

@@ -1,0 +1,149 @@
+// One rank's engine: the Domain's System, with the whole scene's measures gathered or summed.
+#include "dem/domain_engine.h"
+
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "common/errors.h"
+#include "dem/domain.h"
+#include "dem/scene.h"
+#include "dem/vtk_output.h"
+
+namespace pavetwin::dem {
+namespace {
+
+class DomainEngine final : public Engine {
+ public:
+  DomainEngine(MPI_Comm comm, const Scene& scene) : comm_(comm), scene_(scene) {
+    if (scene.output.contacts) {
+      throw InputError("output.contacts: the contact lines of snapshots are not written by a decomposed run yet; set it to false "
+                       "or run on one rank");
+    }
+    domain_ = std::make_unique<Domain>(comm, scene.model, scene.particles, scene.walls, scene.options);
+  }
+
+  System& system() override { return domain_->system(); }
+  bool root() const override { return domain_->rank() == 0; }
+  const Particles& bed() override {
+    bed_ = domain_->gather();
+    return bed_;
+  }
+  EnergyBalance energy() override {
+    const EnergyBalance mine = system().energy();
+    const std::vector<double> sum = sum_over_ranks({mine.kinetic, mine.rotational, mine.potential});
+    EnergyBalance e;
+    e.kinetic = sum[0];
+    e.rotational = sum[1];
+    e.potential = sum[2];
+    return e;
+  }
+  Counts counts() override {
+    const System& s = system();
+    const std::vector<double> sum = sum_over_ranks({static_cast<double>(s.contact_count()), static_cast<double>(s.wall_contact_count()),
+                                                    static_cast<double>(s.bond_count())});
+    return {static_cast<std::size_t>(sum[0]), static_cast<std::size_t>(sum[1]), static_cast<std::size_t>(sum[2])};
+  }
+  double kinetic_ratio() override {
+    // dem/insertion.cpp's kinetic_ratio over the whole bed: mean kinetic energy over the mean
+    // particle's weight times the mean diameter.
+    const System& s = system();
+    const Particles& p = s.particles();
+    double ke = 0.0, mass = 0.0, d = 0.0;
+    for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
+      ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
+      mass += p.mass[i];
+      d += 2.0 * p.radius[i];
+    }
+    const std::vector<double> sum = sum_over_ranks({ke, mass, d, static_cast<double>(s.owned_end() - s.owned_begin())});
+    const double n = sum[3];
+    if (n == 0.0) return 0.0;
+    const double g = std::max(s.options().gravity.norm(), 1e-12);
+    return (sum[0] / n) / ((sum[1] / n) * g * (sum[2] / n));
+  }
+  System::Memory memory() override {
+    const System::Memory m = system().memory();
+    const std::vector<double> sum =
+        sum_over_ranks({static_cast<double>(m.particles), static_cast<double>(m.coats), static_cast<double>(m.clumps),
+                        static_cast<double>(m.neighbour_list), static_cast<double>(m.pair_forces),
+                        static_cast<double>(m.tangential_history), static_cast<double>(m.bonds)});
+    System::Memory out;
+    std::size_t* fields[] = {&out.particles, &out.coats, &out.clumps, &out.neighbour_list, &out.pair_forces, &out.tangential_history,
+                             &out.bonds};
+    for (std::size_t k = 0; k < sum.size(); ++k) *fields[k] = static_cast<std::size_t>(sum[k]);
+    return out;
+  }
+  ParticleState particle(std::int64_t id) override {
+    // The owner's copy (ghosts are copies of it too, but only one rank owns it): nine numbers and a
+    // flag from every rank, the owner's taken.
+    const System& s = system();
+    const Particles& p = s.particles();
+    std::vector<double> mine(10, 0.0);
+    for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
+      if (p.id[i] != id) continue;
+      for (int k = 0; k < 3; ++k) {
+        mine[static_cast<std::size_t>(k)] = p.x[i][k];
+        mine[static_cast<std::size_t>(3 + k)] = p.v[i][k];
+        mine[static_cast<std::size_t>(6 + k)] = p.omega[i][k];
+      }
+      mine[9] = 1.0;
+    }
+    const std::vector<double> every = allgather(mine);
+    for (std::size_t q = 0; q < every.size() / 10; ++q) {
+      const double* at = every.data() + 10 * q;
+      if (at[9] == 1.0) return {Vec3(at[0], at[1], at[2]), Vec3(at[3], at[4], at[5]), Vec3(at[6], at[7], at[8])};
+    }
+    throw InputError(fmt::format("no particle with id {}", id));
+  }
+  bool any(bool flag) override { return domain_->any(flag ? 1u : 0u) != 0; }
+  void share(std::string& bytes) override {
+    unsigned long long n = bytes.size();
+    MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, comm_);
+    bytes.resize(n);
+    // In pieces below INT_MAX bytes (MPI counts are ints).
+    constexpr unsigned long long kPiece = 1ull << 30;
+    for (unsigned long long at = 0; at < n; at += kPiece) {
+      MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kPiece, n - at)), MPI_BYTE, 0, comm_);
+    }
+  }
+  void snapshot(const std::filesystem::path& file, bool) override {
+    const Particles& p = bed();
+    if (root()) write_particles_vtp(file, p);
+  }
+  std::string save_state(bool& portable) override {
+    portable = true;
+    return domain_->save_state();
+  }
+  void restore_state(std::string_view state, bool portable, const std::string& name) override {
+    domain_ = Domain::restore(comm_, scene_.model, scene_.particles, state, portable, scene_.walls, scene_.options, name);
+  }
+
+ private:
+  // Every rank's values, rank after rank, on every rank.
+  std::vector<double> allgather(const std::vector<double>& mine) const {
+    std::vector<double> every(mine.size() * static_cast<std::size_t>(domain_->ranks()));
+    MPI_Allgather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, every.data(), static_cast<int>(mine.size()), MPI_DOUBLE,
+                  comm_);
+    return every;
+  }
+  // Element-wise sums over the ranks, added in rank order: the same bytes on every rank.
+  std::vector<double> sum_over_ranks(const std::vector<double>& mine) const {
+    const std::vector<double> every = allgather(mine);
+    std::vector<double> sum(mine.size(), 0.0);
+    for (std::size_t q = 0; q < every.size() / mine.size(); ++q) {
+      for (std::size_t k = 0; k < mine.size(); ++k) sum[k] += every[q * mine.size() + k];
+    }
+    return sum;
+  }
+
+  MPI_Comm comm_;
+  const Scene& scene_;
+  std::unique_ptr<Domain> domain_;
+  Particles bed_;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> make_domain_engine(MPI_Comm comm, const Scene& scene) { return std::make_unique<DomainEngine>(comm, scene); }
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,195 @@
+// The portable state's records and its reading and writing (dem/portable_state.h).
+#include "dem/portable_state.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "common/errors.h"
+#include "dem/state_io.h"
+
+namespace pavetwin::dem {
+namespace {
+
+constexpr std::uint32_t kPortableStateVersion = 1;
+
+}  // namespace
+
+ParticleLayout ParticleLayout::of(const ContactModel& model, const Particles& p, const std::vector<Wall>& walls) {
+  ParticleLayout l;
+  l.core = !p.core_radius.empty();
+  l.weight_mass = !p.weight_mass.empty();
+  l.load = !p.load.empty();
+  l.walls = walls.size();
+  l.wall_shear = !walls.empty() && model.any_tangential();
+  l.wall_bonds = !walls.empty() && System::bonds_to_walls(model, p.material, walls);
+  return l;
+}
+
+void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const ParticleLayout& layout) {
+  w.put(p.x[i]);
+  w.put(p.v[i]);
+  w.put(p.omega[i]);
+  w.put(p.force[i]);
+  w.put(p.torque[i]);
+  w.put(p.radius[i]);
+  w.put(p.mass[i]);
+  w.put(p.inv_mass[i]);
+  w.put(p.inv_inertia[i]);
+  w.put(p.material[i]);
+  w.put(p.id[i]);
+  if (layout.core) w.put(p.core_radius[i]);
+  if (layout.weight_mass) w.put(p.weight_mass[i]);
+  if (layout.load) w.put(p.load[i]);
+}
+
+void unpack_particle(BinaryReader& r, Particles& p, const ParticleLayout& layout) {
+  p.x.push_back(r.get<Vec3>());
+  p.v.push_back(r.get<Vec3>());
+  p.omega.push_back(r.get<Vec3>());
+  p.force.push_back(r.get<Vec3>());
+  p.torque.push_back(r.get<Vec3>());
+  p.radius.push_back(r.get<double>());
+  p.mass.push_back(r.get<double>());
+  p.inv_mass.push_back(r.get<double>());
+  p.inv_inertia.push_back(r.get<double>());
+  p.material.push_back(r.get<std::uint16_t>());
+  p.id.push_back(r.get<std::int64_t>());
+  if (layout.core) p.core_radius.push_back(r.get<double>());
+  if (layout.weight_mass) p.weight_mass.push_back(r.get<double>());
+  if (layout.load) p.load.push_back(r.get<std::int32_t>());
+}
+
+std::vector<std::uint32_t> by_id(const Particles& p) {
+  std::vector<std::uint32_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  return order;
+}
+
+void put_own_particles(const System& s, const ParticleLayout& layout, BinaryWriter& parts) {
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
+    pack_particle(parts, s.particles(), i, layout);
+    for (const Vec3& v : s.wall_shear_of(i)) parts.put(v);
+    for (const BondState& b : s.wall_bonds_of(i)) put_bond(parts, b);
+  }
+}
+
+void put_pair_histories(const System& s, BinaryWriter& pairs) {
+  std::vector<System::PairHistory> histories;
+  s.export_history(histories);
+  for (const System::PairHistory& h : histories) {
+    pairs.put(h.first);
+    pairs.put(h.second);
+    pairs.put(h.shear);
+    put_bond(pairs, h.bond);
+  }
+}
+
+std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs) {
+  BinaryWriter w;
+  w.put(kPortableStateVersion);
+  w.put(s.options().dt_s);
+  w.put(s.time_s());
+  w.put(s.step_count());
+  for (const bool f : {layout.core, layout.weight_mass, layout.load, layout.wall_shear, layout.wall_bonds}) w.put(f);
+  w.put<std::uint64_t>(s.walls().size());
+  for (const Wall& wall : s.walls()) put_wall_state(w, wall);
+  w.put(parts);
+  w.put(pairs);
+  return w.bytes();
+}
+
+std::string portable_state(const System& s) {
+  if (s.particles().has_clumps()) {
+    throw InputError("a state with clumps has no portable form (the domain decomposition does not split clumps yet); resume "
+                     "this run as one process");
+  }
+  const ParticleLayout layout = ParticleLayout::of(s.model(), s.particles(), s.walls());
+  BinaryWriter parts, pairs;
+  put_own_particles(s, layout, parts);
+  put_pair_histories(s, pairs);
+  return portable_state(s, layout, parts.bytes(), pairs.bytes());
+}
+
+PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, const std::string& name) {
+  BinaryReader r(bytes, name);
+  if (r.get<std::uint32_t>() != kPortableStateVersion) {
+    throw InputError(fmt::format("{}: a portable checkpoint of another version; delete it to start over", name));
+  }
+  const double dt = r.get<double>();
+  PortableState st;
+  st.time_s = r.get<double>();
+  st.step = r.get<long long>();
+  ParticleLayout layout;
+  for (bool* f : {&layout.core, &layout.weight_mass, &layout.load, &layout.wall_shear, &layout.wall_bonds}) *f = r.get<bool>();
+  layout.walls = walls.size();
+  if (dt != dt_s || r.get<std::uint64_t>() != walls.size()) {
+    throw InputError(fmt::format("{}: checkpoint of another scene (time step {} s, or its walls); delete it or use the scene it "
+                                 "was written for",
+                                 name, dt));
+  }
+  for (Wall& wall : walls) get_wall_state(r, wall);
+  st.walls = std::move(walls);
+  Particles unsorted;
+  std::vector<Vec3> shear;
+  std::vector<BondState> bonds;
+  {
+    const std::string parts = r.get_string();
+    BinaryReader pr(parts, name);
+    while (!pr.done()) {
+      unpack_particle(pr, unsorted, layout);
+      for (std::size_t w = 0; w < layout.shear_rows(); ++w) shear.push_back(pr.get<Vec3>());
+      for (std::size_t w = 0; w < layout.bond_rows(); ++w) bonds.push_back(get_bond(pr));
+    }
+  }
+  const std::size_t ns = layout.shear_rows(), nb = layout.bond_rows();
+  for (const auto i : by_id(unsorted)) {
+    st.particles.append(unsorted, i);
+    st.wall_shear.insert(st.wall_shear.end(), shear.begin() + i * ns, shear.begin() + (i + 1) * ns);
+    st.wall_bonds.insert(st.wall_bonds.end(), bonds.begin() + i * nb, bonds.begin() + (i + 1) * nb);
+  }
+  {
+    const std::string pairs = r.get_string();
+    BinaryReader hr(pairs, name);
+    while (!hr.done()) {
+      System::PairHistory h;
+      h.first = hr.get<std::int64_t>();
+      h.second = hr.get<std::int64_t>();
+      h.shear = hr.get<Vec3>();
+      h.bond = get_bond(hr);
+      st.histories.push_back(h);
+    }
+  }
+  if (!r.done()) throw InputError(fmt::format("{}: a portable checkpoint with trailing bytes; delete it to start over", name));
+  return st;
+}
+
+void apply_portable_state(System& s, const PortableState& st) {
+  // The System was built from the saved bed, its forces computed afresh; the saved forces, wall rows,
+  // histories and clock replace them, so the next step continues the saved one.
+  const Particles& saved = st.particles;
+  const std::size_t ns = saved.size() > 0 ? st.wall_shear.size() / saved.size() : 0;
+  const std::size_t nb = saved.size() > 0 ? st.wall_bonds.size() / saved.size() : 0;
+  Particles next;
+  std::vector<Vec3> shear;
+  std::vector<BondState> bonds;
+  for (std::size_t i = 0; i < s.particles().size(); ++i) {
+    const auto at = std::lower_bound(saved.id.begin(), saved.id.end(), s.particles().id[i]);
+    const auto k = static_cast<std::size_t>(at - saved.id.begin());
+    next.append(saved, k);
+    shear.insert(shear.end(), st.wall_shear.begin() + k * ns, st.wall_shear.begin() + (k + 1) * ns);
+    bonds.insert(bonds.end(), st.wall_bonds.begin() + k * nb, st.wall_bonds.begin() + (k + 1) * nb);
+  }
+  std::vector<System::PairHistory> histories = st.histories;
+  const std::size_t n = next.size();
+  s.adopt(next, s.owned_begin(), n - s.owned_end(), histories, shear, bonds);
+  s.resume_at(st.time_s, st.step);
+  for (std::size_t w = 0; w < s.walls().size(); ++w) {
+    s.walls()[w].force = st.walls[w].force;
+    s.walls()[w].torque = st.walls[w].torque;
+  }
+}
+
+}  // namespace pavetwin::dem

@@ -1,0 +1,59 @@
+// A System's state in a form any process count reads (the MPI build's checkpoints, dem/domain.h):
+// the clock, the walls' state, every particle with its wall rows and every pair history, keyed by
+// stable id, with no neighbour list and no slot order. A run resumed from it builds its own list, so
+// it continues the same physics to rounding, not bit for bit (System::save_state is the bit-for-bit
+// one-process checkpoint). Clumps and energy terms are not in it (the decomposition refuses them).
+// Also the particle record the decomposition hands between ranks (pack_particle / unpack_particle).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dem/binary_io.h"
+#include "dem/system.h"
+
+namespace pavetwin::dem {
+
+// Which optional particle properties and wall rows a particle record holds (the scene's, the same
+// on every rank).
+struct ParticleLayout {
+  bool core = false, weight_mass = false, load = false;
+  std::size_t walls = 0;
+  bool wall_shear = false, wall_bonds = false;
+  std::size_t shear_rows() const { return wall_shear ? walls : 0; }  // wall rows a particle carries
+  std::size_t bond_rows() const { return wall_bonds ? walls : 0; }
+  static ParticleLayout of(const ContactModel& model, const Particles& p, const std::vector<Wall>& walls);
+};
+
+void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const ParticleLayout& layout);
+void unpack_particle(BinaryReader& r, Particles& p, const ParticleLayout& layout);
+// The slots of `p` in the order of their stable ids.
+std::vector<std::uint32_t> by_id(const Particles& p);
+
+// The two parts one process contributes: its own particles with their wall rows, and its pairs'
+// histories. A decomposed run concatenates every rank's parts (in any order) for portable_state().
+void put_own_particles(const System& s, const ParticleLayout& layout, BinaryWriter& parts);
+void put_pair_histories(const System& s, BinaryWriter& pairs);
+std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs);
+// One process's whole System as a portable state.
+std::string portable_state(const System& s);
+
+struct PortableState {
+  double time_s = 0.0;
+  long long step = 0;
+  std::vector<Wall> walls;             // the scene's walls with the saved state
+  Particles particles;                 // sorted by id
+  std::vector<Vec3> wall_shear;        // shear_rows() per particle, in that order
+  std::vector<BondState> wall_bonds;   // bond_rows() per particle
+  std::vector<System::PairHistory> histories;
+};
+// Reads such bytes for a scene with these walls and time step; InputError naming `name` for bytes of
+// another version or scene.
+PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, const std::string& name);
+// Puts a portable state into a System built from its particles (and, decomposed, the ghosts around
+// them): their saved forces, wall rows, pair histories, the walls' forces and the clock.
+void apply_portable_state(System& s, const PortableState& state);
+
+}  // namespace pavetwin::dem

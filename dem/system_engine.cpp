@@ -1,0 +1,70 @@
+// The engine of one process: the scene's whole System (dem/engine.h).
+#include <fmt/format.h>
+
+#include "common/errors.h"
+#include "dem/engine.h"
+#include "dem/insertion.h"
+#include "dem/portable_state.h"
+#include "dem/scene.h"
+#include "dem/vtk_output.h"
+
+namespace pavetwin::dem {
+namespace {
+
+class SystemEngine final : public Engine {
+ public:
+  explicit SystemEngine(const Scene& scene)
+      : scene_(scene), system_(std::make_unique<System>(scene.model, scene.particles, scene.walls, scene.options, scene.clumps)) {}
+
+  System& system() override { return *system_; }
+  bool root() const override { return true; }
+  const Particles& bed() override { return system_->particles(); }
+  EnergyBalance energy() override { return system_->energy(); }
+  Counts counts() override { return {system_->contact_count(), system_->wall_contact_count(), system_->bond_count()}; }
+  double kinetic_ratio() override { return dem::kinetic_ratio(*system_); }
+  System::Memory memory() override { return system_->memory(); }
+  ParticleState particle(std::int64_t id) override {
+    const std::size_t i = system_->slot_of(id);
+    const Particles& p = system_->particles();
+    return {p.x[i], p.v[i], p.omega[i]};
+  }
+  bool any(bool flag) override { return flag; }
+  void share(std::string&) override {}
+  void snapshot(const std::filesystem::path& file, bool contacts) override { write_particles_vtp(file, *system_, contacts); }
+  std::string save_state(bool& portable) override {
+    portable = false;
+    return system_->save_state();
+  }
+  void restore_state(std::string_view state, bool portable, const std::string& name) override {
+    if (!portable) {
+      system_->restore_state(state, name);
+      return;
+    }
+    // A decomposed run's checkpoint: the System is built afresh from its bed.
+    if (scene_.particles.has_clumps()) {
+      throw InputError(fmt::format("{}: a checkpoint of a decomposed run cannot hold this scene's clumps; it was written for "
+                                   "another scene",
+                                   name));
+    }
+    PortableState st = read_portable_state(state, scene_.walls, scene_.options.dt_s, name);
+    if (st.particles.size() != scene_.particles.size()) {
+      throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, the scene has {}); delete it or use the scene "
+                                   "it was written for",
+                                   name, st.particles.size(), scene_.particles.size()));
+    }
+    SystemOptions options = scene_.options;
+    options.warn_overlaps = false;
+    system_ = std::make_unique<System>(scene_.model, st.particles, st.walls, options);
+    apply_portable_state(*system_, st);
+  }
+
+ private:
+  const Scene& scene_;
+  std::unique_ptr<System> system_;
+};
+
+}  // namespace
+
+std::unique_ptr<Engine> make_system_engine(const Scene& scene) { return std::make_unique<SystemEngine>(scene); }
+
+}  // namespace pavetwin::dem
