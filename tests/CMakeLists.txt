@@ -61,14 +61,24 @@ catch_discover_tests(pavetwin_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow EN
 # The domain decomposition's tests (PAVETWIN_MPI): the same binary under mpirun on 1, 2 and 4 ranks
 # (oversubscribed on a small machine), label `mpi`.
 if(PAVETWIN_MPI)
-  add_executable(pavetwin_mpi_tests mpi_main.cpp test_dem_domain.cpp)
+  add_executable(pavetwin_mpi_tests mpi_main.cpp test_dem_domain.cpp test_mpi_runs.cpp)
   pavetwin_target(pavetwin_mpi_tests)
-  target_link_libraries(pavetwin_mpi_tests PRIVATE twin_dem_mpi Catch2::Catch2)
+  target_link_libraries(pavetwin_mpi_tests PRIVATE twin_dem_mpi twin_common Catch2::Catch2)
+  target_compile_definitions(pavetwin_mpi_tests PRIVATE PAVETWIN_TEST_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+  set(mpi_env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   foreach(ranks 1 2 4)
     add_test(NAME mpi_domain_${ranks}_ranks
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --bind-to none
-                     $<TARGET_FILE:pavetwin_mpi_tests>)
-    set_tests_properties(mpi_domain_${ranks}_ranks PROPERTIES LABELS mpi TIMEOUT 900
-      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+                     $<TARGET_FILE:pavetwin_mpi_tests> "~[slow]")
+    set_tests_properties(mpi_domain_${ranks}_ranks PROPERTIES LABELS mpi TIMEOUT 900 ENVIRONMENT "${mpi_env}")
   endforeach()
+  add_test(NAME mpi_simulate_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_simulate.sh $<TARGET_FILE:pavetwin> ${MPIEXEC_EXECUTABLE} ${PAVETWIN_DATA_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+  set_tests_properties(mpi_simulate_cli PROPERTIES LABELS mpi TIMEOUT 900 ENVIRONMENT "${mpi_env}")
+  # The bundled small scenes on 2 ranks against one process and the spread over seeds (minutes).
+  add_test(NAME mpi_outcomes_2_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --bind-to none
+                   $<TARGET_FILE:pavetwin_mpi_tests> "[slow]")
+  set_tests_properties(mpi_outcomes_2_ranks PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT "${mpi_env}")
 endif()

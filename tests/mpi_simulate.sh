@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# `pavetwin simulate` under mpirun (ctest label mpi): on one rank it is the plain run byte for byte;
+# on two it runs the scene decomposed, says so in summary.json and resumes on one process; what the
+# decomposition refuses ends every rank with the reason and a non-zero status, never a hang.
+# Usage: mpi_simulate.sh PAVETWIN MPIEXEC DATA_DIR FIXTURES_DIR
+set -euo pipefail
+exe=$1 mpiexec=$2 data=$3 fixtures=$4
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+ranks() { local n=$1; shift; "$mpiexec" -n "$n" --oversubscribe --bind-to none "$@"; }
+fail() { echo "mpi_simulate: $*" >&2; exit 1; }
+
+# One rank: the plain process's outputs, byte for byte.
+"$exe" -q simulate "$data/scenes/drop_box.yaml" --out "$out/plain" --threads 1 --max-steps 3000
+ranks 1 "$exe" -q simulate "$data/scenes/drop_box.yaml" --out "$out/one" --threads 1 --max-steps 3000
+cmp "$out/plain/history.csv" "$out/one/history.csv" || fail "one rank's history differs from the plain run's"
+
+# Two ranks to the end, then a stop part-way and a resume on one process.
+ranks 2 "$exe" -q simulate "$fixtures/tiny_gyratory.yaml" --out "$out/two" --threads 1
+grep -q '"ranks": 2' "$out/two/summary.json" || fail "summary.json does not say 2 ranks"
+[[ $(grep -c '^3,' "$out/two/gyrations.csv") == 1 ]] || fail "gyrations.csv lacks its third gyration (or has it twice)"
+ranks 2 "$exe" -q simulate "$fixtures/tiny_gyratory.yaml" --out "$out/resumed" --threads 1 --max-steps 7000
+grep -q '"finished": false' "$out/resumed/summary.json" || fail "the run told to stop at step 7000 (of about 14 000) finished"
+"$exe" -q simulate "$fixtures/tiny_gyratory.yaml" --out "$out/resumed" --threads 1 --resume
+grep -q '"resumed": true' "$out/resumed/summary.json" || fail "the resume on one process did not resume"
+# Heights per gyration agree to 0.01 mm (the ranks add forces in another order: rounding, grown).
+paste -d, <(tail -n +3 "$out/two/gyrations.csv") <(tail -n +3 "$out/resumed/gyrations.csv") |
+  awk -F, '{ d = $3 - $10; if (d < 0) d = -d; if (d > 0.01) bad = 1 } END { exit bad }' ||
+  fail "the resumed run's heights differ from the uninterrupted one's by more than 0.01 mm"
+
+# Refused: clumps (every rank says why and the job ends with an error).
+if ranks 2 "$exe" -q simulate "$data/scenes/clump_pour.yaml" --out "$out/clumps" --threads 1 > "$out/clumps.log" 2>&1; then
+  fail "a scene with clumps ran on 2 ranks"
+fi
+grep -q "clumps" "$out/clumps.log" || { cat "$out/clumps.log"; fail "the refusal does not name clumps"; }
+echo "mpi_simulate: passed"
