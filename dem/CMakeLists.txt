@@ -5,6 +5,7 @@ add_library(twin_dem
   burgers_fit.cpp
   clumps.cpp
   cooling.cpp
+  domain_grid.cpp
   gyratory.cpp
   contact_model.cpp
   insertion.cpp

@@ -44,9 +44,9 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   write_file_atomically(file, head.bytes() + payload.bytes());
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& file) {
-  const std::string bytes = read_file(file);
-  const std::string name = file.string();
+Checkpoint read_checkpoint(const std::filesystem::path& file) { return parse_checkpoint(read_file(file), file.string()); }
+
+Checkpoint parse_checkpoint(std::string_view bytes, const std::string& name) {
   BinaryReader head(bytes, name);
   const auto magic = head.get<std::array<char, 4>>();
   if (std::memcmp(magic.data(), kMagic, 4) != 0) throw InputError(fmt::format("{}: not a pavetwin checkpoint", name));

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "dem/system.h"
 
@@ -35,5 +36,7 @@ struct Checkpoint {
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c);
 // Throws InputError when the file is corrupt (checksum), truncated or of another format version.
 Checkpoint read_checkpoint(const std::filesystem::path& file);
+// The same from a checkpoint file's bytes (read by one rank, sent to the others); `name` for errors.
+Checkpoint parse_checkpoint(std::string_view bytes, const std::string& name);
 
 }  // namespace pavetwin::dem

@@ -39,18 +39,6 @@ int displacements(const std::vector<int>& count, std::vector<int>& displ) {
   return at;
 }
 
-// The slabs' interior cuts at particle-count quantiles of the coordinates `c` (sorted here).
-std::vector<double> quantile_cuts(std::vector<double>& c, int ranks) {
-  std::sort(c.begin(), c.end());
-  std::vector<double> cuts;
-  const std::size_t n = c.size();
-  for (int q = 1; q < ranks; ++q) {
-    const std::size_t k = n * static_cast<std::size_t>(q) / static_cast<std::size_t>(ranks);
-    cuts.push_back(0.5 * (c[k - 1] + c[k]));
-  }
-  return cuts;
-}
-
 }  // namespace
 
 Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options)
@@ -78,17 +66,14 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
     lo = lo.cwiseMin(all.x[i]);
     hi = hi.cwiseMax(all.x[i]);
   }
-  (hi - lo).maxCoeff(&axis_);
   ghost_width_m_ = 2.0 * rmax + options.skin_m + (model.any_evcm() ? rmax : 0.0);
   morton_cell_m_ = 2.0 * rmax;
-  std::vector<double> c(n);
-  for (std::size_t i = 0; i < n; ++i) c[i] = all.x[i][axis_];
-  cuts_ = quantile_cuts(c, ranks_);
+  grid_ = DomainGrid(DomainGrid::choose(ranks_, hi - lo), all.x);
   // This rank's own particles, in Morton order; the System's construction asks for its ghosts
   // (redistribute) before its first forces.
   Particles own;
   for (std::size_t i = 0; i < n; ++i) {
-    if (slab_of(all.x[i][axis_]) == rank_) own_.append(all, i);
+    if (grid_.owner(all.x[i]) == rank_) own_.append(all, i);
   }
   NeighborList::morton_order(own_.x, morton_cell_m_, order_, code_);
   for (const std::uint32_t i : order_) own.append(own_, i);
@@ -97,16 +82,6 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   send_.resize(static_cast<std::size_t>(ranks_));
   ghost_slots_.resize(static_cast<std::size_t>(ranks_));
   system_ = std::make_unique<System>(std::move(model), std::move(own), std::move(walls), std::move(options));
-}
-
-int Domain::slab_of(double c) const {
-  return static_cast<int>(std::upper_bound(cuts_.begin(), cuts_.end(), c) - cuts_.begin());
-}
-
-bool Domain::in_ghost_region(double c, int q) const {
-  const double lo = q == 0 ? -std::numeric_limits<double>::infinity() : cuts_[static_cast<std::size_t>(q) - 1];
-  const double hi = q == ranks_ - 1 ? std::numeric_limits<double>::infinity() : cuts_[static_cast<std::size_t>(q)];
-  return c >= lo - ghost_width_m_ && c < hi + ghost_width_m_;
 }
 
 void Domain::exchange(std::vector<std::string_view>& from) {
@@ -135,12 +110,13 @@ void Domain::recut(const System& s) {
   MPI_Allgather(&own, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
   const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
   if (*std::max_element(counts.begin(), counts.end()) <= 1.05 * total / ranks_ + 1.0) return;
-  std::vector<double> mine;
-  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) mine.push_back(p.x[i][axis_]);
-  std::vector<int> displ;
-  std::vector<double> c(static_cast<std::size_t>(displacements(counts, displ)));
-  MPI_Allgatherv(mine.data(), own, MPI_DOUBLE, c.data(), counts.data(), displ.data(), MPI_DOUBLE, comm_);
-  cuts_ = quantile_cuts(c, ranks_);
+  // Every rank's centres (three doubles each, packed in a Vec3), in rank order.
+  std::vector<Vec3> mine(p.x.begin() + static_cast<std::ptrdiff_t>(s.owned_begin()), p.x.begin() + static_cast<std::ptrdiff_t>(s.owned_end()));
+  std::vector<int> doubles(counts.size()), displ;
+  for (std::size_t q = 0; q < counts.size(); ++q) doubles[q] = 3 * counts[q];
+  std::vector<Vec3> every(static_cast<std::size_t>(displacements(doubles, displ)) / 3);
+  MPI_Allgatherv(mine.data(), 3 * own, MPI_DOUBLE, every.data(), doubles.data(), displ.data(), MPI_DOUBLE, comm_);
+  grid_ = DomainGrid(grid_.dims(), every);
 }
 
 void Domain::redistribute(System& s) {
@@ -164,7 +140,7 @@ void Domain::redistribute(System& s) {
     own_bonds_.insert(own_bonds_.end(), bo.begin(), bo.end());
   };
   for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
-    const int q = slab_of(p.x[i][axis_]);
+    const int q = grid_.owner(p.x[i]);
     if (q == rank_) {
       own_.append(p, i);
       keep_walls(i);
@@ -233,9 +209,8 @@ void Domain::redistribute(System& s) {
   for (auto& g : ghost_slots_) g.clear();
   for (std::size_t k = 0; k < order_.size(); ++k) {
     const std::size_t i = order_[k];
-    const double c = own_.x[i][axis_];
     for (int q = 0; q < ranks_; ++q) {
-      if (q == rank_ || !in_ghost_region(c, q)) continue;
+      if (q == rank_ || !grid_.near(own_.x[i], q, ghost_width_m_)) continue;
       pack(send_[static_cast<std::size_t>(q)], own_, i);
       ghost_slots_[static_cast<std::size_t>(q)].push_back(static_cast<std::uint32_t>(k));
     }

@@ -1,16 +1,16 @@
 // Spatial domain decomposition over MPI (the PAVETWIN_MPI build), as LIGGGHTS and LAMMPS do it: the
-// bed is cut into slabs along its longest extent, one per rank, at particle-count quantiles (recut
-// when a rank holds more than 5 % above the mean). Each rank's System integrates the particles in its
-// slab; around them it keeps ghosts, copies of the particles of other ranks within the ghost width
-// (twice the largest radius plus the Verlet skin, plus a radius of bond stretch with the EVCM). Per
-// step the ghosts' positions, velocities and spins travel from their owners (72 bytes a ghost); at
-// each neighbour-list rebuild (agreed by all ranks) particles that left their slab move to their new
-// owner with their wall histories and their pairs' histories (tangential springs, Burgers bond
-// states), and the ghosts are chosen afresh. A pair across ranks is computed on both from identical
-// copies in the same orientation (ghosts from lower ranks sit before a rank's own particles, those from
-// higher ranks after), so the ranks' halves of its force are exact opposites and its histories agree
-// without being sent back. Walls are replicated: their forces are summed over the ranks in rank order,
-// so a servo ram or a floating drum moves identically everywhere.
+// bed is cut into one box per rank, slabs or a grid chosen from its extent (dem/domain_grid.h), at
+// particle-count quantiles (recut when a rank holds more than 5 % above the mean). Each rank's System
+// integrates the particles in its box; around them it keeps ghosts, copies of the particles of other
+// ranks within the ghost width (twice the largest radius plus the Verlet skin, plus a radius of bond
+// stretch with the EVCM). Per step the ghosts' positions, velocities and spins travel from their
+// owners (72 bytes a ghost); at each neighbour-list rebuild (agreed by all ranks) particles that left
+// their box move to their new owner with their wall histories and their pairs' histories (tangential
+// springs, Burgers bond states), and the ghosts are chosen afresh. A pair across ranks is computed on
+// both from identical copies in the same orientation (ghosts from lower ranks sit before a rank's own
+// particles, those from higher ranks after), so the ranks' halves of its force are exact opposites
+// and its histories agree without being sent back. Walls are replicated: their forces are summed over
+// the ranks in rank order, so a servo ram or a floating drum moves identically everywhere.
 // One rank runs the System without a halo: bit for bit the build without MPI.
 // Not decomposed yet (InputError): clumps, energy terms, a watched pair.
 #pragma once
@@ -22,6 +22,7 @@
 #include <mpi.h>
 
 #include "dem/binary_io.h"
+#include "dem/domain_grid.h"
 #include "dem/portable_state.h"
 #include "dem/system.h"
 
@@ -39,7 +40,7 @@ class Domain final : public Halo {
   const System& system() const { return *system_; }
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
-  int axis() const { return axis_; }
+  const DomainGrid& grid() const { return grid_; }
   double ghost_width_m() const { return ghost_width_m_; }
   // Every rank's own particles, sorted by stable id, on every rank (collective).
   Particles gather() const;
@@ -74,8 +75,6 @@ class Domain final : public Halo {
   unsigned sum_walls(std::vector<Wall>& walls, unsigned flags) override;
 
  private:
-  int slab_of(double c) const;
-  bool in_ghost_region(double c, int q) const;
   void recut(const System& s);
   void pack(BinaryWriter& w, const Particles& p, std::size_t i) const { pack_particle(w, p, i, layout_); }
   void unpack(BinaryReader& r, Particles& p) const { unpack_particle(r, p, layout_); }
@@ -84,9 +83,8 @@ class Domain final : public Halo {
 
   MPI_Comm comm_;
   int rank_ = 0, ranks_ = 1;
-  int axis_ = 0;
   double ghost_width_m_ = 0.0;
-  std::vector<double> cuts_;  // ranks - 1 interior cuts along axis_ [m], ascending
+  DomainGrid grid_;  // one box per rank
   ParticleLayout layout_;  // what a particle record holds
   double morton_cell_m_ = 0.0;
   long long handed_over_ = 0;  // by this rank

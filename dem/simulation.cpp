@@ -15,7 +15,6 @@
 #include "common/cancel.h"
 #include "common/errors.h"
 #include "common/progress.h"
-#include "dem/binary_io.h"
 #include "dem/checkpoint.h"
 #include "dem/engine.h"
 #include "dem/insertion.h"
@@ -221,28 +220,15 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   PvdSeries pvd(folder / "particles.pvd");
   RunProgress progress;
   // Whether to resume is the root's finding (only it reads the folder); the checkpoint's bytes travel from it.
-  std::string found(root && options.resume && std::filesystem::exists(checkpoint) ? 1 : 0, 'y');
-  engine->share(found);
-  if (!found.empty()) {
-    Checkpoint c;
-    std::string bytes;
-    if (root) {
-      c = read_checkpoint(checkpoint);
-      BinaryWriter w;
-      w.put(c.progress);
-      w.put(c.portable);
-      w.put(c.state);
-      w.put(c.device);
-      bytes = w.bytes();
-    }
-    engine->share(bytes);
-    if (!root) {
-      BinaryReader r(bytes, checkpoint.string());
-      c.progress = r.get<RunProgress>();
-      c.portable = r.get<bool>();
-      c.state = r.get_string();
-      c.device = r.get_string();
-    }
+  std::string saved;
+  if (root && options.resume && std::filesystem::exists(checkpoint)) {
+    saved = read_file(checkpoint);
+    if (saved.empty()) throw InputError(fmt::format("{}: the checkpoint is empty; delete it to start over", checkpoint.string()));
+  }
+  engine->share(saved);
+  if (!saved.empty()) {
+    const Checkpoint c = parse_checkpoint(saved, checkpoint.string());
+    saved = {};
     engine->restore_state(c.state, c.portable, checkpoint.string());
     progress = c.progress;
     if (gyratory) {

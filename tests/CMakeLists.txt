@@ -18,6 +18,7 @@ add_executable(pavetwin_tests
   test_dem_fines.cpp
   test_dem_packing.cpp
   test_dem_scene.cpp
+  test_domain_grid.cpp
   test_dem_scene_inputs.cpp
   test_dem_clumps.cpp
   test_dem_clump_scene.cpp

@@ -4,6 +4,7 @@
 // ranks with their contact histories, walls moved by their own force (a servo lid) stay the same on
 // every rank, and a settling bed ends where one rank's ends, within what rounding-level differences
 // grow to. Every check reads collective results, so a failure fails on every rank and none hangs.
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <random>
@@ -92,6 +93,8 @@ TEST_CASE("domain: ranks keep every particle and conserve momentum while particl
   const Particles start = gas(16, 4, 4, 0.5);
   Domain domain(MPI_COMM_WORLD, model, start, {}, plain(1e-5, false));
   CHECK(domain.ranks() == world_size());
+  // A bed long in x: slabs on 2 and 4 ranks.
+  CHECK(domain.grid().dims() == std::array<int, 3>{world_size(), 1, 1});
   const Vec3 p0 = momentum(start);
   const double scale = momentum_scale(start);
   long long contacts = 0;
@@ -127,6 +130,8 @@ TEST_CASE("domain: a bed settling under a servo lid ends where one rank's does",
   const double L = 0.04;
   Domain many(MPI_COMM_WORLD, model, bed, test::servo_lid_box(L), plain(1e-5, true));
   Domain one(MPI_COMM_SELF, model, bed, test::servo_lid_box(L), plain(1e-5, true));
+  // A flat bed (31 x 31 x 16 mm): 4 ranks make a 2 x 2 grid, whose boxes meet along two cut lines.
+  if (many.ranks() == 4) CHECK(many.grid().dims() == std::array<int, 3>{2, 2, 1});
   for (int block = 0; block < 20; ++block) {
     many.system().run(200);
     one.system().run(200);
@@ -318,20 +323,22 @@ TEST_CASE("domain: an overlap beyond a radius on one rank stops every rank", "[m
 }
 
 TEST_CASE("domain: a rank whose slab starts empty takes particles later, with their wall histories", "[mpi]") {
-  // Two columns of 48 spheres at x = 10 and 50 mm: on 4 ranks the count quantiles fall on equal
-  // coordinates and two slabs start empty. The columns fly apart at 0.5 m/s into the frictional
-  // walls of a box; particles reach a rank that started empty, which must then hold their wall springs.
+  // Two columns of 48 spheres at x = 10 and 190 mm (a bed long in x: slabs on 4 ranks): the count
+  // quantiles fall on equal coordinates and two slabs start empty. The columns fly apart at 0.5 m/s
+  // into the frictional walls of a box; particles reach a rank that started empty, which must then
+  // hold their wall springs.
   const ContactModel model = test::model_with(test::frictional_rolling(), soft());
   Particles bed;
   for (int column = 0; column < 2; ++column) {
     for (int k = 0; k < 48; ++k) {
-      const double x = column == 0 ? 0.01 : 0.05;
+      const double x = column == 0 ? 0.01 : 0.19;
       bed.add(Vec3(x, 0.005 + 0.0052 * (k % 6), 0.005 + 0.0052 * (k / 6)), 2e-3, 2500.0, 0,
               Vec3(column == 0 ? -0.5 : 0.5, 0.1 * (k % 3 - 1), 0.0));
     }
   }
-  Domain many(MPI_COMM_WORLD, model, bed, test::box_walls(0.06), plain(1e-5, true));
-  Domain one(MPI_COMM_SELF, model, bed, test::box_walls(0.06), plain(1e-5, true));
+  Domain many(MPI_COMM_WORLD, model, bed, test::box_walls(0.2), plain(1e-5, true));
+  Domain one(MPI_COMM_SELF, model, bed, test::box_walls(0.2), plain(1e-5, true));
+  if (many.ranks() == 4) CHECK(many.grid().dims() == std::array<int, 3>{4, 1, 1});
   auto own_count = [](const System& s) { return static_cast<int>(s.owned_end() - s.owned_begin()); };
   const bool started_empty = own_count(many.system()) == 0;
   int most = 0;

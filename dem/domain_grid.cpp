@@ -1,0 +1,102 @@
+// The grid of a domain decomposition: its layout and its recursive quantile cuts.
+#include "dem/domain_grid.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+
+namespace pavetwin::dem {
+namespace {
+
+// `parts` - 1 cuts at particle-count quantiles of the coordinates c (sorted here), midway between
+// neighbours; with fewer coordinates than parts the missing cuts repeat the last one (empty boxes).
+std::vector<double> quantile_cuts(std::vector<double>& c, int parts) {
+  std::sort(c.begin(), c.end());
+  std::vector<double> cuts;
+  const std::size_t n = c.size();
+  for (int q = 1; q < parts; ++q) {
+    const std::size_t k = n * static_cast<std::size_t>(q) / static_cast<std::size_t>(parts);
+    if (n == 0) {
+      cuts.push_back(0.0);
+    } else if (k == 0) {
+      cuts.push_back(c[0]);
+    } else {
+      cuts.push_back(0.5 * (c[k - 1] + c[std::min(k, n - 1)]));
+    }
+  }
+  return cuts;
+}
+
+int index_in(const std::vector<double>& cuts, double c) {
+  return static_cast<int>(std::upper_bound(cuts.begin(), cuts.end(), c) - cuts.begin());
+}
+
+// The interval [lo, hi) of part k between `cuts` (infinite at the ends).
+std::pair<double, double> interval(const std::vector<double>& cuts, int k) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const auto u = static_cast<std::size_t>(k);
+  return {k == 0 ? -inf : cuts[u - 1], u == cuts.size() ? inf : cuts[u]};
+}
+
+}  // namespace
+
+std::array<int, 3> DomainGrid::choose(int ranks, const Vec3& extent_m) {
+  // Among the factorisations px py pz = ranks, the least cut area; of equal ones, the most cuts
+  // along x, then along y (a cube's 7 ranks make slabs along x).
+  const Vec3 e = extent_m.cwiseMax(Vec3::Constant(1e-9));
+  std::array<int, 3> best{ranks, 1, 1};
+  double best_area = std::numeric_limits<double>::infinity();
+  for (int px = ranks; px >= 1; --px) {
+    if (ranks % px != 0) continue;
+    for (int py = ranks / px; py >= 1; --py) {
+      if ((ranks / px) % py != 0) continue;
+      const int pz = ranks / px / py;
+      const double area = (px - 1) * e.y() * e.z() + (py - 1) * e.x() * e.z() + (pz - 1) * e.x() * e.y();
+      if (area < best_area * (1.0 - 1e-12)) {
+        best = {px, py, pz};
+        best_area = area;
+      }
+    }
+  }
+  return best;
+}
+
+DomainGrid::DomainGrid(const std::array<int, 3>& dims, const std::vector<Vec3>& x) : dims_(dims) {
+  const int px = dims[0], py = dims[1], pz = dims[2];
+  std::vector<double> c(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) c[i] = x[i].x();
+  x_cuts_ = quantile_cuts(c, px);
+  // Each slab's particles, then each column's.
+  std::vector<std::vector<std::uint32_t>> slab(static_cast<std::size_t>(px));
+  for (std::size_t i = 0; i < x.size(); ++i) slab[static_cast<std::size_t>(index_in(x_cuts_, x[i].x()))].push_back(static_cast<std::uint32_t>(i));
+  y_cuts_.resize(static_cast<std::size_t>(px));
+  z_cuts_.resize(static_cast<std::size_t>(px * py));
+  for (int ix = 0; ix < px; ++ix) {
+    const auto& members = slab[static_cast<std::size_t>(ix)];
+    c.clear();
+    for (const auto i : members) c.push_back(x[i].y());
+    y_cuts_[static_cast<std::size_t>(ix)] = quantile_cuts(c, py);
+    std::vector<std::vector<double>> column(static_cast<std::size_t>(py));
+    for (const auto i : members) column[static_cast<std::size_t>(index_in(y_cuts_[static_cast<std::size_t>(ix)], x[i].y()))].push_back(x[i].z());
+    for (int iy = 0; iy < py; ++iy) z_cuts_[static_cast<std::size_t>(ix * py + iy)] = quantile_cuts(column[static_cast<std::size_t>(iy)], pz);
+  }
+}
+
+int DomainGrid::owner(const Vec3& x) const {
+  const int ix = index_in(x_cuts_, x.x());
+  const int iy = index_in(y_cuts_[static_cast<std::size_t>(ix)], x.y());
+  const int iz = index_in(z_cuts_[static_cast<std::size_t>(ix * dims_[1] + iy)], x.z());
+  return (ix * dims_[1] + iy) * dims_[2] + iz;
+}
+
+bool DomainGrid::near(const Vec3& x, int q, double width) const {
+  const int iz = q % dims_[2], iy = (q / dims_[2]) % dims_[1], ix = q / (dims_[2] * dims_[1]);
+  const auto [x0, x1] = interval(x_cuts_, ix);
+  const auto [y0, y1] = interval(y_cuts_[static_cast<std::size_t>(ix)], iy);
+  const auto [z0, z1] = interval(z_cuts_[static_cast<std::size_t>(ix * dims_[1] + iy)], iz);
+  return x.x() >= x0 - width && x.x() < x1 + width && x.y() >= y0 - width && x.y() < y1 + width && x.z() >= z0 - width &&
+         x.z() < z1 + width;
+}
+
+}  // namespace pavetwin::dem
