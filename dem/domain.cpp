@@ -41,8 +41,13 @@ int displacements(const std::vector<int>& count, std::vector<int>& displ) {
 
 }  // namespace
 
-Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options)
+Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options,
+               const std::array<int, 3>& boxes)
     : comm_(comm), rank_(comm_rank(comm)), ranks_(comm_size(comm)) {
+  if (boxes != std::array<int, 3>{0, 0, 0} && (std::min({boxes[0], boxes[1], boxes[2]}) < 1 || boxes[0] * boxes[1] * boxes[2] != ranks_)) {
+    throw InputError(fmt::format("a layout of {} x {} x {} boxes for {} ranks: the three counts must multiply to the rank count",
+                                 boxes[0], boxes[1], boxes[2], ranks_));
+  }
   layout_ = ParticleLayout::of(model, all, walls);
   if (ranks_ == 1) {
     options.halo = nullptr;
@@ -68,7 +73,7 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   }
   ghost_width_m_ = 2.0 * rmax + options.skin_m + (model.any_evcm() ? rmax : 0.0);
   morton_cell_m_ = 2.0 * rmax;
-  grid_ = DomainGrid(DomainGrid::choose(ranks_, hi - lo), all.x);
+  grid_ = DomainGrid(boxes[0] > 0 ? boxes : DomainGrid::choose(ranks_, hi - lo), all.x);
   // This rank's own particles, in Morton order; the System's construction asks for its ghosts
   // (redistribute) before its first forces.
   Particles own;

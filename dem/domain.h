@@ -15,6 +15,7 @@
 // Not decomposed yet (InputError): clumps, energy terms, a watched pair.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,9 +31,12 @@ namespace pavetwin::dem {
 
 class Domain final : public Halo {
  public:
-  // Every rank passes the whole bed (the same on each); each builds its System from its slab.
-  // InputError for more ranks than particles or what the decomposition does not split.
-  Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options);
+  // Every rank passes the whole bed (the same on each); each builds its System from its box. `boxes`
+  // px, py, pz (their product the rank count) overrides the layout chosen from the bed's extent
+  // (benchmarks compare layouts with it). InputError for more ranks than particles, a layout of
+  // another rank count, or what the decomposition does not split.
+  Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options,
+         const std::array<int, 3>& boxes = {0, 0, 0});
   Domain(const Domain&) = delete;
   Domain& operator=(const Domain&) = delete;
 
