@@ -20,7 +20,7 @@ class DomainGrid {
  public:
   // px, py, pz for `ranks` boxes over a bed of this extent [m].
   static std::array<int, 3> choose(int ranks, const Vec3& extent_m);
-  DomainGrid() = default;
+  DomainGrid() = default;  // one box: every point is rank 0's
   // Cuts at the quantiles of these centres (every rank passes the same, in the same order).
   DomainGrid(const std::array<int, 3>& dims, const std::vector<Vec3>& x);
   const std::array<int, 3>& dims() const { return dims_; }
@@ -33,8 +33,8 @@ class DomainGrid {
  private:
   std::array<int, 3> dims_{1, 1, 1};
   std::vector<double> x_cuts_;               // px - 1, ascending
-  std::vector<std::vector<double>> y_cuts_;  // per slab: py - 1
-  std::vector<std::vector<double>> z_cuts_;  // per column (ix py + iy): pz - 1
+  std::vector<std::vector<double>> y_cuts_ = std::vector<std::vector<double>>(1);  // per slab: py - 1
+  std::vector<std::vector<double>> z_cuts_ = std::vector<std::vector<double>>(1);  // per column (ix py + iy): pz - 1
 };
 
 }  // namespace pavetwin::dem

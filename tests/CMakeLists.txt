@@ -77,9 +77,13 @@ if(PAVETWIN_MPI)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_simulate.sh $<TARGET_FILE:pavetwin> ${MPIEXEC_EXECUTABLE} ${PAVETWIN_DATA_DIR}
                    ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
   set_tests_properties(mpi_simulate_cli PROPERTIES LABELS mpi TIMEOUT 900 ENVIRONMENT "${mpi_env}")
-  # The bundled small scenes on 2 ranks against one process and the spread over seeds (minutes).
-  add_test(NAME mpi_outcomes_2_ranks
-           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --bind-to none
-                   $<TARGET_FILE:pavetwin_mpi_tests> "[slow]")
-  set_tests_properties(mpi_outcomes_2_ranks PROPERTIES LABELS slow TIMEOUT 3600 ENVIRONMENT "${mpi_env}")
+  # The bundled small scenes on 2 and 4 ranks against one process and the spread over seeds (minutes;
+  # ranks that wait yield their core, which an oversubscribed machine needs).
+  foreach(ranks 2 4)
+    add_test(NAME mpi_outcomes_${ranks}_ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe --bind-to none
+                     $<TARGET_FILE:pavetwin_mpi_tests> "[slow]")
+    set_tests_properties(mpi_outcomes_${ranks}_ranks PROPERTIES LABELS slow TIMEOUT 3600
+      ENVIRONMENT "${mpi_env};OMPI_MCA_mpi_yield_when_idle=1")
+  endforeach()
 endif()

@@ -19,17 +19,14 @@
 #include "dem/scene.h"
 #include "dem/time_step.h"
 #include "dem_fixtures.h"
+#include "mpi_world.h"
 
 using namespace pavetwin;
 using namespace pavetwin::dem;
 
 namespace {
 
-int world_size() {
-  int n = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
+using test::world_size;
 
 // Soft spheres (1.5-2.5 mm, E = 10 MPa) on a jittered grid of nx x ny x nz, 5.2 mm apart from
 // `origin`, with random velocities up to `speed` [m/s] per component: a gas that collides for a few
@@ -249,8 +246,7 @@ TEST_CASE("domain: EVCM bonds cross ranks whole, with their Burgers states", "[m
 
 TEST_CASE("domain: a checkpoint written on two ranks resumes on one rank and on all of them", "[mpi]") {
   // Ranks 0-1 (and 2-3) each run the same job on two ranks (one rank when the world has one).
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const int rank = test::world_rank();
   MPI_Comm writers;
   MPI_Comm_split(MPI_COMM_WORLD, rank / 2, rank, &writers);
   const ContactModel model = test::model_with(test::frictional_rolling(), soft());

@@ -47,6 +47,10 @@ TEST_CASE("domain grid: the recursive quantile cuts balance the counts and each 
     INFO("boxes " << dims[0] << " x " << dims[1] << " x " << dims[2] << ": " << *lo << " to " << *hi << " points");
     CHECK(*hi - *lo <= 3);
   }
+  // One box (a grid never cut): everything is rank 0's.
+  const DomainGrid one;
+  CHECK(one.owner(Vec3(5.0, -3.0, 1.0)) == 0);
+  CHECK(one.near(Vec3(5.0, -3.0, 1.0), 0, 0.0));
   // A point just outside a box is near it within a width, not without.
   const DomainGrid g({2, 1, 1}, x);
   const Vec3 left(0.0, 0.2, 0.05);

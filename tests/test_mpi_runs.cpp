@@ -18,6 +18,7 @@
 #include "dem/domain_engine.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
+#include "mpi_world.h"
 #include "temp_dir.h"
 
 using namespace pavetwin;
@@ -25,17 +26,8 @@ using namespace pavetwin::dem;
 
 namespace {
 
-int world_rank() {
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
-
-int world_size() {
-  int n = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
-  return n;
-}
+using test::world_rank;
+using test::world_size;
 
 // A folder for this world size's run `name`, emptied by rank 0 (every rank then sees it empty).
 std::filesystem::path shared_dir(const std::string& name) {
@@ -161,30 +153,44 @@ double rms_difference(const std::vector<double>& a, const std::vector<double>& b
   return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
 }
 
-// The outcome of a bundled scene on the ranks against one process, within the spread over seeds:
-// rank 0 runs the bundled packing on its own and rank 1 another seed's, side by side; then all ranks
-// run the bundled packing decomposed. `measure` turns a run into the compared numbers.
+// The outcome of a bundled scene on the ranks against one process, within the spread over seeds.
+// Ranks in turn run three packings on their own (the bundled seed and the next two), then all ranks
+// run the bundled packing decomposed. The ranks add forces in another order, so after a chaotic pour
+// the decomposed run is, at worst, another packing of the same mixture: its distance to the
+// one-process run must stay within twice the packings' mean distance to each other. `measure` turns
+// a run into the compared numbers (rms over them).
 void check_against_seeds(const std::string& scene, int seed, const std::string& name,
                          const std::function<std::vector<double>(const RunSummary&)>& measure) {
-  if (world_size() < 2) {
-    WARN("needs 2 ranks or more (one runs another seed)");
-    return;
-  }
   const std::string text = bundled(scene);
-  std::vector<double> mine;
-  if (world_rank() <= 1) {
-    const auto own = test::fresh_dir(fmt::format("mpi_{}_seed_rank{}", name, world_rank()));
-    mine = measure(run(world_rank() == 0 ? text : with_seed(text, seed, seed + 1), own, false));
+  std::vector<std::vector<double>> seeds(3);
+  for (int k = 0; k < 3; ++k) {
+    const int by = k % world_size();
+    std::vector<double> mine;
+    if (world_rank() == by) {
+      const auto own = test::fresh_dir(fmt::format("mpi_{}_seed{}_{}ranks", name, seed + k, world_size()));
+      mine = measure(run(k == 0 ? text : with_seed(text, seed, seed + k), own, false));
+    }
+    seeds[static_cast<std::size_t>(k)] = from_rank(by, mine);
   }
-  const std::vector<double> one = from_rank(0, mine), other_seed = from_rank(1, mine);
   const std::vector<double> decomposed = measure(run(text, shared_dir(name), true));
-  const double ranks = rms_difference(decomposed, one), seeds = rms_difference(other_seed, one);
-  INFO(scene << " on " << world_size() << " ranks against one process: rms difference " << ranks << "; seed " << seed + 1
-             << " against seed " << seed << ": " << seeds << " (" << decomposed.size() << ", " << one.size() << " and "
-             << other_seed.size() << " values)");
-  WARN(scene << ": ranks against one process " << ranks << ", seed against seed " << seeds);
+  const double ranks = rms_difference(decomposed, seeds[0]);
+  const double packings = (rms_difference(seeds[0], seeds[1]) + rms_difference(seeds[0], seeds[2]) + rms_difference(seeds[1], seeds[2])) / 3.0;
+  INFO(scene << " on " << world_size() << " ranks against one process: rms difference " << ranks
+             << "; the packings of seeds " << seed << ", " << seed + 1 << " and " << seed + 2 << " differ by " << packings
+             << " on average (" << decomposed.size() << " values; the packings " << seeds[0].size() << ", " << seeds[1].size()
+             << " and " << seeds[2].size() << ")");
+  WARN(scene << ": ranks against one process " << ranks << ", packings against each other " << packings);
+  // As many values as the packings give, within a factor of 2 (a gyratory's count to its stop height
+  // varies widely: near 55 mm a gyration gains a few hundredths of a millimetre).
+  std::size_t fewest = seeds[0].size(), most = seeds[0].size();
+  for (const auto& v : seeds) {
+    fewest = std::min(fewest, v.size());
+    most = std::max(most, v.size());
+  }
   CHECK(decomposed.size() > 0);
-  CHECK(ranks < seeds);
+  CHECK(2 * decomposed.size() >= fewest);
+  CHECK(decomposed.size() <= 2 * most);
+  CHECK(ranks < 2.0 * packings);
 }
 
 }  // namespace
