@@ -1,6 +1,9 @@
 // One rank's engine: the Domain's System, with the whole scene's measures gathered or summed.
 #include "dem/domain_engine.h"
 
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include <fmt/format.h>
@@ -15,13 +18,8 @@ namespace {
 
 class DomainEngine final : public Engine {
  public:
-  DomainEngine(MPI_Comm comm, const Scene& scene) : comm_(comm), scene_(scene) {
-    if (scene.output.contacts) {
-      throw InputError("output.contacts: the contact lines of snapshots are not written by a decomposed run yet; set it to false "
-                       "or run on one rank");
-    }
-    domain_ = std::make_unique<Domain>(comm, scene.model, scene.particles, scene.walls, scene.options);
-  }
+  DomainEngine(MPI_Comm comm, const Scene& scene)
+      : comm_(comm), scene_(scene), domain_(std::make_unique<Domain>(comm, scene.model, scene.particles, scene.walls, scene.options)) {}
 
   System& system() override { return domain_->system(); }
   bool root() const override { return domain_->rank() == 0; }
@@ -106,9 +104,37 @@ class DomainEngine final : public Engine {
       MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(kPiece, n - at)), MPI_BYTE, 0, comm_);
     }
   }
-  void snapshot(const std::filesystem::path& file, bool) override {
+  void snapshot(const std::filesystem::path& file, bool contacts) override {
     const Particles& p = bed();
-    if (root()) write_particles_vtp(file, p);
+    if (!contacts) {
+      if (root()) write_particles_vtp(file, p);
+      return;
+    }
+    // The contact lines: each rank's listed pairs whose first particle it owns (each pair once), as
+    // stable ids, gathered on rank 0 and put into the bed's slots there (the bed is sorted by id).
+    const System& s = system();
+    const NeighborList& nl = s.neighbors();
+    std::vector<std::int64_t> mine;
+    for (std::size_t k = 0; k < nl.pair_count(); ++k) {
+      const std::uint32_t a = nl.first()[k], b = nl.second()[k];
+      if (a < s.owned_begin() || a >= s.owned_end()) continue;
+      mine.push_back(s.particles().id[a]);
+      mine.push_back(s.particles().id[b]);
+    }
+    const int n = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(domain_->ranks())), displ(counts.size(), 0);
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
+    for (std::size_t q = 1; q < counts.size(); ++q) displ[q] = displ[q - 1] + counts[q - 1];
+    std::vector<std::int64_t> every(root() ? static_cast<std::size_t>(displ.back() + counts.back()) : 0);
+    MPI_Gatherv(mine.data(), n, MPI_INT64_T, every.data(), counts.data(), displ.data(), MPI_INT64_T, 0, comm_);
+    if (!root()) return;
+    auto slot = [&p](std::int64_t id) {
+      return static_cast<std::uint32_t>(std::lower_bound(p.id.begin(), p.id.end(), id) - p.id.begin());
+    };
+    std::vector<std::array<std::uint32_t, 2>> pairs;
+    pairs.reserve(every.size() / 2);
+    for (std::size_t k = 0; k + 1 < every.size(); k += 2) pairs.push_back({slot(every[k]), slot(every[k + 1])});
+    write_particles_vtp(file, p, &pairs);
   }
   std::string save_state(bool& portable) override {
     portable = true;

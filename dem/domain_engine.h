@@ -2,7 +2,7 @@
 // runs the scene decomposed into slabs; rank 0 writes the outputs. Sums over the ranks are taken in
 // rank order on every rank, so every rank takes the same decisions from the same numbers.
 // Refused (InputError, on every rank alike): what the Domain refuses (clumps, energy terms, a watched
-// pair) and the contact lines of snapshots (`output.contacts`).
+// pair).
 #pragma once
 
 #include <memory>

@@ -32,13 +32,10 @@ vtkNew<vtkDoubleArray> vector_array(const char* name, const std::vector<Vec3>& v
   return a;
 }
 
-}  // namespace
-
-void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts) {
-  write_particles_vtp(file, s.particles(), contacts ? &s.neighbors() : nullptr);
-}
-
-void write_particles_vtp(const std::filesystem::path& file, const Particles& p, const NeighborList* contacts) {
+// The snapshot of `p`; with `contacts`, the pairs `each_pair(f)` gives (f(a, b) with slots a, b) that
+// overlap become lines.
+template <class EachPair>
+void write_vtp(const std::filesystem::path& file, const Particles& p, bool contacts, EachPair each_pair) {
   vtkNew<vtkPolyData> poly;
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -78,15 +75,13 @@ void write_particles_vtp(const std::filesystem::path& file, const Particles& p, 
     vtkNew<vtkCellArray> lines;
     vtkNew<vtkDoubleArray> gap;
     gap->SetName("overlap_m");
-    const auto& nl = *contacts;
-    for (std::size_t k = 0; k < nl.pair_count(); ++k) {
-      const auto a = nl.first()[k], b = nl.second()[k];
+    each_pair([&](std::uint32_t a, std::uint32_t b) {
       const double overlap = p.radius[a] + p.radius[b] - (p.x[a] - p.x[b]).norm();
-      if (overlap <= 0.0) continue;
+      if (overlap <= 0.0) return;
       const vtkIdType ends[2] = {a, b};
       lines->InsertNextCell(2, ends);
       gap->InsertNextValue(overlap);
-    }
+    });
     poly->SetLines(lines);
     // Cell data covers verts then lines; give the verts a zero overlap.
     vtkNew<vtkDoubleArray> cell_overlap;
@@ -107,6 +102,22 @@ void write_particles_vtp(const std::filesystem::path& file, const Particles& p, 
   std::filesystem::rename(tmp, file, ec);
   if (ec) throw InputError(fmt::format("cannot write '{}': {}", file.string(), ec.message()));
 }
+
+}  // namespace
+
+void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts) {
+  const NeighborList& nl = s.neighbors();
+  write_vtp(file, s.particles(), contacts, [&](auto&& f) {
+    for (std::size_t k = 0; k < nl.pair_count(); ++k) f(nl.first()[k], nl.second()[k]);
+  });
+}
+
+void write_particles_vtp(const std::filesystem::path& file, const Particles& p, const std::vector<std::array<std::uint32_t, 2>>* pairs) {
+  write_vtp(file, p, pairs != nullptr, [&](auto&& f) {
+    for (const auto& ab : *pairs) f(ab[0], ab[1]);
+  });
+}
+
 
 void PvdSeries::add(double time_s, const std::filesystem::path& snapshot) {
   entries_.emplace_back(time_s, snapshot.filename().string());

@@ -3,6 +3,8 @@
 // .pvd collection that lists the snapshots with their times. VTK stays inside vtk_output.cpp.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,8 +14,9 @@
 namespace pavetwin::dem {
 
 void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts);
-// The same of a particle set, with the touching pairs of `contacts` as lines when given.
-void write_particles_vtp(const std::filesystem::path& file, const Particles& p, const NeighborList* contacts = nullptr);
+// The same of a particle set; with `pairs` (slots), those that overlap as contact lines.
+void write_particles_vtp(const std::filesystem::path& file, const Particles& p,
+                         const std::vector<std::array<std::uint32_t, 2>>* pairs = nullptr);
 
 // A time series of files for ParaView (.pvd), rewritten atomically after each snapshot.
 class PvdSeries {

@@ -214,3 +214,39 @@ TEST_CASE("mpi run: roller_small's air void per sector after two passes on the r
     return points;
   });
 }
+
+namespace {
+
+// The contact lines a snapshot holds (its Piece's NumberOfLines).
+long lines_in(const std::filesystem::path& vtp) {
+  const std::string text = read_file(vtp);
+  const auto at = text.find("NumberOfLines=\"");
+  REQUIRE(at != std::string::npos);
+  return std::stol(text.substr(at + 15));
+}
+
+}  // namespace
+
+TEST_CASE("mpi run: snapshots of a decomposed run hold every contact line once", "[mpi]") {
+  std::string text = tiny_gyratory();
+  const std::string output = "output: {checkpoint_every: 0.01 s}";
+  const auto at = text.find(output);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, output.size(), "output: {checkpoint_every: 0.01 s, snapshot_every: 0.05 s, contacts: true}");
+  const auto world = shared_dir("contacts_world");
+  const auto one = test::fresh_dir(fmt::format("mpi_contacts_one_{}of{}", world_rank(), world_size()));
+  run(text, world, true);
+  run(text, one, false);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (world_rank() != 0) return;
+  // Mid-pour (0.1 s) and gyrating (0.3 s): the lines of one process. The runs agree to rounding, so
+  // by the later snapshot a pair within rounding of touching may count on one side only (2 ranks:
+  // 99 against 98); a pair across ranks counted twice or not at all would be dozens.
+  for (const char* snap : {"particles_00002.vtp", "particles_00006.vtp"}) {
+    const long d = lines_in(world / snap), s = lines_in(one / snap);
+    INFO(snap << ": " << d << " contact lines decomposed, " << s << " on one process");
+    CHECK(std::abs(d - s) <= 1);
+    CHECK(s > 30);
+  }
+  CHECK(lines_in(world / "particles_00002.vtp") == lines_in(one / "particles_00002.vtp"));
+}
