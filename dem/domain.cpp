@@ -367,8 +367,23 @@ std::string Domain::save_state() const {
   put_pair_histories(s, pairs);
   const std::string all_parts = gather_bytes(comm_, parts.bytes(), false);
   const std::string all_pairs = gather_bytes(comm_, pairs.bytes(), false);
+  // The energy terms summed over time, every rank's added in rank order.
+  const EnergyBalance mine = s.accumulated_energy();
+  const double terms[6] = {mine.damping, mine.friction, mine.rolling, mine.bond_viscosity, mine.wall_work, mine.external_work};
+  std::vector<double> every(6 * static_cast<std::size_t>(ranks_));
+  MPI_Gather(terms, 6, MPI_DOUBLE, every.data(), 6, MPI_DOUBLE, 0, comm_);
   if (rank_ != 0) return {};
-  return portable_state(s, layout_, all_parts, all_pairs);
+  EnergyBalance sum;
+  for (std::size_t q = 0; q < static_cast<std::size_t>(ranks_); ++q) {
+    const double* t = every.data() + 6 * q;
+    sum.damping += t[0];
+    sum.friction += t[1];
+    sum.rolling += t[2];
+    sum.bond_viscosity += t[3];
+    sum.wall_work += t[4];
+    sum.external_work += t[5];
+  }
+  return portable_state(s, layout_, all_parts, all_pairs, sum);
 }
 
 std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::string_view bytes, std::vector<Wall> walls,
@@ -376,7 +391,7 @@ std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::
   const PortableState state = read_portable_state(bytes, std::move(walls), options.dt_s, name);
   options.warn_overlaps = false;
   auto domain = std::make_unique<Domain>(comm, std::move(model), state.particles, state.walls, std::move(options));
-  apply_portable_state(domain->system(), state);
+  apply_portable_state(domain->system(), state, domain->rank() == 0);
   return domain;
 }
 

@@ -12,7 +12,9 @@
 // and its histories agree without being sent back. Walls are replicated: their forces are summed over
 // the ranks in rank order, so a servo ram or a floating drum moves identically everywhere.
 // One rank runs the System without a halo: bit for bit the build without MPI.
-// Not decomposed yet (InputError): clumps, energy terms, a watched pair.
+// Energy terms: a pair across ranks counts on the owner of its first particle, a wall's work on each
+// rank for its own particles' share, so the ranks' terms add up to the scene's.
+// Not decomposed yet (InputError): clumps, a watched pair.
 #pragma once
 
 #include <array>

@@ -28,12 +28,13 @@ class DomainEngine final : public Engine {
     return bed_;
   }
   EnergyBalance energy() override {
-    const EnergyBalance mine = system().energy();
-    const std::vector<double> sum = sum_over_ranks({mine.kinetic, mine.rotational, mine.potential});
-    EnergyBalance e;
-    e.kinetic = sum[0];
-    e.rotational = sum[1];
-    e.potential = sum[2];
+    EnergyBalance e = system().energy();
+    std::array<double*, 11> terms{&e.kinetic,  &e.rotational, &e.potential,      &e.contact_elastic, &e.bond_elastic, &e.damping,
+                                  &e.friction, &e.rolling,    &e.bond_viscosity, &e.wall_work,       &e.external_work};
+    std::vector<double> mine;
+    for (const double* t : terms) mine.push_back(*t);
+    const std::vector<double> sum = sum_over_ranks(mine);
+    for (std::size_t k = 0; k < terms.size(); ++k) *terms[k] = sum[k];
     return e;
   }
   Counts counts() override {

@@ -2,6 +2,7 @@
 #include "dem/portable_state.h"
 
 #include <algorithm>
+#include <array>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -12,7 +13,13 @@
 namespace pavetwin::dem {
 namespace {
 
-constexpr std::uint32_t kPortableStateVersion = 1;
+// Version 2 adds the energy terms summed over time after the walls.
+constexpr std::uint32_t kPortableStateVersion = 2;
+
+// The energy terms a portable state carries.
+std::array<double*, 6> accumulated_terms(EnergyBalance& e) {
+  return {&e.damping, &e.friction, &e.rolling, &e.bond_viscosity, &e.wall_work, &e.external_work};
+}
 
 }  // namespace
 
@@ -87,7 +94,8 @@ void put_pair_histories(const System& s, BinaryWriter& pairs) {
   }
 }
 
-std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs) {
+std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs,
+                           const EnergyBalance& accumulated) {
   BinaryWriter w;
   w.put(kPortableStateVersion);
   w.put(s.options().dt_s);
@@ -96,6 +104,8 @@ std::string portable_state(const System& s, const ParticleLayout& layout, std::s
   for (const bool f : {layout.core, layout.weight_mass, layout.load, layout.wall_shear, layout.wall_bonds}) w.put(f);
   w.put<std::uint64_t>(s.walls().size());
   for (const Wall& wall : s.walls()) put_wall_state(w, wall);
+  EnergyBalance e = accumulated;
+  for (const double* v : accumulated_terms(e)) w.put(*v);
   w.put(parts);
   w.put(pairs);
   return w.bytes();
@@ -110,12 +120,13 @@ std::string portable_state(const System& s) {
   BinaryWriter parts, pairs;
   put_own_particles(s, layout, parts);
   put_pair_histories(s, pairs);
-  return portable_state(s, layout, parts.bytes(), pairs.bytes());
+  return portable_state(s, layout, parts.bytes(), pairs.bytes(), s.accumulated_energy());
 }
 
 PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, const std::string& name) {
   BinaryReader r(bytes, name);
-  if (r.get<std::uint32_t>() != kPortableStateVersion) {
+  const auto version = r.get<std::uint32_t>();
+  if (version != kPortableStateVersion && version != 1) {
     throw InputError(fmt::format("{}: a portable checkpoint of another version; delete it to start over", name));
   }
   const double dt = r.get<double>();
@@ -132,6 +143,9 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   }
   for (Wall& wall : walls) get_wall_state(r, wall);
   st.walls = std::move(walls);
+  if (version >= 2) {
+    for (double* v : accumulated_terms(st.accumulated)) *v = r.get<double>();
+  }
   Particles unsorted;
   std::vector<Vec3> shear;
   std::vector<BondState> bonds;
@@ -166,7 +180,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   return st;
 }
 
-void apply_portable_state(System& s, const PortableState& st) {
+void apply_portable_state(System& s, const PortableState& st, bool carries_energy) {
   // The System was built from the saved bed, its forces computed afresh; the saved forces, wall rows,
   // histories and clock replace them, so the next step continues the saved one.
   const Particles& saved = st.particles;
@@ -186,6 +200,7 @@ void apply_portable_state(System& s, const PortableState& st) {
   const std::size_t n = next.size();
   s.adopt(next, s.owned_begin(), n - s.owned_end(), histories, shear, bonds);
   s.resume_at(st.time_s, st.step);
+  if (carries_energy) s.resume_energy(st.accumulated);
   for (std::size_t w = 0; w < s.walls().size(); ++w) {
     s.walls()[w].force = st.walls[w].force;
     s.walls()[w].torque = st.walls[w].torque;

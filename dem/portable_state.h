@@ -2,7 +2,8 @@
 // the clock, the walls' state, every particle with its wall rows and every pair history, keyed by
 // stable id, with no neighbour list and no slot order. A run resumed from it builds its own list, so
 // it continues the same physics to rounding, not bit for bit (System::save_state is the bit-for-bit
-// one-process checkpoint). Clumps and energy terms are not in it (the decomposition refuses them).
+// one-process checkpoint). It holds the energy terms summed over time (of every rank together).
+// Clumps are not in it (the decomposition refuses them).
 // Also the particle record the decomposition hands between ranks (pack_particle / unpack_particle).
 #pragma once
 
@@ -36,7 +37,9 @@ std::vector<std::uint32_t> by_id(const Particles& p);
 // histories. A decomposed run concatenates every rank's parts (in any order) for portable_state().
 void put_own_particles(const System& s, const ParticleLayout& layout, BinaryWriter& parts);
 void put_pair_histories(const System& s, BinaryWriter& pairs);
-std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs);
+// `accumulated`: the energy terms summed over time of every rank (System::accumulated_energy, summed).
+std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs,
+                           const EnergyBalance& accumulated);
 // One process's whole System as a portable state.
 std::string portable_state(const System& s);
 
@@ -48,12 +51,14 @@ struct PortableState {
   std::vector<Vec3> wall_shear;        // shear_rows() per particle, in that order
   std::vector<BondState> wall_bonds;   // bond_rows() per particle
   std::vector<System::PairHistory> histories;
+  EnergyBalance accumulated;           // zero in a state of version 1
 };
 // Reads such bytes for a scene with these walls and time step; InputError naming `name` for bytes of
 // another version or scene.
 PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, const std::string& name);
 // Puts a portable state into a System built from its particles (and, decomposed, the ghosts around
-// them): their saved forces, wall rows, pair histories, the walls' forces and the clock.
-void apply_portable_state(System& s, const PortableState& state);
+// them): their saved forces, wall rows, pair histories, the walls' forces and the clock; with
+// `carries_energy` (one process, or one rank of a decomposition) the energy terms summed over time.
+void apply_portable_state(System& s, const PortableState& state, bool carries_energy);
 
 }  // namespace pavetwin::dem

@@ -61,9 +61,13 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   }
   own_begin_ = options_.ghosts_before;
   own_end_ = particles_.size() - options_.ghosts_after;
-  if (halo_ != nullptr && (options_.track_energy || particles_.has_clumps() || !options_.watched_pair.empty())) {
-    throw InputError("the domain decomposition does not split energy terms, clumps or a watched pair yet; run this scene "
-                     "on one rank (with OpenMP threads)");
+  if (halo_ != nullptr && (particles_.has_clumps() || !options_.watched_pair.empty())) {
+    throw InputError("the domain decomposition does not split clumps or a watched pair yet; run this scene on one rank "
+                     "(with OpenMP threads)");
+  }
+  if (halo_ != nullptr && options_.track_energy) {
+    own_wall_force_.assign(walls_.size(), Vec3::Zero());
+    own_wall_torque_.assign(walls_.size(), Vec3::Zero());
   }
   index_members();
   update_members();
@@ -190,7 +194,7 @@ void System::step() {
   compute_forces();
   if (has_loads && options_.track_energy) {
     // The loads' work over the step: the trapezoid of their values on the displacement (v at the half step).
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = own_begin_; i < own_end_; ++i) {
       const std::int32_t k = p.load[i];
       if (k < 0 || (has_clumps && p.clump[i] >= 0)) continue;
       energy_.external_work += 0.5 * dt * ((load_force_then_[k] + load_force_now_[k]).dot(p.v[i]) +

@@ -54,7 +54,7 @@ struct SystemOptions {
   std::vector<ExternalLoad> loads;       // indexed by Particles::load
   // Domain decomposition (dem/halo.h): the ranks' exchanges, and how many of the particles given are
   // ghosts before and after this rank's own (which lie in between). Null: one process owns them all.
-  // Energy terms, clumps and a watched pair are not decomposed (InputError with a halo).
+  // Clumps and a watched pair are not decomposed (InputError with a halo).
   Halo* halo = nullptr;
   std::size_t ghosts_before = 0, ghosts_after = 0;
   // Warn at set-up about spheres that start overlapping (off for a restart, whose overlaps are the
@@ -169,6 +169,17 @@ class System {
   // with an own particle lost its partner (a bond stretched beyond the ghost layer).
   void adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_after, std::vector<PairHistory>& histories,
              std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds);
+  // The energy terms summed over time (dissipation, wall and external work; the elastic ones are the
+  // last force computation's), and setting them on a restart from a domain checkpoint.
+  EnergyBalance accumulated_energy() const { return energy_; }
+  void resume_energy(const EnergyBalance& e) {
+    energy_.damping = e.damping;
+    energy_.friction = e.friction;
+    energy_.rolling = e.rolling;
+    energy_.bond_viscosity = e.bond_viscosity;
+    energy_.wall_work = e.wall_work;
+    energy_.external_work = e.external_work;
+  }
   // Sets the clock of a restart from a domain checkpoint (after adopt).
   void resume_at(double t_s, long long step) {
     time_s_ = force_time_s_ = t_s;
@@ -256,6 +267,7 @@ class System {
   std::vector<Wall> walls_;
   SystemOptions options_;
   Halo* halo_ = nullptr;                 // options_.halo
+  std::vector<Vec3> own_wall_force_, own_wall_torque_;  // with a halo and energy terms: this rank's share of each wall's force
   std::size_t own_begin_ = 0, own_end_ = 0;  // this rank's own particles (all without a halo)
   std::vector<std::pair<std::int64_t, std::uint32_t>> id_slot_;  // adopt's scratch: slots by stable id
   NeighborList neighbors_;

@@ -55,7 +55,7 @@ class SystemEngine final : public Engine {
     SystemOptions options = scene_.options;
     options.warn_overlaps = false;
     system_ = std::make_unique<System>(scene_.model, st.particles, st.walls, options);
-    apply_portable_state(*system_, st);
+    apply_portable_state(*system_, st, true);
   }
 
  private:

@@ -119,7 +119,10 @@ template <bool kEnergy>
   const Vec3 nxf = c.normal.cross(out.force);
   out.torque_first = la * nxf + cf.torque;
   out.torque_second = lb * nxf - cf.torque;
-  if constexpr (kEnergy) add_energy(cf, c, bond_force, viscous_J, e);
+  // A pair across ranks is computed on both: its energy counts on the owner of its first particle.
+  if constexpr (kEnergy) {
+    if (owns(s.a)) add_energy(cf, c, bond_force, viscous_J, e);
+  }
   return true;
 }
 
@@ -339,8 +342,16 @@ void System::forces() {
     if constexpr (kEnergy) {
       // The wall's work on the particles over the step it just moved: the trapezoid of the force and
       // torque the particles exert on it, last step's and this one's, over its motion (none at set-up).
+      // Under a domain decomposition each rank takes its own particles' share (the wall's force is
+      // the ranks' sum).
+      const Vec3 f_then = halo_ != nullptr ? own_wall_force_[w] : wall.force;
+      const Vec3 tq_then = halo_ != nullptr ? own_wall_torque_[w] : wall.torque;
       if (force_time_s_ > time_s_) {
-        energy_.wall_work -= 0.5 * ((wall.force + f).dot(wall.velocity) + (wall.torque + tq).dot(wall.omega)) * options_.dt_s;
+        energy_.wall_work -= 0.5 * ((f_then + f).dot(wall.velocity) + (tq_then + tq).dot(wall.omega)) * options_.dt_s;
+      }
+      if (halo_ != nullptr) {
+        own_wall_force_[w] = f;
+        own_wall_torque_[w] = tq;
       }
     }
     wall.force = f;

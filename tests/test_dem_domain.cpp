@@ -157,9 +157,61 @@ TEST_CASE("domain: what it cannot split is refused with a message", "[mpi]") {
   Particles lone;
   lone.add(Vec3::Zero(), 1e-3, 2500.0, 0);
   CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, lone, {}, plain(1e-5, false)), InputError);
-  SystemOptions energy = plain(1e-5, false);
-  energy.track_energy = true;
-  CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, gas(8, 2, 2, 0.1), {}, energy), InputError);
+  SystemOptions watched = plain(1e-5, false);
+  watched.watched_pair = {0, 1};
+  CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, gas(8, 2, 2, 0.1), {}, watched), InputError);
+}
+
+namespace {
+
+// Every rank's energy terms added up (the same on every rank).
+EnergyBalance summed(const System& s) {
+  EnergyBalance e = s.energy();
+  for (double* t : {&e.kinetic, &e.rotational, &e.potential, &e.contact_elastic, &e.bond_elastic, &e.damping, &e.friction, &e.rolling,
+                    &e.bond_viscosity, &e.wall_work, &e.external_work}) {
+    double all = 0.0;
+    MPI_Allreduce(t, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    *t = all;
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("domain: the ranks' energy terms add up to one rank's, and a checkpoint keeps them", "[mpi]") {
+  // The bed settling under the servo lid (friction, rolling resistance, damping, a moving wall).
+  const ContactModel model = test::model_with(test::frictional_rolling(), soft());
+  const Particles bed = gas(7, 7, 4, 0.2, Vec3(0.0015, 0.0015, 0.0015));
+  const double L = 0.04;
+  SystemOptions options = plain(1e-5, true);
+  options.track_energy = true;
+  Domain many(MPI_COMM_WORLD, model, bed, test::servo_lid_box(L), options);
+  Domain one(MPI_COMM_SELF, model, bed, test::servo_lid_box(L), options);
+  const double start = summed(many.system()).total();
+  many.system().run(3000);
+  one.system().run(3000);
+  const EnergyBalance a = summed(many.system()), b = one.system().energy();
+  INFO(std::setprecision(10) << "dissipated " << a.dissipated() << " J against one rank's " << b.dissipated() << "; wall work "
+                             << a.wall_work << " against " << b.wall_work << "; total " << a.total() << " against " << b.total()
+                             << " (start " << start << ")");
+  // Each term counted once: a pair across ranks counted on both would add its share twice.
+  REQUIRE(b.dissipated() > 0.0);
+  CHECK(std::abs(a.dissipated() - b.dissipated()) < 1e-3 * b.dissipated());
+  CHECK(std::abs(a.friction - b.friction) < 1e-3 * b.friction + 1e-15);
+  CHECK(std::abs(a.wall_work - b.wall_work) < 1e-3 * std::abs(b.wall_work) + 1e-12);
+  CHECK(std::abs(a.elastic() - b.elastic()) < 1e-2 * b.elastic() + 1e-12);
+  CHECK(std::abs(a.total() - b.total()) < 1e-3 * b.dissipated());
+  // A checkpoint carries the terms summed over time: one rank resumes with the ranks' totals.
+  const std::string bytes = many.save_state();
+  unsigned long long size = bytes.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  std::string all = bytes;
+  all.resize(size);
+  MPI_Bcast(all.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  auto resumed = Domain::restore(MPI_COMM_SELF, model, all, test::servo_lid_box(L), options, "checkpoint");
+  const EnergyBalance r = resumed->system().accumulated_energy();
+  CHECK(std::abs(r.dissipated() - a.dissipated()) < 1e-12 * a.dissipated());
+  CHECK(std::abs(r.wall_work - a.wall_work) < 1e-12 * std::abs(a.wall_work) + 1e-18);
 }
 
 namespace {
