@@ -10,10 +10,13 @@ trap 'rm -rf "$out"' EXIT
 ranks() { local n=$1; shift; "$mpiexec" -n "$n" --oversubscribe --bind-to none "$@"; }
 fail() { echo "mpi_simulate: $*" >&2; exit 1; }
 
-# One rank: the plain process's outputs, byte for byte.
-"$exe" -q simulate "$data/scenes/drop_box.yaml" --out "$out/plain" --threads 1 --max-steps 3000
-ranks 1 "$exe" -q simulate "$data/scenes/drop_box.yaml" --out "$out/one" --threads 1 --max-steps 3000
-cmp "$out/plain/history.csv" "$out/one/history.csv" || fail "one rank's history differs from the plain run's"
+# One rank: the plain process's outputs, byte for byte (a box, the gyratory and the roller).
+for scene in drop_box gyratory_small roller_small; do
+  "$exe" -q simulate "$data/scenes/$scene.yaml" --out "$out/plain_$scene" --threads 1 --max-steps 3000
+  ranks 1 "$exe" -q simulate "$data/scenes/$scene.yaml" --out "$out/one_$scene" --threads 1 --max-steps 3000
+  cmp "$out/plain_$scene/history.csv" "$out/one_$scene/history.csv" || fail "$scene: one rank's history differs from the plain run's"
+  cmp "$out/plain_$scene/particles_00000.vtp" "$out/one_$scene/particles_00000.vtp" || fail "$scene: one rank's first snapshot differs"
+done
 
 # Two ranks to the end, then a stop part-way and a resume on one process.
 ranks 2 "$exe" -q simulate "$fixtures/tiny_gyratory.yaml" --out "$out/two" --threads 1
