@@ -10,6 +10,7 @@
 
 #include "common/errors.h"
 #include "dem/domain.h"
+#include "dem/insertion.h"
 #include "dem/scene.h"
 #include "dem/vtk_output.h"
 
@@ -44,8 +45,7 @@ class DomainEngine final : public Engine {
     return {static_cast<std::size_t>(sum[0]), static_cast<std::size_t>(sum[1]), static_cast<std::size_t>(sum[2])};
   }
   double kinetic_ratio() override {
-    // dem/insertion.cpp's kinetic_ratio over the whole bed: mean kinetic energy over the mean
-    // particle's weight times the mean diameter.
+    // dem/insertion.h's kinetic_ratio over the whole bed, from the ranks' sums.
     const System& s = system();
     const Particles& p = s.particles();
     double ke = 0.0, mass = 0.0, d = 0.0;
@@ -55,10 +55,7 @@ class DomainEngine final : public Engine {
       d += 2.0 * p.radius[i];
     }
     const std::vector<double> sum = sum_over_ranks({ke, mass, d, static_cast<double>(s.owned_end() - s.owned_begin())});
-    const double n = sum[3];
-    if (n == 0.0) return 0.0;
-    const double g = std::max(s.options().gravity.norm(), 1e-12);
-    return (sum[0] / n) / ((sum[1] / n) * g * (sum[2] / n));
+    return dem::kinetic_ratio(sum[0], sum[1], sum[2], sum[3], s.options().gravity.norm());
   }
   System::Memory memory() override {
     const System::Memory m = system().memory();

@@ -85,16 +85,19 @@ std::vector<Vec3> insert_random(const InsertionRegion& region, const std::vector
 
 double kinetic_ratio(const System& s) {
   const Particles& p = s.particles();
-  if (p.size() == 0) return 0.0;
   double ke = 0.0, mass = 0.0, d = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     ke += 0.5 * p.mass[i] * p.v[i].squaredNorm();
     mass += p.mass[i];
     d += 2.0 * p.radius[i];
   }
-  const double n = static_cast<double>(p.size());
-  const double g = std::max(s.options().gravity.norm(), 1e-12);
-  return (ke / n) / ((mass / n) * g * (d / n));
+  return kinetic_ratio(ke, mass, d, static_cast<double>(p.size()), s.options().gravity.norm());
+}
+
+double kinetic_ratio(double kinetic_J, double mass_kg, double diameters_m, double count, double gravity_m_s2) {
+  if (count == 0.0) return 0.0;
+  const double g = std::max(gravity_m_s2, 1e-12);
+  return (kinetic_J / count) / ((mass_kg / count) * g * (diameters_m / count));
 }
 
 SettleResult settle(System& s, const SettleOptions& options) {

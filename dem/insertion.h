@@ -42,6 +42,9 @@ struct SettleResult {
 // Mean kinetic energy per particle over m g d of the mean particle: the dimensionless "at rest"
 // measure of settling (0 for an empty system).
 double kinetic_ratio(const System& s);
+// The same from its sums over the particles (a decomposed run adds them over the ranks): kinetic
+// energy [J], mass [kg], diameters [m], the count, and |g| [m/s^2].
+double kinetic_ratio(double kinetic_J, double mass_kg, double diameters_m, double count, double gravity_m_s2);
 
 // Runs the system until settled (or max time, or a cancellation request).
 SettleResult settle(System& s, const SettleOptions& options);

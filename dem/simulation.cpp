@@ -188,12 +188,10 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     std::filesystem::create_directories(folder);
     doc.write_resolved(folder / (scene.name + ".resolved.yaml"));
   }
-  {
-    const System& sys = engine->system();
-    const CriticalStep crit = critical_time_step(engine->bed(), sys.model(), sys.walls(), sys.clumps());
-    summary.critical_dt_s = crit.dt_s;
-    summary.critical_limited_by = crit.limited_by;
-  }
+  const Particles& start = engine->bed();  // the whole bed at the start (gathered once)
+  const CriticalStep crit = critical_time_step(start, engine->system().model(), engine->system().walls(), engine->system().clumps());
+  summary.critical_dt_s = crit.dt_s;
+  summary.critical_limited_by = crit.limited_by;
   summary.dt_s = scene.options.dt_s;
   summary.particles = scene.particles.size();
   const double dt = scene.options.dt_s;
@@ -207,7 +205,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   if (scene.roller) roller.emplace(*scene.roller, folder, comment, root);
   auto device_state = [&] { return gyratory ? gyratory->save() : roller ? roller->save() : std::string(); };
   if (scene.gyratory || scene.roller) {
-    summary.inertial_number = device_inertial_number(scene, engine->system(), engine->bed());
+    summary.inertial_number = device_inertial_number(scene, engine->system(), start);
     if (root && summary.inertial_number > kQuasiStaticInertialNumber) {
       spdlog::warn("inertial number {:.2g} > {:g}: the loading is no longer quasi-static ({}); lower the time compression "
                    "or the density scale",
@@ -219,6 +217,11 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   const auto history = folder / "history.csv";
   PvdSeries pvd(folder / "particles.pvd");
   RunProgress progress;
+  auto snapshot = [&] {
+    const auto snap = folder / fmt::format("particles_{:05}.vtp", progress.snapshots++);
+    engine->snapshot(snap, scene.output.contacts);
+    if (root) pvd.add(engine->system().time_s(), snap);
+  };
   // Whether to resume is the root's finding (only it reads the folder); the checkpoint's bytes travel from it.
   std::string saved;
   if (root && options.resume && std::filesystem::exists(checkpoint)) {
@@ -248,9 +251,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   } else {
     const std::string row = history_row(*engine, scene.output);
     if (root) write_file_atomically(history, history_header(engine->system(), scene.output) + row);
-    const auto snap = folder / fmt::format("particles_{:05}.vtp", progress.snapshots++);
-    engine->snapshot(snap, scene.output.contacts);
-    if (root) pvd.add(engine->system().time_s(), snap);
+    snapshot();
     progress.next_snapshot_s = scene.output.snapshot_every_s;
     progress.next_history_s = scene.output.history_every_s;
     progress.next_checkpoint_s = scene.output.checkpoint_every_s;
@@ -266,11 +267,6 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
 
   const long long first_step = sys.step_count();
   const auto t0 = std::chrono::steady_clock::now();
-  auto snapshot = [&] {
-    const auto snap = folder / fmt::format("particles_{:05}.vtp", progress.snapshots++);
-    engine->snapshot(snap, scene.output.contacts);
-    if (root) pvd.add(sys.time_s(), snap);
-  };
   auto save = [&] {
     Checkpoint c;
     c.state = engine->save_state(c.portable);
