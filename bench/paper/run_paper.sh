@@ -4,8 +4,9 @@
 #     speed-ups) at 150, 125 or 100 C, pour, seat and 100 gyrations (or 55 mm);
 #   field1 | field2: data/scenes/roller_field.yaml (60 321 spheres), case 1 (both passes at 150 C) or
 #     case 2 (pass 2 at 100 C).
-# Usage: [PAVETWIN=binary] bash bench/paper/run_paper.sh CASE OUTDIR [THREADS]   (starts it with setsid nohup and returns;
-# the same command again resumes it from its checkpoint; the log is OUTDIR/run.log).
+# Usage: [PAVETWIN=binary] [RANKS=N] bash bench/paper/run_paper.sh CASE OUTDIR [THREADS]   (starts it with setsid nohup
+# and returns; the same command again resumes it from its checkpoint, on any RANKS; the log is OUTDIR/run.log).
+# RANKS > 1 runs it decomposed under mpirun (the MPI build, docs/mpi.md), THREADS OpenMP threads a rank.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 case_=${1:?CASE: lab150, lab125, lab100, field1 or field2}
@@ -33,5 +34,9 @@ if [[ -f $scene ]] && ! cmp -s <(grep -v '^#' "$scene") <(grep -v '^#' "$scene.n
 fi
 mv "$scene.new" "$scene"
 resume=$([[ -f $out/checkpoint.bin ]] && echo --resume || true)
-setsid nohup "${PAVETWIN:-build/apps/pavetwin}" simulate "$scene" --out "$out" --threads "$threads" $resume >> "$out/run.log" 2>&1 < /dev/null &
-echo "run_paper: $case_ started in $out (pid $!, $threads thread(s)${resume:+, resumed}); log $out/run.log"
+ranks=${RANKS:-1}
+launcher=()
+if (( ranks > 1 )); then launcher=(mpirun -np "$ranks" --bind-to none); fi
+setsid nohup "${launcher[@]}" "${PAVETWIN:-build/apps/pavetwin}" simulate "$scene" --out "$out" --threads "$threads" $resume \
+  >> "$out/run.log" 2>&1 < /dev/null &
+echo "run_paper: $case_ started in $out (pid $!, $ranks rank(s) of $threads thread(s)${resume:+, resumed}); log $out/run.log"
