@@ -107,8 +107,13 @@ int run_compare(const CompareArgs& a) {
   }
   write_file_atomically(out / "profiles.csv", csv);
   // Radial: the lab's rings against the exact rings of the packing (as many, of equal width).
-  if (std::filesystem::exists(lab / "radial_profile.csv")) {
-    const CsvTable lr = CsvTable::load(lab / "radial_profile.csv");
+  const CsvTable lr = std::filesystem::exists(lab / "radial_profile.csv") ? CsvTable::load(lab / "radial_profile.csv") : CsvTable{};
+  if (std::filesystem::exists(lab / "radial_profile.csv") && lr.rows() == 0) {
+    spdlog::warn("{}: no rings (the scan's specimen has no radial profile, e.g. it is not a cylindrical core); the radial "
+                 "comparison is left out",
+                 (lab / "radial_profile.csv").string());
+  }
+  if (lr.rows() > 0) {
     const auto exact_rings = compare::exact_radial_profile(spheres, cyl, static_cast<int>(lr.rows()));
     std::string rc = "ring,r_mid,lab_void [%],sim_exact_void [%]\n";
     for (std::size_t i = 0; i < lr.rows(); ++i) {

@@ -238,6 +238,22 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   CHECK(again.code == 0);
   CHECK_THAT(again.output, Contains("done already"));
   CHECK(fs::exists(out / "report.html"));
+  // A scan without rings (its radial profile empty, as a specimen that is not a cylindrical core
+  // gives): compare leaves the radial comparison out and says so, instead of failing.
+  const fs::path ringless = dir / "ringless_segment";
+  fs::copy(out / "segment", ringless, fs::copy_options::recursive);
+  {
+    std::FILE* rp = std::fopen((ringless / "radial_profile.csv").c_str(), "w");
+    std::fputs("ring,r_from,r_to,void [%]\n", rp);
+    std::fclose(rp);
+  }
+  const auto cmp = run("compare --lab " + ringless.string() + " --sim " + (out / "simulate").string() + " --bins 10 --out " +
+                       (dir / "ringless_compare").string());
+  INFO(cmp.output);
+  CHECK(cmp.code == 0);
+  CHECK_THAT(cmp.output, Contains("no rings") && Contains("radial_profile.csv"));
+  CHECK(fs::exists(dir / "ringless_compare" / "metrics.json"));
+  CHECK_FALSE(fs::exists(dir / "ringless_compare" / "radial.csv"));
   // A bad project names the key.
   std::FILE* b = std::fopen((dir / "bad.yaml").c_str(), "w");
   std::fputs("name: bad\nscan: {stack: nowhere, phantom: {size: [8, 8, 8]}}\nsimulate: {scene: tiny.yaml}\ncompare: {}\n", b);
