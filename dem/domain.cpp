@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
-#include "dem/state_io.h"
 
 namespace pavetwin::dem {
 
@@ -151,10 +150,7 @@ void Domain::redistribute(System& s) {
       keep_walls(i);
       continue;
     }
-    BinaryWriter& w = send_[static_cast<std::size_t>(q)];
-    pack(w, p, i);
-    for (const Vec3& v : s.wall_shear_of(i)) w.put(v);
-    for (const BondState& b : s.wall_bonds_of(i)) put_bond(w, b);
+    put_particle_with_walls(send_[static_cast<std::size_t>(q)], s, i, layout_);
     migrant_to_.emplace_back(p.id[i], q);
     ++handed_over_;
   }
@@ -177,13 +173,7 @@ void Domain::redistribute(System& s) {
     w.clear();
     w.put(send_[q].bytes());
     w.put<std::uint64_t>(pairs_to_[q].size());
-    for (const std::uint32_t h : pairs_to_[q]) {
-      const System::PairHistory& ph = histories_[h];
-      w.put(ph.first);
-      w.put(ph.second);
-      w.put(ph.shear);
-      put_bond(w, ph.bond);
-    }
+    for (const std::uint32_t h : pairs_to_[q]) put_pair_history(w, histories_[h]);
   }
   std::swap(send_, framed_);
   auto& from = from_;
@@ -193,20 +183,9 @@ void Domain::redistribute(System& s) {
     BinaryReader r(from[q], fmt::format("rank {}'s hand-over", q));
     const std::string migrants = r.get_string();
     BinaryReader m(migrants, fmt::format("rank {}'s migrants", q));
-    while (!m.done()) {
-      unpack(m, own_);
-      for (std::size_t w = 0; w < layout_.shear_rows(); ++w) own_shear_.push_back(m.get<Vec3>());
-      for (std::size_t w = 0; w < layout_.bond_rows(); ++w) own_bonds_.push_back(get_bond(m));
-    }
+    while (!m.done()) get_particle_with_walls(m, own_, own_shear_, own_bonds_, layout_);
     const auto count = r.get<std::uint64_t>();
-    for (std::uint64_t h = 0; h < count; ++h) {
-      System::PairHistory ph;
-      ph.first = r.get<std::int64_t>();
-      ph.second = r.get<std::int64_t>();
-      ph.shear = r.get<Vec3>();
-      ph.bond = get_bond(r);
-      histories_.push_back(ph);
-    }
+    for (std::uint64_t h = 0; h < count; ++h) histories_.push_back(get_pair_history(r));
   }
   // 2. The new own set in Morton order, then the ghosts each rank needs of it.
   NeighborList::morton_order(own_.x, morton_cell_m_, order_, code_);
@@ -368,20 +347,16 @@ std::string Domain::save_state() const {
   const std::string all_parts = gather_bytes(comm_, parts.bytes(), false);
   const std::string all_pairs = gather_bytes(comm_, pairs.bytes(), false);
   // The energy terms summed over time, every rank's added in rank order.
-  const EnergyBalance mine = s.accumulated_energy();
-  const double terms[6] = {mine.damping, mine.friction, mine.rolling, mine.bond_viscosity, mine.wall_work, mine.external_work};
-  std::vector<double> every(6 * static_cast<std::size_t>(ranks_));
-  MPI_Gather(terms, 6, MPI_DOUBLE, every.data(), 6, MPI_DOUBLE, 0, comm_);
+  EnergyBalance mine = s.accumulated_energy(), sum;
+  std::vector<double> terms, every;
+  for (const double* t : mine.accumulated()) terms.push_back(*t);
+  const auto n = terms.size();
+  every.resize(n * static_cast<std::size_t>(ranks_));
+  MPI_Gather(terms.data(), static_cast<int>(n), MPI_DOUBLE, every.data(), static_cast<int>(n), MPI_DOUBLE, 0, comm_);
   if (rank_ != 0) return {};
-  EnergyBalance sum;
+  const auto into = sum.accumulated();
   for (std::size_t q = 0; q < static_cast<std::size_t>(ranks_); ++q) {
-    const double* t = every.data() + 6 * q;
-    sum.damping += t[0];
-    sum.friction += t[1];
-    sum.rolling += t[2];
-    sum.bond_viscosity += t[3];
-    sum.wall_work += t[4];
-    sum.external_work += t[5];
+    for (std::size_t k = 0; k < n; ++k) *into[k] += every[q * n + k];
   }
   return portable_state(s, layout_, all_parts, all_pairs, sum);
 }

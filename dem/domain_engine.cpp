@@ -30,8 +30,7 @@ class DomainEngine final : public Engine {
   }
   EnergyBalance energy() override {
     EnergyBalance e = system().energy();
-    std::array<double*, 11> terms{&e.kinetic,  &e.rotational, &e.potential,      &e.contact_elastic, &e.bond_elastic, &e.damping,
-                                  &e.friction, &e.rolling,    &e.bond_viscosity, &e.wall_work,       &e.external_work};
+    const auto terms = e.terms();
     std::vector<double> mine;
     for (const double* t : terms) mine.push_back(*t);
     const std::vector<double> sum = sum_over_ranks(mine);

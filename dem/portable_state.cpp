@@ -2,7 +2,6 @@
 #include "dem/portable_state.h"
 
 #include <algorithm>
-#include <array>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -15,11 +14,6 @@ namespace {
 
 // Version 2 adds the energy terms summed over time after the walls.
 constexpr std::uint32_t kPortableStateVersion = 2;
-
-// The energy terms a portable state carries.
-std::array<double*, 6> accumulated_terms(EnergyBalance& e) {
-  return {&e.damping, &e.friction, &e.rolling, &e.bond_viscosity, &e.wall_work, &e.external_work};
-}
 
 }  // namespace
 
@@ -68,6 +62,35 @@ void unpack_particle(BinaryReader& r, Particles& p, const ParticleLayout& layout
   if (layout.load) p.load.push_back(r.get<std::int32_t>());
 }
 
+void put_particle_with_walls(BinaryWriter& w, const System& s, std::size_t i, const ParticleLayout& layout) {
+  pack_particle(w, s.particles(), i, layout);
+  for (const Vec3& v : s.wall_shear_of(i)) w.put(v);
+  for (const BondState& b : s.wall_bonds_of(i)) put_bond(w, b);
+}
+
+void get_particle_with_walls(BinaryReader& r, Particles& p, std::vector<Vec3>& shear, std::vector<BondState>& bonds,
+                             const ParticleLayout& layout) {
+  unpack_particle(r, p, layout);
+  for (std::size_t w = 0; w < layout.shear_rows(); ++w) shear.push_back(r.get<Vec3>());
+  for (std::size_t w = 0; w < layout.bond_rows(); ++w) bonds.push_back(get_bond(r));
+}
+
+void put_pair_history(BinaryWriter& w, const System::PairHistory& h) {
+  w.put(h.first);
+  w.put(h.second);
+  w.put(h.shear);
+  put_bond(w, h.bond);
+}
+
+System::PairHistory get_pair_history(BinaryReader& r) {
+  System::PairHistory h;
+  h.first = r.get<std::int64_t>();
+  h.second = r.get<std::int64_t>();
+  h.shear = r.get<Vec3>();
+  h.bond = get_bond(r);
+  return h;
+}
+
 std::vector<std::uint32_t> by_id(const Particles& p) {
   std::vector<std::uint32_t> order(p.size());
   std::iota(order.begin(), order.end(), 0u);
@@ -76,22 +99,13 @@ std::vector<std::uint32_t> by_id(const Particles& p) {
 }
 
 void put_own_particles(const System& s, const ParticleLayout& layout, BinaryWriter& parts) {
-  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
-    pack_particle(parts, s.particles(), i, layout);
-    for (const Vec3& v : s.wall_shear_of(i)) parts.put(v);
-    for (const BondState& b : s.wall_bonds_of(i)) put_bond(parts, b);
-  }
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) put_particle_with_walls(parts, s, i, layout);
 }
 
 void put_pair_histories(const System& s, BinaryWriter& pairs) {
   std::vector<System::PairHistory> histories;
   s.export_history(histories);
-  for (const System::PairHistory& h : histories) {
-    pairs.put(h.first);
-    pairs.put(h.second);
-    pairs.put(h.shear);
-    put_bond(pairs, h.bond);
-  }
+  for (const System::PairHistory& h : histories) put_pair_history(pairs, h);
 }
 
 std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs,
@@ -105,7 +119,7 @@ std::string portable_state(const System& s, const ParticleLayout& layout, std::s
   w.put<std::uint64_t>(s.walls().size());
   for (const Wall& wall : s.walls()) put_wall_state(w, wall);
   EnergyBalance e = accumulated;
-  for (const double* v : accumulated_terms(e)) w.put(*v);
+  for (const double* v : e.accumulated()) w.put(*v);
   w.put(parts);
   w.put(pairs);
   return w.bytes();
@@ -144,7 +158,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   for (Wall& wall : walls) get_wall_state(r, wall);
   st.walls = std::move(walls);
   if (version >= 2) {
-    for (double* v : accumulated_terms(st.accumulated)) *v = r.get<double>();
+    for (double* v : st.accumulated.accumulated()) *v = r.get<double>();
   }
   Particles unsorted;
   std::vector<Vec3> shear;
@@ -152,11 +166,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   {
     const std::string parts = r.get_string();
     BinaryReader pr(parts, name);
-    while (!pr.done()) {
-      unpack_particle(pr, unsorted, layout);
-      for (std::size_t w = 0; w < layout.shear_rows(); ++w) shear.push_back(pr.get<Vec3>());
-      for (std::size_t w = 0; w < layout.bond_rows(); ++w) bonds.push_back(get_bond(pr));
-    }
+    while (!pr.done()) get_particle_with_walls(pr, unsorted, shear, bonds, layout);
   }
   const std::size_t ns = layout.shear_rows(), nb = layout.bond_rows();
   for (const auto i : by_id(unsorted)) {
@@ -167,14 +177,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   {
     const std::string pairs = r.get_string();
     BinaryReader hr(pairs, name);
-    while (!hr.done()) {
-      System::PairHistory h;
-      h.first = hr.get<std::int64_t>();
-      h.second = hr.get<std::int64_t>();
-      h.shear = hr.get<Vec3>();
-      h.bond = get_bond(hr);
-      st.histories.push_back(h);
-    }
+    while (!hr.done()) st.histories.push_back(get_pair_history(hr));
   }
   if (!r.done()) throw InputError(fmt::format("{}: a portable checkpoint with trailing bytes; delete it to start over", name));
   return st;

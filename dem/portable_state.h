@@ -30,6 +30,14 @@ struct ParticleLayout {
 
 void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const ParticleLayout& layout);
 void unpack_particle(BinaryReader& r, Particles& p, const ParticleLayout& layout);
+// A System's particle i with its wall rows (tangential springs, bonds), as a rank hands it over and
+// a portable state holds it; the reader appends the rows to `shear` and `bonds`.
+void put_particle_with_walls(BinaryWriter& w, const System& s, std::size_t i, const ParticleLayout& layout);
+void get_particle_with_walls(BinaryReader& r, Particles& p, std::vector<Vec3>& shear, std::vector<BondState>& bonds,
+                             const ParticleLayout& layout);
+// A pair's contact history (ids, tangential spring, bond state), field by field.
+void put_pair_history(BinaryWriter& w, const System::PairHistory& h);
+System::PairHistory get_pair_history(BinaryReader& r);
 // The slots of `p` in the order of their stable ids.
 std::vector<std::uint32_t> by_id(const Particles& p);
 

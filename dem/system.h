@@ -13,6 +13,8 @@
 // tables keep headroom, dem/headroom.h).
 #pragma once
 
+#include <array>
+
 #include <algorithm>
 #include <string>
 #include <optional>
@@ -83,6 +85,12 @@ struct EnergyBalance {
   double total() const { return kinetic + rotational + potential + elastic() + dissipated() - wall_work - external_work; }
   // Adds the terms a force computation produces (elastic, dissipated, wall work).
   EnergyBalance& operator+=(const EnergyBalance& o);
+  // Every term, and those summed over time (the dissipated ones and the work), by address.
+  std::array<double*, 11> terms() {
+    return {&kinetic, &rotational, &potential, &contact_elastic, &bond_elastic, &damping,
+            &friction, &rolling,   &bond_viscosity, &wall_work, &external_work};
+  }
+  std::array<double*, 6> accumulated() { return {&damping, &friction, &rolling, &bond_viscosity, &wall_work, &external_work}; }
 };
 
 class System {
@@ -172,13 +180,10 @@ class System {
   // The energy terms summed over time (dissipation, wall and external work; the elastic ones are the
   // last force computation's), and setting them on a restart from a domain checkpoint.
   EnergyBalance accumulated_energy() const { return energy_; }
-  void resume_energy(const EnergyBalance& e) {
-    energy_.damping = e.damping;
-    energy_.friction = e.friction;
-    energy_.rolling = e.rolling;
-    energy_.bond_viscosity = e.bond_viscosity;
-    energy_.wall_work = e.wall_work;
-    energy_.external_work = e.external_work;
+  void resume_energy(EnergyBalance e) {
+    const auto from = e.accumulated();
+    const auto to = energy_.accumulated();
+    for (std::size_t k = 0; k < to.size(); ++k) *to[k] = *from[k];
   }
   // Sets the clock of a restart from a domain checkpoint (after adopt).
   void resume_at(double t_s, long long step) {

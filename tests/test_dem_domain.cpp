@@ -167,8 +167,7 @@ namespace {
 // Every rank's energy terms added up (the same on every rank).
 EnergyBalance summed(const System& s) {
   EnergyBalance e = s.energy();
-  for (double* t : {&e.kinetic, &e.rotational, &e.potential, &e.contact_elastic, &e.bond_elastic, &e.damping, &e.friction, &e.rolling,
-                    &e.bond_viscosity, &e.wall_work, &e.external_work}) {
+  for (double* t : e.terms()) {
     double all = 0.0;
     MPI_Allreduce(t, &all, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
     *t = all;
