@@ -56,9 +56,9 @@ int main(int argc, char** argv) {
     std::unique_ptr<dem::Domain> from;
     if (argc > 4) {
       const dem::Checkpoint c = dem::read_checkpoint(argv[4]);
-      from = dem::Domain::restore(MPI_COMM_WORLD, scene.model, scene.particles, c.state, c.portable, scene.walls, scene.options, argv[4]);
+      from = dem::Domain::restore(MPI_COMM_WORLD, scene.model, scene.particles, scene.clumps, c.state, c.portable, scene.walls, scene.options, argv[4]);
     } else {
-      from = std::make_unique<dem::Domain>(MPI_COMM_WORLD, scene.model, scene.particles, scene.walls, scene.options, boxes_from_env());
+      from = std::make_unique<dem::Domain>(MPI_COMM_WORLD, scene.model, scene.particles, scene.walls, scene.options, scene.clumps, boxes_from_env());
     }
     dem::Domain& domain = *from;
     domain.system().run(warmup);

@@ -6,6 +6,8 @@
 # evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml) for 5000 steps from its
 # t = 0.6 s checkpoint (made first, about 2 minutes; bonds formed, ram seating), the same with
 # `pavetwin simulate --resume` on 2 threads (LIGGGHTS has no Burgers bonds: no LIGGGHTS column).
+# clump_bed: bench/clump_bed.yaml (700 two-sphere clumps, 1200 spheres) for 5000 steps from its
+# t = 0.3 s checkpoint, the same way (LIGGGHTS-PUBLIC has no multisphere).
 # Usage: bench/run_domain_bench.sh [REPEATS]   (from the repository root, after scripts/build.sh -DPAVETWIN_MPI=ON,
 #   which scripts/test.sh runs)
 # Writes bench/results/domain.md.
@@ -20,15 +22,18 @@ domain_line() {  # scene ranks steps -> the driver's key=value line (the OpenMP 
 }
 rate_in() { sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p'; }
 ./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --out "$work/evcm_start" --max-steps 430000 >/dev/null
+./build/apps/pavetwin -q simulate bench/clump_bed.yaml --out "$work/clump_start" --max-steps 36600 >/dev/null
 rows=()
-for scene in lab_bed field_bed gyratory_lab_evcm; do
+for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
   steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
   d2=(); d1=(); t2=(); l2=(); line=""
   for ((i = 0; i < repeats; i++)); do
-    if [[ $scene == gyratory_lab_evcm ]]; then
-      from=(data/scenes/gyratory_lab.yaml 5000 100 "$work/evcm_start/checkpoint.bin")
+    if [[ $scene == gyratory_lab_evcm || $scene == clump_bed ]]; then
+      file=data/scenes/gyratory_lab.yaml start=evcm_start
+      [[ $scene == clump_bed ]] && file=bench/clump_bed.yaml start=clump_start
+      from=("$file" 5000 100 "$work/$start/checkpoint.bin")
       line=$(OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 2 --bind-to none "$driver" "${from[@]}"); d2+=("$(echo "$line" | rate_in)")
-      t2+=("$(resumed_rate data/scenes/gyratory_lab.yaml "$work/evcm_start" 2)")
+      t2+=("$(resumed_rate "$file" "$work/$start" 2)")
       d1+=("$(OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 1 --bind-to none "$driver" "${from[@]}" | rate_in)")
       l2+=(0)
     else
@@ -49,7 +54,8 @@ out = ["# MPI domain decomposition: throughput on the shared beds", "",
        "2 cores: 2 ranks of 1 thread against 2 OpenMP threads of one process and LIGGGHTS on 2 ranks.",
        "gyratory_lab_evcm: the paper-size EVCM gyratory, 5000 steps from its t = 0.6 s checkpoint (bonded, ram",
        "seating); its 2-thread figure is `pavetwin simulate --resume` (the device's recorder and the history",
-       "included), the ranks' the time loop alone.", "",
+       "included), the ranks' the time loop alone. clump_bed: bench/clump_bed.yaml (700 two-sphere clumps, 1200",
+       "spheres), 5000 steps from its t = 0.3 s checkpoint, measured the same way.", "",
        "| bed | pavetwin 2 ranks | pavetwin 2 threads | pavetwin 1 rank | LIGGGHTS 2 ranks | 2 ranks / 1 rank | 2 ranks / LIGGGHTS |",
        "|---|---|---|---|---|---|---|"]
 notes = []
@@ -57,7 +63,7 @@ for row in sys.argv[2:]:
     scene, d2, t2, d1, l2, line = row.split("|")
     v = [list(map(float, x.split())) for x in (d2, t2, d1, l2)]
     cell = lambda x: f"{max(x):.3g} ({min(x):.3g})" if max(x) > 0 else "(none)"
-    versus = f"{max(v[0]) / max(v[3]):.2f}" if max(v[3]) > 0 else "(no Burgers bonds)"
+    versus = f"{max(v[0]) / max(v[3]):.2f}" if max(v[3]) > 0 else ("(no multisphere)" if scene == "clump_bed" else "(no Burgers bonds)")
     out.append(f"| {scene} | {' | '.join(cell(x) for x in v)} | {max(v[0]) / max(v[2]):.2f} | {versus} |")
     kv = dict(p.split("=") for p in line.split())
     notes.append(f"- {scene}, 2 ranks (last run): {float(kv['refresh_bytes_per_step']) / 1e3:.1f} kB a step in the ghosts' refresh, "

@@ -1,6 +1,7 @@
 // Clump templates (files, analytic shapes) and the free-rotation step.
 #include "dem/clumps.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -186,6 +187,31 @@ std::size_t add_clump(Particles& p, Clumps& c, const ClumpTemplate& t, const Vec
     p.body_offset[slot] = t.offsets_m[s];
   }
   return index;
+}
+
+void Clumps::append(const Clumps& src, std::size_t c) {
+  x.push_back(src.x[c]);
+  v.push_back(src.v[c]);
+  q.push_back(src.q[c]);
+  L.push_back(src.L[c]);
+  force.push_back(src.force[c]);
+  torque.push_back(src.torque[c]);
+  mass.push_back(src.mass[c]);
+  inertia.push_back(src.inertia[c]);
+  id.push_back(src.id[c]);
+}
+
+void Clumps::clear() {
+  for (auto* a : {&x, &v, &L, &force, &torque, &inertia}) a->clear();
+  q.clear();
+  mass.clear();
+  id.clear();
+}
+
+std::size_t Clumps::index_of(std::int64_t body, const char* what) const {
+  const auto at = std::lower_bound(id.begin(), id.end(), body);
+  if (at == id.end() || *at != body) throw InputError(fmt::format("{}: a sphere of clump {}, which is not there", what, body));
+  return static_cast<std::size_t>(at - id.begin());
 }
 
 Vec3 Clumps::omega(std::size_t c) const {

@@ -70,6 +70,13 @@ struct Clumps {
   std::size_t size() const { return x.size(); }
   // Angular velocity in the world frame [rad/s].
   Vec3 omega(std::size_t c) const;
+  // Appends body c of `src` (a domain's hand-over between ranks), and empties every array keeping
+  // its capacity.
+  void append(const Clumps& src, std::size_t c);
+  void clear();
+  // The index of the body with stable id `id` in a set sorted by id (InputError naming `what` when
+  // it is not there).
+  std::size_t index_of(std::int64_t id, const char* what) const;
 };
 
 struct Particles;

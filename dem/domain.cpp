@@ -1,4 +1,4 @@
-// Slab decomposition over MPI: the cuts, the hand-over at rebuilds, the ghosts' refresh and the wall
+// Domain decomposition over MPI: the cuts, the hand-over at rebuilds, the ghosts' refresh and the wall
 // sums (dem/domain.h says how they fit together).
 #include "dem/domain.h"
 
@@ -41,7 +41,7 @@ int displacements(const std::vector<int>& count, std::vector<int>& displ) {
 }  // namespace
 
 Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options,
-               const std::array<int, 3>& boxes)
+               const Clumps& clumps, const std::array<int, 3>& boxes)
     : comm_(comm), rank_(comm_rank(comm)), ranks_(comm_size(comm)) {
   if (boxes != std::array<int, 3>{0, 0, 0} && (std::min({boxes[0], boxes[1], boxes[2]}) < 1 || boxes[0] * boxes[1] * boxes[2] != ranks_)) {
     throw InputError(fmt::format("a layout of {} x {} x {} boxes for {} ranks: the three counts must multiply to the rank count",
@@ -50,16 +50,13 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   layout_ = ParticleLayout::of(model, all, walls);
   if (ranks_ == 1) {
     options.halo = nullptr;
-    system_ = std::make_unique<System>(std::move(model), all, std::move(walls), std::move(options));
+    system_ = std::make_unique<System>(std::move(model), all, std::move(walls), std::move(options), clumps);
     return;
   }
   const std::size_t n = all.size();
   if (n < static_cast<std::size_t>(ranks_)) {
     throw InputError(fmt::format("{} ranks for {} particles would leave a rank without a domain; run on at most {} ranks",
                                  ranks_, n, n));
-  }
-  if (all.has_clumps()) {
-    throw InputError("the domain decomposition does not split clumps yet; run this scene on one rank (with OpenMP threads)");
   }
   // The skin every rank uses: System's default from the whole bed, not from a rank's part of it.
   if (options.skin_m <= 0.0) options.skin_m = System::default_skin_m(all);
@@ -70,14 +67,33 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
     lo = lo.cwiseMin(all.x[i]);
     hi = hi.cwiseMax(all.x[i]);
   }
-  ghost_width_m_ = 2.0 * rmax + options.skin_m + (model.any_evcm() ? rmax : 0.0);
+  // A clump's members are own particles of the rank of its centre, so they reach beyond its box by
+  // up to the largest member offset: the ghosts around a box reach that much further.
+  double reach = 0.0;
+  for (std::size_t i = 0; i < n && all.has_clumps(); ++i) {
+    if (all.clump[i] >= 0) reach = std::max(reach, all.body_offset[i].norm());
+  }
+  ghost_width_m_ = 2.0 * rmax + options.skin_m + (model.any_evcm() ? rmax : 0.0) + reach;
   morton_cell_m_ = 2.0 * rmax;
   grid_ = DomainGrid(boxes[0] > 0 ? boxes : DomainGrid::choose(ranks_, hi - lo), all.x);
-  // This rank's own particles, in Morton order; the System's construction asks for its ghosts
-  // (redistribute) before its first forces.
+  // This rank's own particles, in Morton order, and its clumps (those whose centre is in its box,
+  // with every member); the System's construction asks for its ghosts (redistribute) before its
+  // first forces.
+  std::vector<std::int32_t> local(clumps.size(), -1);
+  Clumps mine;
+  for (std::size_t c = 0; c < clumps.size(); ++c) {
+    if (grid_.owner(clumps.x[c]) != rank_) continue;
+    local[c] = static_cast<std::int32_t>(mine.size());
+    mine.append(clumps, c);
+  }
   Particles own;
   for (std::size_t i = 0; i < n; ++i) {
-    if (grid_.owner(all.x[i]) == rank_) own_.append(all, i);
+    const std::int32_t c = all.has_clumps() ? all.clump[i] : -1;
+    if (c >= 0 && static_cast<std::size_t>(c) >= clumps.size()) throw InputError(fmt::format("particle {} names clump {}, which is not there", all.id[i], c));
+    if ((c >= 0 ? local[static_cast<std::size_t>(c)] >= 0 : grid_.owner(all.x[i]) == rank_)) {
+      own_.append(all, i);
+      if (c >= 0) own_.clump.back() = local[static_cast<std::size_t>(c)];
+    }
   }
   NeighborList::morton_order(own_.x, morton_cell_m_, order_, code_);
   for (const std::uint32_t i : order_) own.append(own_, i);
@@ -85,7 +101,13 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   options.ghosts_before = options.ghosts_after = 0;
   send_.resize(static_cast<std::size_t>(ranks_));
   ghost_slots_.resize(static_cast<std::size_t>(ranks_));
-  system_ = std::make_unique<System>(std::move(model), std::move(own), std::move(walls), std::move(options));
+  system_ = std::make_unique<System>(std::move(model), std::move(own), std::move(walls), std::move(options), std::move(mine));
+}
+
+int Domain::owner_of(const System& s, std::size_t i) const {
+  const Particles& p = s.particles();
+  const std::int32_t c = p.has_clumps() ? p.clump[i] : -1;
+  return grid_.owner(c >= 0 ? s.clumps().x[static_cast<std::size_t>(c)] : p.x[i]);
 }
 
 void Domain::exchange(std::vector<std::string_view>& from) {
@@ -129,8 +151,8 @@ void Domain::redistribute(System& s) {
   ++traffic_.redistributions;
   recut(s);
   const Particles& p = s.particles();
-  // 1. Particles that left this slab go to their new owners with their wall rows and the histories of
-  //    their pairs (this rank holds every pair of its own particles).
+  // 1. Particles that left this box go to their new owners with their wall rows and the histories of
+  //    their pairs (this rank holds every pair of its own particles); clump members go with their body.
   s.export_history(histories_);
   for (auto& w : send_) w.clear();
   own_.clear();
@@ -143,10 +165,24 @@ void Domain::redistribute(System& s) {
     const auto bo = s.wall_bonds_of(i);
     own_bonds_.insert(own_bonds_.end(), bo.begin(), bo.end());
   };
+  // Bodies go with the rank of their centre; the ones that stay keep their ids for now.
+  const Clumps& clumps = s.clumps();
+  own_clumps_.clear();
+  for (auto& w : bodies_to_) w.clear();
+  bodies_to_.resize(R);
+  for (std::size_t c = 0; c < clumps.size(); ++c) {
+    const int q = grid_.owner(clumps.x[c]);
+    if (q == rank_) {
+      own_clumps_.append(clumps, c);
+    } else {
+      put_body(bodies_to_[static_cast<std::size_t>(q)], clumps, c);
+    }
+  }
   for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
-    const int q = grid_.owner(p.x[i]);
+    const int q = owner_of(s, i);
     if (q == rank_) {
       own_.append(p, i);
+      if (p.has_clumps() && p.clump[i] >= 0) own_.clump.back() = static_cast<std::int32_t>(clumps.id[static_cast<std::size_t>(p.clump[i])]);
       keep_walls(i);
       continue;
     }
@@ -159,7 +195,7 @@ void Domain::redistribute(System& s) {
     const auto it = std::lower_bound(migrant_to_.begin(), migrant_to_.end(), std::pair<std::int64_t, int>{id, -1});
     return it != migrant_to_.end() && it->first == id ? it->second : -1;
   };
-  // Each rank's part: its migrants, then their pairs' histories (a count first).
+  // Each rank's part: its migrants, then their pairs' histories (a count first), then their bodies.
   pairs_to_.resize(R);
   for (auto& list : pairs_to_) list.clear();
   for (std::size_t h = 0; h < histories_.size(); ++h) {
@@ -174,6 +210,7 @@ void Domain::redistribute(System& s) {
     w.put(send_[q].bytes());
     w.put<std::uint64_t>(pairs_to_[q].size());
     for (const std::uint32_t h : pairs_to_[q]) put_pair_history(w, histories_[h]);
+    w.put(bodies_to_[q].bytes());
   }
   std::swap(send_, framed_);
   auto& from = from_;
@@ -186,7 +223,12 @@ void Domain::redistribute(System& s) {
     while (!m.done()) get_particle_with_walls(m, own_, own_shear_, own_bonds_, layout_);
     const auto count = r.get<std::uint64_t>();
     for (std::uint64_t h = 0; h < count; ++h) histories_.push_back(get_pair_history(r));
+    const std::string bodies = r.get_string();
+    BinaryReader b(bodies, fmt::format("rank {}'s bodies", q));
+    while (!b.done()) get_body(b, own_clumps_);
   }
+  // The bodies by id, their members pointed at them.
+  sort_bodies(own_clumps_, next_clumps_, own_, "a domain hand-over");
   // 2. The new own set in Morton order, then the ghosts each rank needs of it.
   NeighborList::morton_order(own_.x, morton_cell_m_, order_, code_);
   for (auto& w : send_) w.clear();
@@ -233,7 +275,7 @@ void Domain::redistribute(System& s) {
   refresh_send_.resize(static_cast<std::size_t>(displacements(refresh_send_count_, refresh_send_displ_)));
   refresh_recv_.resize(static_cast<std::size_t>(displacements(refresh_recv_count_, refresh_recv_displ_)));
   traffic_.exchange_s += MPI_Wtime() - t0;
-  s.adopt(next_, before, after, histories_, next_shear_, next_bonds_);
+  s.adopt(next_, before, after, histories_, next_shear_, next_bonds_, &next_clumps_);
 }
 
 void Domain::refresh(System& s) {
@@ -328,7 +370,7 @@ std::string gather_bytes(MPI_Comm comm, const std::string& mine, bool all) {
 Particles Domain::gather() const {
   const System& s = *system_;
   BinaryWriter w;
-  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) pack(w, s.particles(), i);
+  for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) pack_particle(w, s.particles(), i, layout_, &s.clumps());
   const std::string bytes = gather_bytes(comm_, w.bytes(), true);
   Particles unsorted, all;
   BinaryReader r(bytes, "the gathered particles");
@@ -341,11 +383,9 @@ Particles Domain::gather() const {
 // pair histories.
 std::string Domain::save_state() const {
   const System& s = *system_;
-  BinaryWriter parts, pairs;
-  put_own_particles(s, layout_, parts);
-  put_pair_histories(s, pairs);
-  const std::string all_parts = gather_bytes(comm_, parts.bytes(), false);
-  const std::string all_pairs = gather_bytes(comm_, pairs.bytes(), false);
+  const StateParts mine_parts = own_state_parts(s, layout_);
+  const StateParts all{gather_bytes(comm_, mine_parts.particles, false), gather_bytes(comm_, mine_parts.pairs, false),
+                       gather_bytes(comm_, mine_parts.bodies, false)};
   // The energy terms summed over time, every rank's added in rank order.
   EnergyBalance mine = s.accumulated_energy(), sum;
   std::vector<double> terms, every;
@@ -358,24 +398,25 @@ std::string Domain::save_state() const {
   for (std::size_t q = 0; q < static_cast<std::size_t>(ranks_); ++q) {
     for (std::size_t k = 0; k < n; ++k) *into[k] += every[q * n + k];
   }
-  return portable_state(s, layout_, all_parts, all_pairs, sum);
+  return portable_state(s, layout_, all, sum);
 }
 
 std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::string_view bytes, std::vector<Wall> walls,
                                         SystemOptions options, const std::string& name) {
   const PortableState state = read_portable_state(bytes, std::move(walls), options.dt_s, name);
   options.warn_overlaps = false;
-  auto domain = std::make_unique<Domain>(comm, std::move(model), state.particles, state.walls, std::move(options));
+  auto domain = std::make_unique<Domain>(comm, std::move(model), state.particles, state.walls, std::move(options), state.clumps);
   apply_portable_state(domain->system(), state, domain->rank() == 0);
   return domain;
 }
 
-std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, const ContactModel& model, const Particles& bed, std::string_view state,
-                                        bool portable, std::vector<Wall> walls, SystemOptions options, const std::string& name) {
+std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, const ContactModel& model, const Particles& bed, const Clumps& clumps,
+                                        std::string_view state, bool portable, std::vector<Wall> walls, SystemOptions options,
+                                        const std::string& name) {
   if (portable) return restore(comm, model, state, std::move(walls), std::move(options), name);
   SystemOptions one_options = options;
   one_options.halo = nullptr;
-  System one(model, bed, walls, one_options);
+  System one(model, bed, walls, one_options, clumps);
   one.restore_state(state, name);
   return restore(comm, model, portable_state(one), std::move(walls), std::move(options), name);
 }

@@ -14,7 +14,11 @@
 // One rank runs the System without a halo: bit for bit the build without MPI.
 // Energy terms: a pair across ranks counts on the owner of its first particle, a wall's work on each
 // rank for its own particles' share, so the ranks' terms add up to the scene's.
-// Not decomposed yet (InputError): clumps, a watched pair.
+// Clumps: a body goes with the rank whose box holds its centre, all its member spheres among that
+// rank's own particles (the ghost width grows by the largest member offset); at a rebuild bodies that
+// changed box travel with their members, named by their stable ids. Other ranks see members as free
+// ghost spheres: their forces from the pair's other side are not needed there, as with any ghost.
+// Not decomposed yet (InputError): a watched pair.
 #pragma once
 
 #include <array>
@@ -33,12 +37,12 @@ namespace pavetwin::dem {
 
 class Domain final : public Halo {
  public:
-  // Every rank passes the whole bed (the same on each); each builds its System from its box. `boxes`
-  // px, py, pz (their product the rank count) overrides the layout chosen from the bed's extent
-  // (benchmarks compare layouts with it). InputError for more ranks than particles, a layout of
-  // another rank count, or what the decomposition does not split.
+  // Every rank passes the whole bed (the same on each) with its clumps (which all.clump indexes);
+  // each builds its System from its box. `boxes` px, py, pz (their product the rank count) overrides
+  // the layout chosen from the bed's extent (benchmarks compare layouts with it). InputError for more
+  // ranks than particles, a layout of another rank count, or what the decomposition does not split.
   Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options,
-         const std::array<int, 3>& boxes = {0, 0, 0});
+         const Clumps& clumps = {}, const std::array<int, 3>& boxes = {0, 0, 0});
   Domain(const Domain&) = delete;
   Domain& operator=(const Domain&) = delete;
 
@@ -58,9 +62,11 @@ class Domain final : public Halo {
   static std::unique_ptr<Domain> restore(MPI_Comm comm, ContactModel model, std::string_view bytes, std::vector<Wall> walls,
                                          SystemOptions options, const std::string& name);
   // The same from a checkpoint's state of either form (dem/checkpoint.h): one process's
-  // System::save_state of the scene's bed `bed` is read into that System and made portable first.
-  static std::unique_ptr<Domain> restore(MPI_Comm comm, const ContactModel& model, const Particles& bed, std::string_view state,
-                                         bool portable, std::vector<Wall> walls, SystemOptions options, const std::string& name);
+  // System::save_state of the scene's bed `bed` (with its clumps) is read into that System and made
+  // portable first.
+  static std::unique_ptr<Domain> restore(MPI_Comm comm, const ContactModel& model, const Particles& bed, const Clumps& clumps,
+                                         std::string_view state, bool portable, std::vector<Wall> walls, SystemOptions options,
+                                         const std::string& name);
   // Own particles over all ranks (collective).
   std::size_t particle_count() const;
   // Particles handed from one rank to another so far, over all ranks (collective).
@@ -82,6 +88,8 @@ class Domain final : public Halo {
 
  private:
   void recut(const System& s);
+  // The rank whose box holds own particle i: its clump's centre for a member, its own otherwise.
+  int owner_of(const System& s, std::size_t i) const;
   void pack(BinaryWriter& w, const Particles& p, std::size_t i) const { pack_particle(w, p, i, layout_); }
   void unpack(BinaryReader& r, Particles& p) const { unpack_particle(r, p, layout_); }
   // Sends each rank its writer's bytes; returns what each rank sent here, in rank order (recv_ holds them).
@@ -108,6 +116,8 @@ class Domain final : public Halo {
   std::vector<std::string_view> from_;                 // per rank: what it sent here
   std::vector<int> counts_;                            // per rank: own particles (the recut's check)
   Particles own_, next_;
+  Clumps own_clumps_, next_clumps_;         // the bodies staying or arriving, and those by id
+  std::vector<BinaryWriter> bodies_to_;     // per rank: the bodies leaving for it
   std::vector<Vec3> own_shear_, next_shear_;
   std::vector<BondState> own_bonds_, next_bonds_;
   std::vector<std::uint32_t> order_;

@@ -20,7 +20,7 @@ namespace {
 class DomainEngine final : public Engine {
  public:
   DomainEngine(MPI_Comm comm, const Scene& scene)
-      : comm_(comm), scene_(scene), domain_(std::make_unique<Domain>(comm, scene.model, scene.particles, scene.walls, scene.options)) {}
+      : comm_(comm), scene_(scene), domain_(std::make_unique<Domain>(comm, scene.model, scene.particles, scene.walls, scene.options, scene.clumps)) {}
 
   System& system() override { return domain_->system(); }
   bool root() const override { return domain_->rank() == 0; }
@@ -138,7 +138,7 @@ class DomainEngine final : public Engine {
     return domain_->save_state();
   }
   void restore_state(std::string_view state, bool portable, const std::string& name) override {
-    domain_ = Domain::restore(comm_, scene_.model, scene_.particles, state, portable, scene_.walls, scene_.options, name);
+    domain_ = Domain::restore(comm_, scene_.model, scene_.particles, scene_.clumps, state, portable, scene_.walls, scene_.options, name);
   }
 
  private:

@@ -2,6 +2,7 @@
 #include "dem/portable_state.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -12,8 +13,9 @@
 namespace pavetwin::dem {
 namespace {
 
-// Version 2 adds the energy terms summed over time after the walls.
-constexpr std::uint32_t kPortableStateVersion = 2;
+// Version 2 adds the energy terms summed over time after the walls; version 3 the clumps (a layout
+// flag, the members' body ids and offsets, and the bodies after the pairs).
+constexpr std::uint32_t kPortableStateVersion = 3;
 
 }  // namespace
 
@@ -22,13 +24,14 @@ ParticleLayout ParticleLayout::of(const ContactModel& model, const Particles& p,
   l.core = !p.core_radius.empty();
   l.weight_mass = !p.weight_mass.empty();
   l.load = !p.load.empty();
+  l.clumps = p.has_clumps();
   l.walls = walls.size();
   l.wall_shear = !walls.empty() && model.any_tangential();
   l.wall_bonds = !walls.empty() && System::bonds_to_walls(model, p.material, walls);
   return l;
 }
 
-void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const ParticleLayout& layout) {
+void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const ParticleLayout& layout, const Clumps* bodies) {
   w.put(p.x[i]);
   w.put(p.v[i]);
   w.put(p.omega[i]);
@@ -43,6 +46,11 @@ void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const Par
   if (layout.core) w.put(p.core_radius[i]);
   if (layout.weight_mass) w.put(p.weight_mass[i]);
   if (layout.load) w.put(p.load[i]);
+  if (layout.clumps) {
+    const std::int32_t c = p.clump[i];
+    w.put<std::int64_t>(c >= 0 && bodies != nullptr ? bodies->id[static_cast<std::size_t>(c)] : -1);
+    w.put(p.body_offset[i]);
+  }
 }
 
 void unpack_particle(BinaryReader& r, Particles& p, const ParticleLayout& layout) {
@@ -60,10 +68,53 @@ void unpack_particle(BinaryReader& r, Particles& p, const ParticleLayout& layout
   if (layout.core) p.core_radius.push_back(r.get<double>());
   if (layout.weight_mass) p.weight_mass.push_back(r.get<double>());
   if (layout.load) p.load.push_back(r.get<std::int32_t>());
+  if (layout.clumps) {
+    const auto body = r.get<std::int64_t>();
+    if (body < -1 || body > std::numeric_limits<std::int32_t>::max()) throw InputError(fmt::format("a sphere of clump {}: not a clump id", body));
+    p.clump.push_back(static_cast<std::int32_t>(body));
+    p.body_offset.push_back(r.get<Vec3>());
+  }
+}
+
+void put_body(BinaryWriter& w, const Clumps& c, std::size_t k) {
+  w.put(c.x[k]);
+  w.put(c.v[k]);
+  for (const double q : {c.q[k].w(), c.q[k].x(), c.q[k].y(), c.q[k].z()}) w.put(q);
+  w.put(c.L[k]);
+  w.put(c.force[k]);
+  w.put(c.torque[k]);
+  w.put(c.mass[k]);
+  w.put(c.inertia[k]);
+  w.put(c.id[k]);
+}
+
+void get_body(BinaryReader& r, Clumps& c) {
+  c.x.push_back(r.get<Vec3>());
+  c.v.push_back(r.get<Vec3>());
+  double q[4];
+  for (double& v : q) v = r.get<double>();
+  c.q.emplace_back(q[0], q[1], q[2], q[3]);
+  c.L.push_back(r.get<Vec3>());
+  c.force.push_back(r.get<Vec3>());
+  c.torque.push_back(r.get<Vec3>());
+  c.mass.push_back(r.get<double>());
+  c.inertia.push_back(r.get<Vec3>());
+  c.id.push_back(r.get<std::int64_t>());
+}
+
+void sort_bodies(const Clumps& bodies, Clumps& sorted, Particles& p, const char* what) {
+  std::vector<std::uint32_t> order(bodies.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return bodies.id[a] < bodies.id[b]; });
+  sorted.clear();
+  for (const std::uint32_t c : order) sorted.append(bodies, c);
+  for (auto& c : p.clump) {
+    if (c >= 0) c = static_cast<std::int32_t>(sorted.index_of(c, what));
+  }
 }
 
 void put_particle_with_walls(BinaryWriter& w, const System& s, std::size_t i, const ParticleLayout& layout) {
-  pack_particle(w, s.particles(), i, layout);
+  pack_particle(w, s.particles(), i, layout, &s.clumps());
   for (const Vec3& v : s.wall_shear_of(i)) w.put(v);
   for (const BondState& b : s.wall_bonds_of(i)) put_bond(w, b);
 }
@@ -98,49 +149,43 @@ std::vector<std::uint32_t> by_id(const Particles& p) {
   return order;
 }
 
-void put_own_particles(const System& s, const ParticleLayout& layout, BinaryWriter& parts) {
+StateParts own_state_parts(const System& s, const ParticleLayout& layout) {
+  BinaryWriter parts, pairs, bodies;
   for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) put_particle_with_walls(parts, s, i, layout);
-}
-
-void put_pair_histories(const System& s, BinaryWriter& pairs) {
   std::vector<System::PairHistory> histories;
   s.export_history(histories);
   for (const System::PairHistory& h : histories) put_pair_history(pairs, h);
+  // Every body a System holds is its own (a clump goes with the rank of its centre).
+  for (std::size_t c = 0; c < s.clumps().size(); ++c) put_body(bodies, s.clumps(), c);
+  return {parts.bytes(), pairs.bytes(), bodies.bytes()};
 }
 
-std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs,
-                           const EnergyBalance& accumulated) {
+std::string portable_state(const System& s, const ParticleLayout& layout, const StateParts& parts, const EnergyBalance& accumulated) {
   BinaryWriter w;
   w.put(kPortableStateVersion);
   w.put(s.options().dt_s);
   w.put(s.time_s());
   w.put(s.step_count());
-  for (const bool f : {layout.core, layout.weight_mass, layout.load, layout.wall_shear, layout.wall_bonds}) w.put(f);
+  for (const bool f : {layout.core, layout.weight_mass, layout.load, layout.wall_shear, layout.wall_bonds, layout.clumps}) w.put(f);
   w.put<std::uint64_t>(s.walls().size());
   for (const Wall& wall : s.walls()) put_wall_state(w, wall);
   EnergyBalance e = accumulated;
   for (const double* v : e.accumulated()) w.put(*v);
-  w.put(parts);
-  w.put(pairs);
+  w.put(parts.particles);
+  w.put(parts.pairs);
+  w.put(parts.bodies);
   return w.bytes();
 }
 
 std::string portable_state(const System& s) {
-  if (s.particles().has_clumps()) {
-    throw InputError("a state with clumps has no portable form (the domain decomposition does not split clumps yet); resume "
-                     "this run as one process");
-  }
   const ParticleLayout layout = ParticleLayout::of(s.model(), s.particles(), s.walls());
-  BinaryWriter parts, pairs;
-  put_own_particles(s, layout, parts);
-  put_pair_histories(s, pairs);
-  return portable_state(s, layout, parts.bytes(), pairs.bytes(), s.accumulated_energy());
+  return portable_state(s, layout, own_state_parts(s, layout), s.accumulated_energy());
 }
 
 PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, const std::string& name) {
   BinaryReader r(bytes, name);
   const auto version = r.get<std::uint32_t>();
-  if (version != kPortableStateVersion && version != 1) {
+  if (version < 1 || version > kPortableStateVersion) {
     throw InputError(fmt::format("{}: a portable checkpoint of another version; delete it to start over", name));
   }
   const double dt = r.get<double>();
@@ -149,6 +194,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   st.step = r.get<long long>();
   ParticleLayout layout;
   for (bool* f : {&layout.core, &layout.weight_mass, &layout.load, &layout.wall_shear, &layout.wall_bonds}) *f = r.get<bool>();
+  if (version >= 3) layout.clumps = r.get<bool>();
   layout.walls = walls.size();
   if (dt != dt_s || r.get<std::uint64_t>() != walls.size()) {
     throw InputError(fmt::format("{}: checkpoint of another scene (time step {} s, or its walls); delete it or use the scene it "
@@ -179,6 +225,13 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
     BinaryReader hr(pairs, name);
     while (!hr.done()) st.histories.push_back(get_pair_history(hr));
   }
+  if (version >= 3) {
+    const std::string bodies = r.get_string();
+    BinaryReader br(bodies, name);
+    Clumps unsorted_bodies;
+    while (!br.done()) get_body(br, unsorted_bodies);
+    sort_bodies(unsorted_bodies, st.clumps, st.particles, name.c_str());
+  }
   if (!r.done()) throw InputError(fmt::format("{}: a portable checkpoint with trailing bytes; delete it to start over", name));
   return st;
 }
@@ -199,9 +252,13 @@ void apply_portable_state(System& s, const PortableState& st, bool carries_energ
     shear.insert(shear.end(), st.wall_shear.begin() + k * ns, st.wall_shear.begin() + (k + 1) * ns);
     bonds.insert(bonds.end(), st.wall_bonds.begin() + k * nb, st.wall_bonds.begin() + (k + 1) * nb);
   }
+  // Members keep the System's own membership (its clump indices); its bodies take the saved state.
+  if (next.has_clumps()) next.clump = s.particles().clump;
+  Clumps bodies;
+  for (std::size_t c = 0; c < s.clumps().size(); ++c) bodies.append(st.clumps, st.clumps.index_of(s.clumps().id[c], "a portable checkpoint"));
   std::vector<System::PairHistory> histories = st.histories;
   const std::size_t n = next.size();
-  s.adopt(next, s.owned_begin(), n - s.owned_end(), histories, shear, bonds);
+  s.adopt(next, s.owned_begin(), n - s.owned_end(), histories, shear, bonds, &bodies);
   s.resume_at(st.time_s, st.step);
   if (carries_energy) s.resume_energy(st.accumulated);
   for (std::size_t w = 0; w < s.walls().size(); ++w) {

@@ -2,9 +2,10 @@
 // the clock, the walls' state, every particle with its wall rows and every pair history, keyed by
 // stable id, with no neighbour list and no slot order. A run resumed from it builds its own list, so
 // it continues the same physics to rounding, not bit for bit (System::save_state is the bit-for-bit
-// one-process checkpoint). It holds the energy terms summed over time (of every rank together).
-// Clumps are not in it (the decomposition refuses them).
-// Also the particle record the decomposition hands between ranks (pack_particle / unpack_particle).
+// one-process checkpoint). It holds the energy terms summed over time (of every rank together) and
+// the clumps' bodies by id, their member spheres naming their body by its id.
+// Also the particle and body records the decomposition hands between ranks (pack_particle /
+// unpack_particle, put_body / get_body).
 #pragma once
 
 #include <cstdint>
@@ -20,7 +21,7 @@ namespace pavetwin::dem {
 // Which optional particle properties and wall rows a particle record holds (the scene's, the same
 // on every rank).
 struct ParticleLayout {
-  bool core = false, weight_mass = false, load = false;
+  bool core = false, weight_mass = false, load = false, clumps = false;
   std::size_t walls = 0;
   bool wall_shear = false, wall_bonds = false;
   std::size_t shear_rows() const { return wall_shear ? walls : 0; }  // wall rows a particle carries
@@ -28,8 +29,18 @@ struct ParticleLayout {
   static ParticleLayout of(const ContactModel& model, const Particles& p, const std::vector<Wall>& walls);
 };
 
-void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const ParticleLayout& layout);
+// With clumps a record names a member's body by its stable id, from `bodies` (the clumps that
+// p.clump indexes); without `bodies` every sphere goes as a free one (a ghost: its body stays with
+// its owner). The reader puts the body's id in p.clump (the caller maps it to an index).
+void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const ParticleLayout& layout,
+                   const Clumps* bodies = nullptr);
 void unpack_particle(BinaryReader& r, Particles& p, const ParticleLayout& layout);
+// A clump's body: centre, velocity, orientation, angular momentum, force, torque, mass, inertia, id.
+void put_body(BinaryWriter& w, const Clumps& c, std::size_t k);
+void get_body(BinaryReader& r, Clumps& c);
+// Sorts bodies by id (into `sorted`) and points the members among `p` (whose p.clump hold body ids)
+// at their indices there; InputError naming `what` for a member whose body is missing.
+void sort_bodies(const Clumps& bodies, Clumps& sorted, Particles& p, const char* what);
 // A System's particle i with its wall rows (tangential springs, bonds), as a rank hands it over and
 // a portable state holds it; the reader appends the rows to `shear` and `bonds`.
 void put_particle_with_walls(BinaryWriter& w, const System& s, std::size_t i, const ParticleLayout& layout);
@@ -41,13 +52,15 @@ System::PairHistory get_pair_history(BinaryReader& r);
 // The slots of `p` in the order of their stable ids.
 std::vector<std::uint32_t> by_id(const Particles& p);
 
-// The two parts one process contributes: its own particles with their wall rows, and its pairs'
-// histories. A decomposed run concatenates every rank's parts (in any order) for portable_state().
-void put_own_particles(const System& s, const ParticleLayout& layout, BinaryWriter& parts);
-void put_pair_histories(const System& s, BinaryWriter& pairs);
+// The three parts one process contributes: its own particles with their wall rows, its pairs'
+// histories and its clumps' bodies. A decomposed run concatenates every rank's parts (in any order)
+// for portable_state().
+struct StateParts {
+  std::string particles, pairs, bodies;
+};
+StateParts own_state_parts(const System& s, const ParticleLayout& layout);
 // `accumulated`: the energy terms summed over time of every rank (System::accumulated_energy, summed).
-std::string portable_state(const System& s, const ParticleLayout& layout, std::string_view parts, std::string_view pairs,
-                           const EnergyBalance& accumulated);
+std::string portable_state(const System& s, const ParticleLayout& layout, const StateParts& parts, const EnergyBalance& accumulated);
 // One process's whole System as a portable state.
 std::string portable_state(const System& s);
 
@@ -55,7 +68,8 @@ struct PortableState {
   double time_s = 0.0;
   long long step = 0;
   std::vector<Wall> walls;             // the scene's walls with the saved state
-  Particles particles;                 // sorted by id
+  Particles particles;                 // sorted by id; members' p.clump index `clumps`
+  Clumps clumps;                       // sorted by id
   std::vector<Vec3> wall_shear;        // shear_rows() per particle, in that order
   std::vector<BondState> wall_bonds;   // bond_rows() per particle
   std::vector<System::PairHistory> histories;

@@ -61,9 +61,9 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   }
   own_begin_ = options_.ghosts_before;
   own_end_ = particles_.size() - options_.ghosts_after;
-  if (halo_ != nullptr && (particles_.has_clumps() || !options_.watched_pair.empty())) {
-    throw InputError("the domain decomposition does not split clumps or a watched pair yet; run this scene on one rank "
-                     "(with OpenMP threads)");
+  if (halo_ != nullptr && !options_.watched_pair.empty()) {
+    throw InputError("the domain decomposition does not follow a watched pair yet; run this scene on one rank (with OpenMP "
+                     "threads)");
   }
   if (halo_ != nullptr && options_.track_energy) {
     own_wall_force_.assign(walls_.size(), Vec3::Zero());

@@ -56,7 +56,8 @@ struct SystemOptions {
   std::vector<ExternalLoad> loads;       // indexed by Particles::load
   // Domain decomposition (dem/halo.h): the ranks' exchanges, and how many of the particles given are
   // ghosts before and after this rank's own (which lie in between). Null: one process owns them all.
-  // Clumps and a watched pair are not decomposed (InputError with a halo).
+  // A watched pair is not decomposed (InputError with a halo). Clumps are: each rank holds the
+  // bodies whose centres are in its box, with all their member spheres among its own particles.
   Halo* halo = nullptr;
   std::size_t ghosts_before = 0, ghosts_after = 0;
   // Warn at set-up about spheres that start overlapping (off for a restart, whose overlaps are the
@@ -173,10 +174,11 @@ class System {
   // ghosts the ghosts, and the neighbour list is built; the histories of pairs with both particles
   // present and one owned go to their pairs (the others are dropped). `wall_shear` and `wall_bonds`
   // hold each new slot's wall rows (empty when the scene keeps none; a rank that started without
-  // particles takes the rows it is given). InputError when a bonded pair
+  // particles takes the rows it is given). `clumps` (swapped in when given) are the bodies whose
+  // members are among the own particles, which index them in p.clump. InputError when a bonded pair
   // with an own particle lost its partner (a bond stretched beyond the ghost layer).
   void adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_after, std::vector<PairHistory>& histories,
-             std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds);
+             std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds, Clumps* clumps = nullptr);
   // The energy terms summed over time (dissipation, wall and external work; the elastic ones are the
   // last force computation's), and setting them on a restart from a domain checkpoint.
   EnergyBalance accumulated_energy() const { return energy_; }

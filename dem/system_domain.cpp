@@ -36,7 +36,7 @@ std::span<const BondState> System::wall_bonds_of(std::size_t i) const {
 }
 
 void System::adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_after, std::vector<PairHistory>& histories,
-                   std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds) {
+                   std::vector<Vec3>& wall_shear, std::vector<BondState>& wall_bonds, Clumps* clumps) {
   const std::size_t n = p.size();
   const std::size_t rows = n * walls_.size();
   // Wall rows: every slot's, or none when the scene keeps none. A rank whose System started without
@@ -51,6 +51,9 @@ void System::adopt(Particles& p, std::size_t ghosts_before, std::size_t ghosts_a
   own_end_ = n - ghosts_after;
   wall_shear_.swap(wall_shear);
   wall_bonds_.swap(wall_bonds);
+  if (clumps != nullptr) std::swap(clumps_, *clumps);
+  if (clumps_.size() > 0 && !particles_.has_clumps()) throw InputError("domain hand-over: clumps without their member spheres");
+  index_members();
   old_first_.clear();
   old_second_.clear();
   old_shear_.clear();

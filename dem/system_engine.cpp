@@ -40,21 +40,16 @@ class SystemEngine final : public Engine {
       system_->restore_state(state, name);
       return;
     }
-    // A decomposed run's checkpoint: the System is built afresh from its bed.
-    if (scene_.particles.has_clumps()) {
-      throw InputError(fmt::format("{}: a checkpoint of a decomposed run cannot hold this scene's clumps; it was written for "
-                                   "another scene",
-                                   name));
-    }
+    // A decomposed run's checkpoint: the System is built afresh from its bed and bodies.
     PortableState st = read_portable_state(state, scene_.walls, scene_.options.dt_s, name);
-    if (st.particles.size() != scene_.particles.size()) {
+    if (st.particles.size() != scene_.particles.size() || st.clumps.size() != scene_.clumps.size()) {
       throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, the scene has {}); delete it or use the scene "
                                    "it was written for",
                                    name, st.particles.size(), scene_.particles.size()));
     }
     SystemOptions options = scene_.options;
     options.warn_overlaps = false;
-    system_ = std::make_unique<System>(scene_.model, st.particles, st.walls, options);
+    system_ = std::make_unique<System>(scene_.model, st.particles, st.walls, options, st.clumps);
     apply_portable_state(*system_, st, true);
   }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `pavetwin simulate` under mpirun (ctest label mpi): on one rank it is the plain run byte for byte;
-# on two it runs the scene decomposed, says so in summary.json and resumes on one process; what the
-# decomposition refuses ends every rank with the reason and a non-zero status, never a hang.
+# on two it runs the scene decomposed (clumps included), says so in summary.json and resumes on one
+# process; what the decomposition refuses ends every rank with the reason and a non-zero status, never a hang.
 # Usage: mpi_simulate.sh PAVETWIN MPIEXEC DATA_DIR FIXTURES_DIR
 set -euo pipefail
 exe=$1 mpiexec=$2 data=$3 fixtures=$4
@@ -10,8 +10,8 @@ trap 'rm -rf "$out"' EXIT
 ranks() { local n=$1; shift; "$mpiexec" -n "$n" --oversubscribe --bind-to none "$@"; }
 fail() { echo "mpi_simulate: $*" >&2; exit 1; }
 
-# One rank: the plain process's outputs, byte for byte (a box, the gyratory and the roller).
-for scene in drop_box gyratory_small roller_small; do
+# One rank: the plain process's outputs, byte for byte (a box, the gyratory, the roller, clumps).
+for scene in drop_box gyratory_small roller_small clump_pour; do
   "$exe" -q simulate "$data/scenes/$scene.yaml" --out "$out/plain_$scene" --threads 1 --max-steps 3000
   ranks 1 "$exe" -q simulate "$data/scenes/$scene.yaml" --out "$out/one_$scene" --threads 1 --max-steps 3000
   cmp "$out/plain_$scene/history.csv" "$out/one_$scene/history.csv" || fail "$scene: one rank's history differs from the plain run's"
@@ -31,9 +31,25 @@ paste -d, <(tail -n +3 "$out/two/gyrations.csv") <(tail -n +3 "$out/resumed/gyra
   awk -F, '{ d = $3 - $10; if (d < 0) d = -d; if (d > 0.01) bad = 1 } END { exit bad }' ||
   fail "the resumed run's heights differ from the uninterrupted one's by more than 0.01 mm"
 
-# Refused: clumps (every rank says why and the job ends with an error).
-if ranks 2 "$exe" -q simulate "$data/scenes/clump_pour.yaml" --out "$out/clumps" --threads 1 > "$out/clumps.log" 2>&1; then
-  fail "a scene with clumps ran on 2 ranks"
+# Clumps on two ranks: every sphere in the final file with its body as one process names it; a stop
+# part-way resumes on one process where the uninterrupted run ends (to 1 um: rounding, grown).
+"$exe" -q simulate "$fixtures/tiny_clump_pour.yaml" --out "$out/clumps_plain" --threads 1
+ranks 2 "$exe" -q simulate "$fixtures/tiny_clump_pour.yaml" --out "$out/clumps" --threads 1
+grep -q '"ranks": 2' "$out/clumps/summary.json" || fail "tiny_clump_pour: summary.json does not say 2 ranks"
+members() { tail -n +2 "$1/particles_final.csv" | cut -d, -f1,5,7 | sort -n; }
+cmp <(members "$out/clumps_plain") <(members "$out/clumps") || fail "tiny_clump_pour: the spheres' bodies differ from one process's"
+ranks 2 "$exe" -q simulate "$fixtures/tiny_clump_pour.yaml" --out "$out/clumps_resumed" --threads 1 --max-steps 15000
+grep -q '"finished": false' "$out/clumps_resumed/summary.json" || fail "tiny_clump_pour: the run told to stop at step 15000 finished"
+"$exe" -q simulate "$fixtures/tiny_clump_pour.yaml" --out "$out/clumps_resumed" --threads 1 --resume
+grep -q '"resumed": true' "$out/clumps_resumed/summary.json" || fail "tiny_clump_pour: the resume on one process did not resume"
+paste -d, <(tail -n +2 "$out/clumps/particles_final.csv" | sort -n) <(tail -n +2 "$out/clumps_resumed/particles_final.csv" | sort -n) |
+  awk -F, '{ d = ($2 - $15)^2 + ($3 - $16)^2 + ($4 - $17)^2; if ($1 != $14 || d > 1e-12) bad = 1 } END { exit bad || NR != 90 }' ||
+  fail "tiny_clump_pour: the resumed run's spheres differ from the uninterrupted one's by more than 1 um"
+
+# Refused: a watched pair (the plate test's) across ranks: every rank says why and the job ends with
+# an error, never a hang.
+if ranks 2 "$exe" -q simulate "$data/scenes/plate/plate_mortar_1p0mm_s.yaml" --out "$out/plate" --threads 1 > "$out/plate.log" 2>&1; then
+  fail "a scene with a watched pair ran on 2 ranks"
 fi
-grep -q "clumps" "$out/clumps.log" || { cat "$out/clumps.log"; fail "the refusal does not name clumps"; }
+grep -q "watched pair" "$out/plate.log" || { cat "$out/plate.log"; fail "the refusal does not name the watched pair"; }
 echo "mpi_simulate: passed"
