@@ -201,12 +201,7 @@ TEST_CASE("domain: the ranks' energy terms add up to one rank's, and a checkpoin
   CHECK(std::abs(a.elastic() - b.elastic()) < 1e-2 * b.elastic() + 1e-12);
   CHECK(std::abs(a.total() - b.total()) < 1e-3 * b.dissipated());
   // A checkpoint carries the terms summed over time: one rank resumes with the ranks' totals.
-  const std::string bytes = many.save_state();
-  unsigned long long size = bytes.size();
-  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-  std::string all = bytes;
-  all.resize(size);
-  MPI_Bcast(all.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  const std::string all = test::from_rank0(many.save_state());
   auto resumed = Domain::restore(MPI_COMM_SELF, model, all, test::servo_lid_box(L), options, "checkpoint");
   const EnergyBalance r = resumed->system().accumulated_energy();
   CHECK(std::abs(r.dissipated() - a.dissipated()) < 1e-12 * a.dissipated());
@@ -307,12 +302,8 @@ TEST_CASE("domain: a checkpoint written on two ranks resumes on one rank and on 
     Domain first(writers, model, bed, test::servo_lid_box(L), plain(1e-5, true));
     first.system().run(1500);
     const double saved_at = first.system().time_s();
-    std::string bytes = first.save_state();
     // World rank 0 wrote it (rank 0 of the first pair); every rank gets the same bytes.
-    unsigned long long size = bytes.size();
-    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-    bytes.resize(size);
-    MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+    const std::string bytes = test::from_rank0(first.save_state());
     first.system().run(1500);
     const Particles reference = first.gather();
     const double lid = first.system().walls()[5].point.z();

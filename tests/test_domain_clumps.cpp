@@ -235,11 +235,8 @@ TEST_CASE("domain clumps: a checkpoint written on two ranks resumes on one and o
   {
     Domain first(writers, gas_model(), g.particles, test::box_walls(0.14), plain(g.dt_s), g.clumps);
     first.system().run(1000);
-    std::string bytes = first.save_state();
-    unsigned long long size = bytes.size();
-    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-    bytes.resize(size);
-    MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+    // World rank 0 wrote it (rank 0 of the first pair); every rank gets the same bytes.
+    const std::string bytes = test::from_rank0(first.save_state());
     first.system().run(1000);
     // The reference: the writers' bodies (each pair of ranks ran the same job).
     const Clumps reference = gather_bodies(first.system().clumps(), writers);
