@@ -43,7 +43,7 @@ target_link_libraries(twin_dem PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json $
 
 if(PAVETWIN_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  add_library(twin_dem_mpi domain.cpp domain_engine.cpp)
+  add_library(twin_dem_mpi domain.cpp domain_engine.cpp mpi_collectives.cpp)
   pavetwin_target(twin_dem_mpi)
   target_link_libraries(twin_dem_mpi PUBLIC twin_dem MPI::MPI_CXX PRIVATE fmt::fmt)
 endif()

@@ -10,35 +10,10 @@
 #include <fmt/format.h>
 
 #include "common/errors.h"
+#include "dem/mpi_collectives.h"
 
 namespace pavetwin::dem {
 
-namespace {
-
-int comm_rank(MPI_Comm c) {
-  int r = 0;
-  MPI_Comm_rank(c, &r);
-  return r;
-}
-
-int comm_size(MPI_Comm c) {
-  int n = 1;
-  MPI_Comm_size(c, &n);
-  return n;
-}
-
-// Exclusive prefix sums of `count` into `displ`; returns the total.
-int displacements(const std::vector<int>& count, std::vector<int>& displ) {
-  displ.resize(count.size());
-  int at = 0;
-  for (std::size_t q = 0; q < count.size(); ++q) {
-    displ[q] = at;
-    at += count[q];
-  }
-  return at;
-}
-
-}  // namespace
 
 Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options,
                const Clumps& clumps, const std::array<int, 3>& boxes)
@@ -344,28 +319,6 @@ unsigned Domain::sum_walls(std::vector<Wall>& walls, unsigned flags) {
   return all;
 }
 
-namespace {
-
-// Every rank's bytes, concatenated in rank order, on every rank (`all`) or on rank 0 only.
-std::string gather_bytes(MPI_Comm comm, const std::string& mine, bool all) {
-  const int n = static_cast<int>(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(comm_size(comm))), displ;
-  if (all) {
-    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  } else {
-    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  }
-  std::string bytes(static_cast<std::size_t>(displacements(counts, displ)), '\0');
-  if (all) {
-    MPI_Allgatherv(mine.data(), n, MPI_BYTE, bytes.data(), counts.data(), displ.data(), MPI_BYTE, comm);
-  } else {
-    MPI_Gatherv(mine.data(), n, MPI_BYTE, bytes.data(), counts.data(), displ.data(), MPI_BYTE, 0, comm);
-  }
-  return bytes;
-}
-
-
-}  // namespace
 
 Particles Domain::gather() const {
   const System& s = *system_;

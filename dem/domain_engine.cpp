@@ -11,6 +11,7 @@
 #include "common/errors.h"
 #include "dem/domain.h"
 #include "dem/insertion.h"
+#include "dem/mpi_collectives.h"
 #include "dem/scene.h"
 #include "dem/vtk_output.h"
 
@@ -111,26 +112,25 @@ class DomainEngine final : public Engine {
     // stable ids, gathered on rank 0 and put into the bed's slots there (the bed is sorted by id).
     const System& s = system();
     const NeighborList& nl = s.neighbors();
-    std::vector<std::int64_t> mine;
+    BinaryWriter mine;
     for (std::size_t k = 0; k < nl.pair_count(); ++k) {
       const std::uint32_t a = nl.first()[k], b = nl.second()[k];
       if (a < s.owned_begin() || a >= s.owned_end()) continue;
-      mine.push_back(s.particles().id[a]);
-      mine.push_back(s.particles().id[b]);
+      mine.put(s.particles().id[a]);
+      mine.put(s.particles().id[b]);
     }
-    const int n = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(domain_->ranks())), displ(counts.size(), 0);
-    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
-    for (std::size_t q = 1; q < counts.size(); ++q) displ[q] = displ[q - 1] + counts[q - 1];
-    std::vector<std::int64_t> every(root() ? static_cast<std::size_t>(displ.back() + counts.back()) : 0);
-    MPI_Gatherv(mine.data(), n, MPI_INT64_T, every.data(), counts.data(), displ.data(), MPI_INT64_T, 0, comm_);
+    const std::string every = gather_bytes(comm_, mine.bytes(), false);
     if (!root()) return;
     auto slot = [&p](std::int64_t id) {
       return static_cast<std::uint32_t>(std::lower_bound(p.id.begin(), p.id.end(), id) - p.id.begin());
     };
     std::vector<std::array<std::uint32_t, 2>> pairs;
-    pairs.reserve(every.size() / 2);
-    for (std::size_t k = 0; k + 1 < every.size(); k += 2) pairs.push_back({slot(every[k]), slot(every[k + 1])});
+    pairs.reserve(every.size() / 16);
+    BinaryReader r(every, "the gathered contact lines");
+    while (!r.done()) {
+      const auto a = r.get<std::int64_t>();
+      pairs.push_back({slot(a), slot(r.get<std::int64_t>())});
+    }
     write_particles_vtp(file, p, &pairs);
   }
   std::string save_state(bool& portable) override {

@@ -12,6 +12,7 @@
 #include <mpi.h>
 
 #include "dem/domain.h"
+#include "dem/mpi_collectives.h"
 #include "dem/time_step.h"
 #include "dem_fixtures.h"
 #include "mpi_world.h"
@@ -90,14 +91,7 @@ SystemOptions plain(double dt) {
 Clumps gather_bodies(const Clumps& mine, MPI_Comm comm) {
   BinaryWriter w;
   for (std::size_t c = 0; c < mine.size(); ++c) put_body(w, mine, c);
-  int ranks = 1;
-  MPI_Comm_size(comm, &ranks);
-  const int n = static_cast<int>(w.bytes().size());
-  std::vector<int> counts(static_cast<std::size_t>(ranks)), displ(counts.size(), 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (std::size_t q = 1; q < counts.size(); ++q) displ[q] = displ[q - 1] + counts[q - 1];
-  std::string all(static_cast<std::size_t>(displ.back() + counts.back()), '\0');
-  MPI_Allgatherv(w.bytes().data(), n, MPI_BYTE, all.data(), counts.data(), displ.data(), MPI_BYTE, comm);
+  const std::string all = gather_bytes(comm, w.bytes(), true);
   Clumps unsorted, sorted;
   BinaryReader r(all, "the gathered bodies");
   while (!r.done()) get_body(r, unsorted);
