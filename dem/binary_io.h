@@ -71,6 +71,14 @@ class BinaryReader {
     pos_ += n;
     return s;
   }
+  // The next string's bytes where they lie (valid while the reader's bytes are).
+  std::string_view get_view() {
+    const auto n = get<std::uint64_t>();
+    need(n);
+    const std::string_view s = in_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
   bool done() const { return pos_ == in_.size(); }
 
  private:

@@ -112,12 +112,13 @@ void Domain::recut(const System& s) {
   const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
   if (*std::max_element(counts.begin(), counts.end()) <= 1.05 * total / ranks_ + 1.0) return;
   // Every rank's centres (three doubles each, packed in a Vec3), in rank order.
-  std::vector<Vec3> mine(p.x.begin() + static_cast<std::ptrdiff_t>(s.owned_begin()), p.x.begin() + static_cast<std::ptrdiff_t>(s.owned_end()));
-  std::vector<int> doubles(counts.size()), displ;
+  std::vector<int>& doubles = recut_doubles_;
+  doubles.resize(counts.size());
   for (std::size_t q = 0; q < counts.size(); ++q) doubles[q] = 3 * counts[q];
-  std::vector<Vec3> every(static_cast<std::size_t>(displacements(doubles, displ)) / 3);
-  MPI_Allgatherv(mine.data(), 3 * own, MPI_DOUBLE, every.data(), doubles.data(), displ.data(), MPI_DOUBLE, comm_);
-  grid_ = DomainGrid(grid_.dims(), every);
+  recut_x_.resize(static_cast<std::size_t>(displacements(doubles, recut_displ_)) / 3);
+  MPI_Allgatherv(p.x.data() + s.owned_begin(), 3 * own, MPI_DOUBLE, recut_x_.data(), doubles.data(), recut_displ_.data(), MPI_DOUBLE,
+                 comm_);
+  grid_.recut(recut_x_);
 }
 
 void Domain::redistribute(System& s) {
@@ -192,18 +193,18 @@ void Domain::redistribute(System& s) {
   exchange(from);
   for (std::size_t q = 0; q < R; ++q) {
     if (from[q].empty()) continue;
-    BinaryReader r(from[q], fmt::format("rank {}'s hand-over", q));
-    const std::string migrants = r.get_string();
-    BinaryReader m(migrants, fmt::format("rank {}'s migrants", q));
+    // (The readers' names are short enough not to allocate: a rebuild allocates nothing once its
+    // buffers have grown.)
+    BinaryReader r(from[q], "a hand-over");
+    BinaryReader m(r.get_view(), "its migrants");
     while (!m.done()) get_particle_with_walls(m, own_, own_shear_, own_bonds_, layout_);
     const auto count = r.get<std::uint64_t>();
     for (std::uint64_t h = 0; h < count; ++h) histories_.push_back(get_pair_history(r));
-    const std::string bodies = r.get_string();
-    BinaryReader b(bodies, fmt::format("rank {}'s bodies", q));
+    BinaryReader b(r.get_view(), "its bodies");
     while (!b.done()) get_body(b, own_clumps_);
   }
   // The bodies by id, their members pointed at them.
-  sort_bodies(own_clumps_, next_clumps_, own_, "a domain hand-over");
+  sort_bodies(own_clumps_, next_clumps_, own_, "a domain hand-over", order_);
   // 2. The new own set in Morton order, then the ghosts each rank needs of it.
   NeighborList::morton_order(own_.x, morton_cell_m_, order_, code_);
   for (auto& w : send_) w.clear();
@@ -219,7 +220,7 @@ void Domain::redistribute(System& s) {
   exchange(from);
   next_.clear();
   for (int q = 0; q < rank_; ++q) {
-    BinaryReader r(from[static_cast<std::size_t>(q)], fmt::format("rank {}'s ghosts", q));
+    BinaryReader r(from[static_cast<std::size_t>(q)], "its ghosts");
     while (!r.done()) unpack(r, next_);
   }
   const std::size_t before = next_.size();
@@ -233,7 +234,7 @@ void Domain::redistribute(System& s) {
   }
   const std::size_t own_end = next_.size();
   for (int q = rank_ + 1; q < ranks_; ++q) {
-    BinaryReader r(from[static_cast<std::size_t>(q)], fmt::format("rank {}'s ghosts", q));
+    BinaryReader r(from[static_cast<std::size_t>(q)], "its ghosts");
     while (!r.done()) unpack(r, next_);
   }
   const std::size_t after = next_.size() - own_end;

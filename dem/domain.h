@@ -115,6 +115,8 @@ class Domain final : public Halo {
   std::vector<BinaryWriter> framed_;                   // per rank: migrants and histories in one message
   std::vector<std::string_view> from_;                 // per rank: what it sent here
   std::vector<int> counts_;                            // per rank: own particles (the recut's check)
+  std::vector<int> recut_doubles_, recut_displ_;        // the recut's gather: doubles per rank, offsets
+  std::vector<Vec3> recut_x_;                           // and every rank's centres
   Particles own_, next_;
   Clumps own_clumps_, next_clumps_;         // the bodies staying or arriving, and those by id
   std::vector<BinaryWriter> bodies_to_;     // per rank: the bodies leaving for it

@@ -10,10 +10,11 @@ namespace pavetwin::dem {
 namespace {
 
 // `parts` - 1 cuts at particle-count quantiles of the coordinates c (sorted here), midway between
-// neighbours; with fewer coordinates than parts the missing cuts repeat the last one (empty boxes).
-std::vector<double> quantile_cuts(std::vector<double>& c, int parts) {
+// neighbours, into `cuts`; with fewer coordinates than parts the missing cuts repeat the last one
+// (empty boxes).
+void quantile_cuts(std::vector<double>& c, int parts, std::vector<double>& cuts) {
   std::sort(c.begin(), c.end());
-  std::vector<double> cuts;
+  cuts.clear();
   const std::size_t n = c.size();
   for (int q = 1; q < parts; ++q) {
     const std::size_t k = n * static_cast<std::size_t>(q) / static_cast<std::size_t>(parts);
@@ -25,7 +26,6 @@ std::vector<double> quantile_cuts(std::vector<double>& c, int parts) {
       cuts.push_back(0.5 * (c[k - 1] + c[std::min(k, n - 1)]));
     }
   }
-  return cuts;
 }
 
 int index_in(const std::vector<double>& cuts, double c) {
@@ -62,24 +62,30 @@ std::array<int, 3> DomainGrid::choose(int ranks, const Vec3& extent_m) {
   return best;
 }
 
-DomainGrid::DomainGrid(const std::array<int, 3>& dims, const std::vector<Vec3>& x) : dims_(dims) {
-  const int px = dims[0], py = dims[1], pz = dims[2];
-  std::vector<double> c(x.size());
+DomainGrid::DomainGrid(const std::array<int, 3>& dims, const std::vector<Vec3>& x) : dims_(dims) { recut(x); }
+
+void DomainGrid::recut(const std::vector<Vec3>& x) {
+  const int px = dims_[0], py = dims_[1], pz = dims_[2];
+  std::vector<double>& c = coordinates_;
+  c.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) c[i] = x[i].x();
-  x_cuts_ = quantile_cuts(c, px);
-  // Each slab's particles, then each column's.
-  std::vector<std::vector<std::uint32_t>> slab(static_cast<std::size_t>(px));
-  for (std::size_t i = 0; i < x.size(); ++i) slab[static_cast<std::size_t>(index_in(x_cuts_, x[i].x()))].push_back(static_cast<std::uint32_t>(i));
+  quantile_cuts(c, px, x_cuts_);
+  // Each slab's particles, then each column's (the lists keep their capacity between cuts).
+  slabs_.resize(static_cast<std::size_t>(px));
+  for (auto& members : slabs_) members.clear();
+  for (std::size_t i = 0; i < x.size(); ++i) slabs_[static_cast<std::size_t>(index_in(x_cuts_, x[i].x()))].push_back(static_cast<std::uint32_t>(i));
   y_cuts_.resize(static_cast<std::size_t>(px));
   z_cuts_.resize(static_cast<std::size_t>(px * py));
+  columns_.resize(static_cast<std::size_t>(py));
   for (int ix = 0; ix < px; ++ix) {
-    const auto& members = slab[static_cast<std::size_t>(ix)];
+    const auto& members = slabs_[static_cast<std::size_t>(ix)];
     c.clear();
     for (const auto i : members) c.push_back(x[i].y());
-    y_cuts_[static_cast<std::size_t>(ix)] = quantile_cuts(c, py);
-    std::vector<std::vector<double>> column(static_cast<std::size_t>(py));
-    for (const auto i : members) column[static_cast<std::size_t>(index_in(y_cuts_[static_cast<std::size_t>(ix)], x[i].y()))].push_back(x[i].z());
-    for (int iy = 0; iy < py; ++iy) z_cuts_[static_cast<std::size_t>(ix * py + iy)] = quantile_cuts(column[static_cast<std::size_t>(iy)], pz);
+    auto& y_cuts = y_cuts_[static_cast<std::size_t>(ix)];
+    quantile_cuts(c, py, y_cuts);
+    for (auto& column : columns_) column.clear();
+    for (const auto i : members) columns_[static_cast<std::size_t>(index_in(y_cuts, x[i].y()))].push_back(x[i].z());
+    for (int iy = 0; iy < py; ++iy) quantile_cuts(columns_[static_cast<std::size_t>(iy)], pz, z_cuts_[static_cast<std::size_t>(ix * py + iy)]);
   }
 }
 

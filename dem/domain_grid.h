@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "dem/vec.h"
@@ -23,6 +24,8 @@ class DomainGrid {
   DomainGrid() = default;  // one box: every point is rank 0's
   // Cuts at the quantiles of these centres (every rank passes the same, in the same order).
   DomainGrid(const std::array<int, 3>& dims, const std::vector<Vec3>& x);
+  // The same layout cut afresh at these centres' quantiles, reusing its buffers (a rebalance).
+  void recut(const std::vector<Vec3>& x);
   const std::array<int, 3>& dims() const { return dims_; }
   int boxes() const { return dims_[0] * dims_[1] * dims_[2]; }
   // The rank whose box holds x.
@@ -35,6 +38,10 @@ class DomainGrid {
   std::vector<double> x_cuts_;               // px - 1, ascending
   std::vector<std::vector<double>> y_cuts_ = std::vector<std::vector<double>>(1);  // per slab: py - 1
   std::vector<std::vector<double>> z_cuts_ = std::vector<std::vector<double>>(1);  // per column (ix py + iy): pz - 1
+  // The cutting's scratch: coordinates, each slab's points, one slab's columns' z.
+  std::vector<double> coordinates_;
+  std::vector<std::vector<std::uint32_t>> slabs_;
+  std::vector<std::vector<double>> columns_;
 };
 
 }  // namespace pavetwin::dem

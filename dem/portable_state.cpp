@@ -102,8 +102,8 @@ void get_body(BinaryReader& r, Clumps& c) {
   c.id.push_back(r.get<std::int64_t>());
 }
 
-void sort_bodies(const Clumps& bodies, Clumps& sorted, Particles& p, const char* what) {
-  std::vector<std::uint32_t> order(bodies.size());
+void sort_bodies(const Clumps& bodies, Clumps& sorted, Particles& p, const char* what, std::vector<std::uint32_t>& order) {
+  order.resize(bodies.size());
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return bodies.id[a] < bodies.id[b]; });
   sorted.clear();

@@ -40,7 +40,11 @@ void put_body(BinaryWriter& w, const Clumps& c, std::size_t k);
 void get_body(BinaryReader& r, Clumps& c);
 // Sorts bodies by id (into `sorted`) and points the members among `p` (whose p.clump hold body ids)
 // at their indices there; InputError naming `what` for a member whose body is missing.
-void sort_bodies(const Clumps& bodies, Clumps& sorted, Particles& p, const char* what);
+void sort_bodies(const Clumps& bodies, Clumps& sorted, Particles& p, const char* what, std::vector<std::uint32_t>& scratch);
+inline void sort_bodies(const Clumps& bodies, Clumps& sorted, Particles& p, const char* what) {
+  std::vector<std::uint32_t> scratch;
+  sort_bodies(bodies, sorted, p, what, scratch);
+}
 // A System's particle i with its wall rows (tangential springs, bonds), as a rank hands it over and
 // a portable state holds it; the reader appends the rows to `shear` and `bonds`.
 void put_particle_with_walls(BinaryWriter& w, const System& s, std::size_t i, const ParticleLayout& layout);

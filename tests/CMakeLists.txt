@@ -62,7 +62,7 @@ catch_discover_tests(pavetwin_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow EN
 # The domain decomposition's tests (PAVETWIN_MPI): the same binary under mpirun on 1, 2 and 4 ranks
 # (oversubscribed on a small machine), label `mpi`.
 if(PAVETWIN_MPI)
-  add_executable(pavetwin_mpi_tests mpi_main.cpp test_dem_domain.cpp test_domain_clumps.cpp test_mpi_runs.cpp)
+  add_executable(pavetwin_mpi_tests mpi_main.cpp test_dem_domain.cpp test_domain_clumps.cpp test_domain_allocations.cpp test_mpi_runs.cpp)
   pavetwin_target(pavetwin_mpi_tests)
   target_link_libraries(pavetwin_mpi_tests PRIVATE twin_dem_mpi twin_common Catch2::Catch2)
   target_compile_definitions(pavetwin_mpi_tests PRIVATE PAVETWIN_TEST_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")

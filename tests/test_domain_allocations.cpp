@@ -1,0 +1,59 @@
+// The decomposed step loop allocates nothing once its buffers have grown: the ghosts' refresh, the
+// wall sums and the rebuilds' hand-overs (migrants, histories, bodies, the new ghosts, a recut)
+// reuse what the earlier steps sized. Counted by replacing the global operator new of the MPI test
+// binary (as tests/test_dem_threads.cpp does for the one-process loop); Open MPI's own C
+// allocations are not counted.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <catch2/catch.hpp>
+#include <mpi.h>
+
+#include "dem/domain.h"
+#include "dem_fixtures.h"
+#include "mpi_world.h"
+
+using namespace pavetwin;
+using namespace pavetwin::dem;
+
+namespace {
+std::atomic<long long> g_allocations{0};
+}  // namespace
+
+// Every allocation of this binary goes through these (replaceable functions, [new.delete]).
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+TEST_CASE("domain: the decomposed step loop allocates nothing once its buffers have grown", "[mpi]") {
+  // A packing under a servo lid (friction, rolling resistance, gravity), with a small skin so the
+  // list is rebuilt (and particles handed over) often; its lid keeps pressing it.
+  Particles p;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      for (int k = 0; k < 8; ++k) p.add(Vec3(0.0045 + 0.009 * i, 0.0045 + 0.009 * j, 0.0045 + 0.009 * k), 0.004 + 0.0002 * ((i + j + k) % 3), 2500, 0);
+    }
+  }
+  SystemOptions o = test::options(2e-6, true);
+  o.skin_m = 2e-4;
+  Domain d(MPI_COMM_WORLD, test::model_with(test::frictional_rolling()), p, test::servo_lid_box(0.09), o);
+  d.system().run(16000);  // the lid has come down and the packing has settled
+  const long long rebuilds = d.traffic().redistributions;
+  const long long before = g_allocations.load();
+  d.system().run(4000);
+  const long long during = g_allocations.load() - before;
+  long long most = 0;
+  MPI_Allreduce(&during, &most, 1, MPI_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+  const long long rebuilt = d.traffic().redistributions - rebuilds;
+  INFO(rebuilt << " rebuilds in the 4000 steps counted; at most " << most << " allocations on a rank");
+  if (d.ranks() > 1) CHECK(rebuilt > 5);
+  CHECK(most == 0);
+}
