@@ -18,7 +18,7 @@
 // rank's own particles (the ghost width grows by the largest member offset); at a rebuild bodies that
 // changed box travel with their members, named by their stable ids. Other ranks see members as free
 // ghost spheres: their forces from the pair's other side are not needed there, as with any ghost.
-// Not decomposed yet (InputError): a watched pair.
+// A watched pair (output.pair) is read on the rank that owns its first particle.
 #pragma once
 
 #include <array>

@@ -74,22 +74,40 @@ class DomainEngine final : public Engine {
     // flag from every rank, the owner's taken.
     const System& s = system();
     const Particles& p = s.particles();
-    std::vector<double> mine(10, 0.0);
-    for (std::size_t i = s.owned_begin(); i < s.owned_end(); ++i) {
-      if (p.id[i] != id) continue;
+    std::vector<double> mine(11, 0.0);
+    const auto i = s.find_slot(id);
+    if (i && *i >= s.owned_begin() && *i < s.owned_end()) {
       for (int k = 0; k < 3; ++k) {
-        mine[static_cast<std::size_t>(k)] = p.x[i][k];
-        mine[static_cast<std::size_t>(3 + k)] = p.v[i][k];
-        mine[static_cast<std::size_t>(6 + k)] = p.omega[i][k];
+        mine[static_cast<std::size_t>(k)] = p.x[*i][k];
+        mine[static_cast<std::size_t>(3 + k)] = p.v[*i][k];
+        mine[static_cast<std::size_t>(6 + k)] = p.omega[*i][k];
       }
-      mine[9] = 1.0;
+      mine[9] = p.radius[*i];
+      mine[10] = 1.0;
     }
     const std::vector<double> every = allgather(mine);
-    for (std::size_t q = 0; q < every.size() / 10; ++q) {
-      const double* at = every.data() + 10 * q;
-      if (at[9] == 1.0) return {Vec3(at[0], at[1], at[2]), Vec3(at[3], at[4], at[5]), Vec3(at[6], at[7], at[8])};
+    for (std::size_t q = 0; q < every.size() / 11; ++q) {
+      const double* at = every.data() + 11 * q;
+      if (at[10] == 1.0) return {Vec3(at[0], at[1], at[2]), Vec3(at[3], at[4], at[5]), Vec3(at[6], at[7], at[8]), at[9]};
     }
     throw InputError(fmt::format("no particle with id {}", id));
+  }
+  System::PairReading pair_reading(std::int64_t a, std::int64_t b) override {
+    // The owner of a reads the pair when it holds b too (as own or ghost: then it lists their pair,
+    // if they are within the list's reach); the ranks agree on whose reading it is.
+    const System& s = system();
+    const auto i = s.find_slot(a);
+    const bool owner = i && *i >= s.owned_begin() && *i < s.owned_end();
+    const System::PairReading r = owner ? s.pair_reading(a, b) : System::PairReading{.seen = false};
+    const std::vector<double> every = allgather({owner && r.seen ? 1.0 : 0.0, r.normal_force_N, r.overlap_m, r.tangential_force_N,
+                                                 r.bending_moment_Nm, r.torsion_moment_Nm});
+    for (std::size_t q = 0; q < every.size() / 6; ++q) {
+      const double* at = every.data() + 6 * q;
+      if (at[0] == 1.0) return {at[1], at[2], at[3], at[4], at[5]};
+    }
+    // The owner of a lacks b: they are farther apart than a ghost width, with no force between them.
+    const ParticleState pa = particle(a), pb = particle(b);
+    return {.overlap_m = pa.radius_m + pb.radius_m - (pb.x - pa.x).norm()};
   }
   bool any(bool flag) override { return domain_->any(flag ? 1u : 0u) != 0; }
   void share(std::string& bytes) override {

@@ -33,11 +33,15 @@ class Engine {
   virtual Counts counts() = 0;
   virtual double kinetic_ratio() = 0;  // dem/insertion.h's settle measure
   virtual System::Memory memory() = 0;  // summed over the ranks
-  // The position, velocity and spin of the particle with stable id `id` (collective).
+  // The position, velocity, spin and contact radius of the particle with stable id `id` (collective).
   struct ParticleState {
     Vec3 x = Vec3::Zero(), v = Vec3::Zero(), omega = Vec3::Zero();
+    double radius_m = 0.0;
   };
   virtual ParticleState particle(std::int64_t id) = 0;
+  // The watched pair's reading (System::pair_reading; collective): decomposed, the reading of the
+  // rank that owns `a`.
+  virtual System::PairReading pair_reading(std::int64_t a, std::int64_t b) = 0;
   // True on every rank when `flag` is on some (collective).
   virtual bool any(bool flag) = 0;
   // The root's `bytes` on every rank (collective).

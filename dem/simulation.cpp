@@ -60,7 +60,7 @@ std::string history_row(Engine& engine, const OutputSettings& out) {
                        e.external_work, e.total());
   }
   if (pair.size() == 2) {
-    const System::PairReading r = s.pair_reading(pair[0], pair[1]);
+    const System::PairReading r = engine.pair_reading(pair[0], pair[1]);
     row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}", r.normal_force_N, r.overlap_m, r.tangential_force_N,
                        r.bending_moment_Nm, r.torsion_moment_Nm, counts.bonds);
   }

@@ -61,10 +61,6 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   }
   own_begin_ = options_.ghosts_before;
   own_end_ = particles_.size() - options_.ghosts_after;
-  if (halo_ != nullptr && !options_.watched_pair.empty()) {
-    throw InputError("the domain decomposition does not follow a watched pair yet; run this scene on one rank (with OpenMP "
-                     "threads)");
-  }
   if (halo_ != nullptr && options_.track_energy) {
     own_wall_force_.assign(walls_.size(), Vec3::Zero());
     own_wall_torque_.assign(walls_.size(), Vec3::Zero());
@@ -305,7 +301,11 @@ System::PairReading System::pair_reading(std::int64_t ida, std::int64_t idb) con
                                  "output.pair) has its force kept",
                                  ida, idb));
   }
-  std::size_t a = slot_of(ida), b = slot_of(idb);
+  // Under a domain decomposition a rank may hold neither or one of them (dem/engine.h takes the
+  // reading of the rank that owns the first).
+  const auto slot_a = halo_ != nullptr ? find_slot(ida) : slot_of(ida), slot_b = halo_ != nullptr ? find_slot(idb) : slot_of(idb);
+  if (!slot_a || !slot_b) return {.seen = false};
+  std::size_t a = *slot_a, b = *slot_b;
   const double sign = a > b ? -1.0 : 1.0;  // the torsion as seen by the first-named particle
   if (a > b) std::swap(a, b);
   const Particles& p = particles_;
@@ -330,9 +330,15 @@ System::PairReading System::pair_reading(std::int64_t ida, std::int64_t idb) con
   return out;
 }
 
-std::size_t System::slot_of(std::int64_t id) const {
+std::optional<std::size_t> System::find_slot(std::int64_t id) const {
   const auto it = std::find(particles_.id.begin(), particles_.id.end(), id);
-  if (it == particles_.id.end()) throw InputError(fmt::format("no particle with id {}", id));
+  if (it == particles_.id.end()) return std::nullopt;
   return static_cast<std::size_t>(it - particles_.id.begin());
+}
+
+std::size_t System::slot_of(std::int64_t id) const {
+  const auto slot = find_slot(id);
+  if (!slot) throw InputError(fmt::format("no particle with id {}", id));
+  return *slot;
 }
 }  // namespace pavetwin::dem

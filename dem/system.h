@@ -56,8 +56,8 @@ struct SystemOptions {
   std::vector<ExternalLoad> loads;       // indexed by Particles::load
   // Domain decomposition (dem/halo.h): the ranks' exchanges, and how many of the particles given are
   // ghosts before and after this rank's own (which lie in between). Null: one process owns them all.
-  // A watched pair is not decomposed (InputError with a halo). Clumps are: each rank holds the
-  // bodies whose centres are in its box, with all their member spheres among its own particles.
+  // Clumps are decomposed too: each rank holds the bodies whose centres are in its box, with all
+  // their member spheres among its own particles.
   Halo* halo = nullptr;
   std::size_t ghosts_before = 0, ghosts_after = 0;
   // Warn at set-up about spheres that start overlapping (off for a restart, whose overlaps are the
@@ -142,6 +142,7 @@ class System {
     double tangential_force_N = 0.0;  // magnitude
     double bending_moment_Nm = 0.0;   // magnitude of the couple's tangential part (bond bending, rolling resistance)
     double torsion_moment_Nm = 0.0;   // the couple about the normal, on a
+    bool seen = true;                 // false: under a domain decomposition this rank lacks a or b
   };
   PairReading pair_reading(std::int64_t a, std::int64_t b) const;
   std::pair<double, double> pair_force_and_overlap(std::int64_t a, std::int64_t b) const {
@@ -153,8 +154,10 @@ class System {
   // Whether particles of these materials keep EVCM bonds with these walls (a bond state per
   // particle and wall then exists).
   static bool bonds_to_walls(const ContactModel& model, std::span<const std::uint16_t> materials, const std::vector<Wall>& walls);
-  // Slot of the particle with stable id `id` (linear search).
+  // Slot of the particle with stable id `id` (linear search; InputError when absent), and the same
+  // without the error.
   std::size_t slot_of(std::int64_t id) const;
+  std::optional<std::size_t> find_slot(std::int64_t id) const;
 
   // Domain decomposition (dem/halo.h): this rank's own particles are the slots [owned_begin(), owned_end()).
   std::size_t owned_begin() const { return own_begin_; }

@@ -26,8 +26,9 @@ class SystemEngine final : public Engine {
   ParticleState particle(std::int64_t id) override {
     const std::size_t i = system_->slot_of(id);
     const Particles& p = system_->particles();
-    return {p.x[i], p.v[i], p.omega[i]};
+    return {p.x[i], p.v[i], p.omega[i], p.radius[i]};
   }
+  System::PairReading pair_reading(std::int64_t a, std::int64_t b) override { return system_->pair_reading(a, b); }
   bool any(bool flag) override { return flag; }
   void share(std::string&) override {}
   void snapshot(const std::filesystem::path& file, bool contacts) override { write_particles_vtp(file, *system_, contacts); }

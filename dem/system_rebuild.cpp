@@ -264,10 +264,15 @@ void System::split_pairs() {
   }
   watched_pair_ = ~0u;
   if (options_.watched_pair.size() == 2) {
-    std::size_t a = slot_of(options_.watched_pair[0]), b = slot_of(options_.watched_pair[1]);
-    if (a > b) std::swap(a, b);
-    for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
-      if (second[k] == b) watched_pair_ = k;
+    // (Under a domain decomposition a rank may lack either; it then does not list their pair.)
+    const auto slot_a = find_slot(options_.watched_pair[0]), slot_b = find_slot(options_.watched_pair[1]);
+    if (!slot_a || !slot_b) {
+      if (halo_ == nullptr) slot_of(options_.watched_pair[slot_a ? 1 : 0]);  // InputError naming the missing one
+    } else {
+      const std::size_t a = std::min(*slot_a, *slot_b), b = std::max(*slot_a, *slot_b);
+      for (std::uint32_t k = row[a]; k < row[a + 1]; ++k) {
+        if (second[k] == b) watched_pair_ = k;
+      }
     }
   }
 }

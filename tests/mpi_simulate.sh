@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `pavetwin simulate` under mpirun (ctest label mpi): on one rank it is the plain run byte for byte;
-# on two it runs the scene decomposed (clumps included), says so in summary.json and resumes on one
-# process; what the decomposition refuses ends every rank with the reason and a non-zero status, never a hang.
+# on two it runs the scene decomposed (clumps and a watched pair included), says so in summary.json and
+# resumes on one process; what the decomposition refuses ends every rank with the reason and a non-zero status, never a hang.
 # Usage: mpi_simulate.sh PAVETWIN MPIEXEC DATA_DIR FIXTURES_DIR
 set -euo pipefail
 exe=$1 mpiexec=$2 data=$3 fixtures=$4
@@ -46,10 +46,19 @@ paste -d, <(tail -n +2 "$out/clumps/particles_final.csv" | sort -n) <(tail -n +2
   awk -F, '{ d = ($2 - $15)^2 + ($3 - $16)^2 + ($4 - $17)^2; if ($1 != $14 || d > 1e-12) bad = 1 } END { exit bad || NR != 90 }' ||
   fail "tiny_clump_pour: the resumed run's spheres differ from the uninterrupted one's by more than 1 um"
 
-# Refused: a watched pair (the plate test's) across ranks: every rank says why and the job ends with
-# an error, never a hang.
-if ranks 2 "$exe" -q simulate "$data/scenes/plate/plate_mortar_1p0mm_s.yaml" --out "$out/plate" --threads 1 > "$out/plate.log" 2>&1; then
-  fail "a scene with a watched pair ran on 2 ranks"
+# A watched pair across ranks (the plate test's two particles, one on each rank): its force, overlap
+# and moments in the history as one process writes them.
+plate="$data/scenes/plate/plate_mortar_1p0mm_s.yaml"
+"$exe" -q simulate "$plate" --out "$out/plate_plain" --threads 1 --max-steps 300000
+ranks 2 "$exe" -q simulate "$plate" --out "$out/plate" --threads 1 --max-steps 300000
+grep -q '"ranks": 2' "$out/plate/summary.json" || fail "plate: summary.json does not say 2 ranks"
+pair_columns() { cut -d, -f1,7-12 "$1/history.csv"; }
+[[ $(pair_columns "$out/plate" | wc -l) -gt 80 ]] || fail "plate: the 2-rank history is too short"
+cmp <(pair_columns "$out/plate_plain") <(pair_columns "$out/plate") || fail "plate: the watched pair's columns differ from one process's"
+
+# Refused: more ranks than particles (every rank says why and the job ends with an error, never a hang).
+if ranks 3 "$exe" -q simulate "$plate" --out "$out/plate3" --threads 1 > "$out/plate3.log" 2>&1; then
+  fail "3 ranks ran a 2-particle scene"
 fi
-grep -q "watched pair" "$out/plate.log" || { cat "$out/plate.log"; fail "the refusal does not name the watched pair"; }
+grep -q "without a domain" "$out/plate3.log" || { cat "$out/plate3.log"; fail "the refusal does not say a rank would be left without a domain"; }
 echo "mpi_simulate: passed"

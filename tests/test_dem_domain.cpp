@@ -151,15 +151,12 @@ TEST_CASE("domain: a bed settling under a servo lid ends where one rank's does",
   CHECK(lid < L - 0.005);  // the lid came down onto the bed
 }
 
-TEST_CASE("domain: what it cannot split is refused with a message", "[mpi]") {
+TEST_CASE("domain: more ranks than particles is refused with a message", "[mpi]") {
   if (world_size() == 1) return;
   const ContactModel model = test::model_with(test::frictional_rolling(), soft());
   Particles lone;
   lone.add(Vec3::Zero(), 1e-3, 2500.0, 0);
   CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, lone, {}, plain(1e-5, false)), InputError);
-  SystemOptions watched = plain(1e-5, false);
-  watched.watched_pair = {0, 1};
-  CHECK_THROWS_AS(Domain(MPI_COMM_WORLD, model, gas(8, 2, 2, 0.1), {}, watched), InputError);
 }
 
 namespace {
