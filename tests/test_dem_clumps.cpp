@@ -9,6 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "dem/clumps.h"
+#include "dem/portable_state.h"
 #include "dem_fixtures.h"
 
 using namespace pavetwin;
@@ -151,6 +152,56 @@ TEST_CASE("clumps: a dumbbell on a floor settles and its checkpoint restores", "
   s.run(100);
   r.run(100);
   CHECK(r.save_state() == s.save_state());
+}
+
+TEST_CASE("clumps: the portable state (a decomposed run's checkpoint) carries the bodies", "[dem][clumps]") {
+  // Three dumbbells and four spheres dropped onto a floor, stopped as the first lands, written in
+  // the form any rank count reads (dem/portable_state.h) and resumed by one process.
+  InteractionSpec spec;
+  spec.restitution = 0.3;
+  spec.friction = 0.5;
+  Particles p;
+  Clumps c;
+  for (int k = 0; k < 3; ++k) {
+    add_clump(p, c, dumbbell_template(0.005, 0.003), Vec3(0.012 * k, 0.001 * k, 0.008 + 0.011 * k),
+              Quat(Eigen::AngleAxisd(0.7 + k, Vec3(1, k, 0).normalized())), 2500.0, 0);
+  }
+  for (int i = 0; i < 4; ++i) p.add(Vec3(0.0082 * i, 0.0005 * i, 0.045), 0.004, 2500.0, 0);
+  Wall floor;
+  floor.material = 1;
+  const SystemOptions o = test::options(2e-6, true);
+  System s(test::model_with(spec), p, {floor}, o, c);
+  s.run(30000);  // the lowest dumbbell rocks on the floor, the others are still falling
+  INFO(s.contact_count() << " contacts, " << s.wall_contact_count() << " with the floor");
+  REQUIRE(s.wall_contact_count() > 0);  // their frictional springs with the floor travel with them
+  const PortableState st = read_portable_state(portable_state(s), {floor}, o.dt_s, "memory");
+  REQUIRE(st.clumps.size() == 3);
+  // Each sphere names its body as the running system does (by the body's id).
+  bool members = true;
+  for (std::size_t i = 0; i < st.particles.size(); ++i) {
+    const std::int32_t mine = s.particles().clump[s.slot_of(st.particles.id[i])];
+    members = members && (mine < 0 ? st.particles.clump[i] < 0 : st.clumps.id[st.particles.clump[i]] == s.clumps().id[mine]);
+  }
+  CHECK(members);
+  SystemOptions ro = o;
+  ro.warn_overlaps = false;
+  System r(test::model_with(spec), st.particles, st.walls, ro, st.clumps);
+  apply_portable_state(r, st, true);
+  CHECK(r.step_count() == s.step_count());
+  s.run(20000);
+  r.run(20000);
+  double worst = 0.0, spin = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    worst = std::max(worst, (r.clumps().x[k] - s.clumps().x[k]).norm());
+    spin = std::max(spin, (r.clumps().L[k] - s.clumps().L[k]).norm() / (s.clumps().L[k].norm() + 1e-30));
+  }
+  double fell = 0.0;
+  for (std::size_t k = 0; k < 3; ++k) fell = std::max(fell, std::abs(s.clumps().x[k].z() - st.clumps.x[k].z()));
+  INFO("largest body difference after 20 000 more steps: " << worst << " m (the bodies moved up to " << fell << " m); angular momentum "
+                                                               << spin << " relative");
+  CHECK(fell > 1e-3);
+  // Rounding only: the resumed system builds its own neighbour list (its sums run in another order).
+  CHECK(worst < 1e-9);
 }
 
 TEST_CASE("clumps: the bundled dumbbell template is the analytic one", "[dem][clumps]") {
