@@ -14,7 +14,6 @@
 
 namespace pavetwin::dem {
 
-
 Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vector<Wall> walls, SystemOptions options,
                const Clumps& clumps, const std::array<int, 3>& boxes)
     : comm_(comm), rank_(comm_rank(comm)), ranks_(comm_size(comm)) {
@@ -64,7 +63,9 @@ Domain::Domain(MPI_Comm comm, ContactModel model, const Particles& all, std::vec
   Particles own;
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t c = all.has_clumps() ? all.clump[i] : -1;
-    if (c >= 0 && static_cast<std::size_t>(c) >= clumps.size()) throw InputError(fmt::format("particle {} names clump {}, which is not there", all.id[i], c));
+    if (c >= 0 && static_cast<std::size_t>(c) >= clumps.size()) {
+      throw InputError(fmt::format("particle {} names clump {}, which is not there", all.id[i], c));
+    }
     if ((c >= 0 ? local[static_cast<std::size_t>(c)] >= 0 : grid_.owner(all.x[i]) == rank_)) {
       own_.append(all, i);
       if (c >= 0) own_.clump.back() = local[static_cast<std::size_t>(c)];
