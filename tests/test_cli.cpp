@@ -254,6 +254,26 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   CHECK_THAT(cmp.output, Contains("no rings") && Contains("radial_profile.csv"));
   CHECK(fs::exists(dir / "ringless_compare" / "metrics.json"));
   CHECK_FALSE(fs::exists(dir / "ringless_compare" / "radial.csv"));
+  // A roller run (tests/fixtures/tiny_roller.yaml: a pour and one pass) has no sample for compare; its
+  // report stands beside the scan: the passes, the tracked particle, the sectors, and the mat's
+  // profile after each pass with the scan's over their normalised heights.
+  const auto roll = run("-q simulate " + (fs::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_roller.yaml").string() + " --out " +
+                        (dir / "roller").string() + " --threads 1");
+  INFO(roll.output);
+  REQUIRE(roll.code == 0);
+  const auto roller_report = run("-q report --lab " + (out / "segment").string() + " --sim " + (dir / "roller").string() + " --out " +
+                                 (dir / "roller.html").string());
+  INFO(roller_report.output);
+  REQUIRE(roller_report.code == 0);
+  std::FILE* rh = std::fopen((dir / "roller.html").c_str(), "r");
+  std::string roller_html;
+  for (int c; (c = std::fgetc(rh)) != EOF;) roller_html.push_back(static_cast<char>(c));
+  std::fclose(rh);
+  CHECK_THAT(roller_html, Contains("Roller passes") && Contains("after pass 1") && Contains("lab (CT)") && Contains("tracked particle") &&
+                              Contains("CL") && Contains("27.9 %"));
+  CHECK(roller_html.find("<svg") != std::string::npos);
+  // A gyratory run still needs its comparison.
+  CHECK(run("report --lab " + (out / "segment").string() + " --sim " + (out / "simulate").string()).code != 0);
   // A bad project names the key.
   std::FILE* b = std::fopen((dir / "bad.yaml").c_str(), "w");
   std::fputs("name: bad\nscan: {stack: nowhere, phantom: {size: [8, 8, 8]}}\nsimulate: {scene: tiny.yaml}\ncompare: {}\n", b);

@@ -1,0 +1,114 @@
+// The report's roller section (compare/roller_report.h).
+#include "compare/roller_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "common/csv_table.h"
+
+namespace pavetwin::compare {
+namespace {
+
+namespace dims = units::dims;
+
+std::string millimetres(double m) { return fmt::format("{:.2f}", m * 1e3); }
+std::string percent(double fraction) { return fmt::format("{:.2f} %", 100.0 * fraction); }
+
+const char* direction_name(const std::string& d) {
+  if (d == "1") return "forward";
+  if (d == "-1") return "backward";
+  return "before the first pass";
+}
+
+}  // namespace
+
+bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, const Series* lab) {
+  const auto passes_file = sim / "passes.csv";
+  if (!std::filesystem::exists(passes_file)) return false;
+  const CsvTable passes = CsvTable::load(passes_file);
+  if (passes.rows() == 0) return false;
+  report.heading("Roller passes");
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t i = 0; i < passes.rows(); ++i) {
+    const auto temperature = passes.text(i, "temperature");
+    const bool rolled = passes.text(i, "pass") != "0";
+    rows.push_back({passes.text(i, "pass"), direction_name(passes.text(i, "direction")), temperature.empty() ? "-" : temperature + " C",
+                    millimetres(passes.number(i, "drum_centre_z", dims::length)),
+                    rolled ? fmt::format("{:.0f} / {:.0f} / {:.0f}", passes.number(i, "mean_drum_contact_force", dims::force),
+                                         passes.number(i, "steady_drum_contact_force", dims::force), passes.number(i, "drum_load", dims::force))
+                           : "-",
+                    fmt::format("{}, {}, {}", millimetres(passes.number(i, "tracked_x", dims::length)),
+                                millimetres(passes.number(i, "tracked_y", dims::length)), millimetres(passes.number(i, "tracked_z", dims::length))),
+                    percent(passes.number(i, "air_void", dims::none))});
+  }
+  report.table({"pass", "direction", "temperature", "drum centre z [mm]", "drum force: mean / steady / load [N]",
+                "tracked particle x, y, z [mm]", "mat air void"},
+               rows);
+  const std::size_t last = passes.rows() - 1;
+  const double sank_m = passes.number(0, "tracked_z", dims::length) - passes.number(last, "tracked_z", dims::length);
+  report.paragraph(fmt::format("The mat's air void went from {} before the first pass to {} after pass {}; the tracked particle (the "
+                               "one nearest the scene's track point at the start, the paper's Table 6) moved {} mm {}. The paper's "
+                               "DEM field mat ends at 27.9 % (PHYSICS.md section 8).",
+                               percent(passes.number(0, "air_void", dims::none)), percent(passes.number(last, "air_void", dims::none)),
+                               passes.text(last, "pass"), millimetres(std::abs(sank_m)), sank_m >= 0.0 ? "down" : "up"));
+  const auto cells_file = sim / "sector_voids.csv";
+  if (!std::filesystem::exists(cells_file)) return true;
+  // Per pass: the air void of each slice (mean over the sectors) and of each sector (mean over the slices).
+  const CsvTable cells = CsvTable::load(cells_file);
+  std::map<long, std::map<double, std::vector<double>>> by_slice;  // pass -> slice middle [m] -> voids
+  std::map<long, std::map<std::string, std::vector<double>>> by_sector;
+  std::vector<std::string> sector_order;
+  double base = 0.0, top = 0.0;
+  for (std::size_t i = 0; i < cells.rows(); ++i) {
+    base = i == 0 ? cells.number(i, "z_bottom", dims::length) : std::min(base, cells.number(i, "z_bottom", dims::length));
+    top = i == 0 ? cells.number(i, "z_top", dims::length) : std::max(top, cells.number(i, "z_top", dims::length));
+  }
+  for (std::size_t i = 0; i < cells.rows(); ++i) {
+    const long pass = std::stol(cells.text(i, "pass"));
+    const double mid = 0.5 * (cells.number(i, "z_bottom", dims::length) + cells.number(i, "z_top", dims::length));
+    const std::string sector = cells.text(i, "sector");
+    const double v = 100.0 * cells.number(i, "air_void", dims::none);
+    by_slice[pass][mid].push_back(v);
+    by_sector[pass][sector].push_back(v);
+    if (std::find(sector_order.begin(), sector_order.end(), sector) == sector_order.end()) sector_order.push_back(sector);
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (const double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  const char* colours[] = {"#7f7f7f", "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  Chart depth{fmt::format("Air void over the mat's height (0: the base, 1: {:.0f} mm up; the mean of its sectors), per pass{}", top * 1e3,
+                           lab != nullptr ? ", and the lab scan over its own height" : ""),
+              "height [-]", "air void [%]", {}, false, true};
+  if (lab != nullptr) depth.series.push_back(*lab);
+  for (const auto& [pass, slices] : by_slice) {
+    std::vector<double> z, v;
+    for (const auto& [mid, voids] : slices) {
+      z.push_back((mid - base) / std::max(top - base, 1e-12));
+      v.push_back(mean(voids));
+    }
+    depth.series.push_back({pass == 0 ? std::string("before rolling") : fmt::format("after pass {}", pass), z, v,
+                            colours[static_cast<std::size_t>(pass) % std::size(colours)], pass == 0});
+  }
+  report.chart(depth);
+  std::vector<std::string> header{"pass"};
+  for (const auto& s : sector_order) header.push_back(s);
+  std::vector<std::vector<std::string>> sector_rows;
+  for (const auto& [pass, sectors] : by_sector) {
+    std::vector<std::string> row{fmt::format("{}", pass)};
+    for (const auto& s : sector_order) row.push_back(fmt::format("{:.2f} %", mean(sectors.at(s))));
+    sector_rows.push_back(row);
+  }
+  report.paragraph("Air void per sector across the mat's width (mean over its slices); the drum covers the sectors under it.");
+  report.table(header, sector_rows);
+  return true;
+}
+
+}  // namespace pavetwin::compare
