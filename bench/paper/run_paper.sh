@@ -7,12 +7,25 @@
 # Usage: [PAVETWIN=binary] [RANKS=N] bash bench/paper/run_paper.sh CASE OUTDIR [THREADS]   (starts it with setsid nohup
 # and returns; the same command again resumes it from its checkpoint, on any RANKS; the log is OUTDIR/run.log).
 # RANKS > 1 runs it decomposed under mpirun (the MPI build, docs/mpi.md), THREADS OpenMP threads a rank.
+# FROM=FIELD1_OUTDIR (field2 only, on its first start): case 2 shares case 1's pour and pass 1, so it
+# starts from case 1's checkpoint, taken while pass 1 was still running (refused once case 1's
+# passes.csv has pass 1's row: its checkpoint may then be in pass 2).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 case_=${1:?CASE: lab150, lab125, lab100, field1 or field2}
 out=${2:?OUTDIR}
 threads=${3:-$(nproc)}
 mkdir -p "$out"
+if [[ -n ${FROM:-} && ! -f $out/checkpoint.bin ]]; then
+  [[ $case_ == field2 ]] || { echo "run_paper: FROM is for field2 (from a field1 run)" >&2; exit 1; }
+  [[ -f $FROM/checkpoint.bin ]] || { echo "run_paper: $FROM has no checkpoint" >&2; exit 1; }
+  if [[ -f $FROM/passes.csv ]] && grep -q '^1,' "$FROM/passes.csv"; then
+    echo "run_paper: $FROM has finished pass 1; its checkpoint may be in pass 2 (case 2 changes pass 2): start field2 afresh" >&2; exit 1
+  fi
+  for f in "$FROM"/*; do
+    case $(basename "$f") in scene.yaml|run.log|summary.json) ;; *) cp -r "$f" "$out/" ;; esac
+  done
+fi
 scene="$out/scene.yaml"
 case $case_ in
   lab150|lab125|lab100)
