@@ -374,6 +374,40 @@ int run_scan_report(const ReportArgs& a) {
   return 0;
 }
 
+// What a roller run's speed-ups cost, from the roller's recorded curves (bench/results/tradeoff_roller_*.csv:
+// roller_small's pour and pass 1 against unscaled physics where measured, else against the curve's reference).
+void add_roller_costs(compare::HtmlReport& r, const nlohmann::json& simsum) {
+  const auto curves = paper::data_dir() / ".." / "bench" / "results";
+  if (!std::filesystem::exists(curves) || !simsum.contains("speedup")) return;
+  const auto& sp = simsum["speedup"];
+  std::vector<std::vector<std::string>> cost;
+  for (const char* knob : {"stiffness_scale", "density_scale", "time_compression"}) {
+    const double value = sp[knob].get<double>();
+    const std::string stem = fmt::format("tradeoff_roller_{}", knob);
+    const bool unscaled = std::filesystem::exists(curves / (stem + "_unscaled.csv"));
+    const auto file = curves / (stem + (unscaled ? "_unscaled.csv" : ".csv"));
+    if (!std::filesystem::exists(file)) continue;
+    const CsvTable t = CsvTable::load(file);
+    const std::string key = fmt::format("speedup.{}", knob);
+    std::string found = "not measured at this value";
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      if (std::abs(t.number(i, key, dims::none) - value) > 1e-6 * std::abs(value)) continue;
+      found = fmt::format("{:.2f} points of air void after pass 1, {:.2f} mm of drum height", 100 * t.number(i, "error: last pass air void", dims::none),
+                          t.number(i, "error: drum height", dims::length) * 1e3);
+      if (t.has_column("spread: last pass air void")) {
+        found += fmt::format(" (the packings' spread over seeds: {:.2f} points, {:.2f} mm)", 100 * t.number(i, "spread: last pass air void", dims::none),
+                             t.number(i, "spread: drum height", dims::length) * 1e3);
+      }
+    }
+    cost.push_back({key, fmt::format("{:g}", value), fmt::format("{}{:g}", unscaled ? "unscaled: a run at " : "", t.number(0, key, dims::none)), found});
+  }
+  if (cost.empty()) return;
+  r.heading("What the speed-ups cost (measured)");
+  r.paragraph("From bench/results/tradeoff_roller_*.csv: roller_small's pour and first pass, each knob varied alone (the others at "
+              "their bundled values), against a run at the reference value (unscaled where marked).");
+  r.table({"setting", "this run", "reference", "error against the reference"}, cost);
+}
+
 // A report of a roller run (a field mat: `pavetwin compare` measures gyratory samples only) beside
 // the lab scan: the scan's profile and the mat's after each pass over their normalised heights (the
 // paper's Fig. 18), the passes, the tracked particle, the sectors, and the run's settings.
@@ -398,6 +432,7 @@ int run_roller_report(const ReportArgs& a) {
                                      simsum["time_step_fraction_of_critical"].get<double>())},
            {"temperature", simsum.contains("temperature_C") ? fmt::format("{:.0f} C", simsum["temperature_C"].get<double>()) : "none"},
            {"ranks", fmt::format("{}", simsum.value("ranks", 1))}});
+  add_roller_costs(r, simsum);
   r.paragraph("The mat's air void is the voxel union of the coated spheres in each cell of the mat (dem/packing_voids.h); the lab's is "
               "its segmentation's. Speed-ups change the answer: bench/results/tradeoff.md gives their measured cost.");
   r.write(a.out);

@@ -270,7 +270,8 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   for (int c; (c = std::fgetc(rh)) != EOF;) roller_html.push_back(static_cast<char>(c));
   std::fclose(rh);
   CHECK_THAT(roller_html, Contains("Roller passes") && Contains("after pass 1") && Contains("lab (CT)") && Contains("tracked particle") &&
-                              Contains("CL") && Contains("27.9 %"));
+                              Contains("CL") && Contains("27.9 %") && Contains("What the speed-ups cost") &&
+                              Contains("speedup.stiffness_scale"));
   CHECK(roller_html.find("<svg") != std::string::npos);
   // A gyratory run still needs its comparison.
   CHECK(run("report --lab " + (out / "segment").string() + " --sim " + (out / "simulate").string()).code != 0);
