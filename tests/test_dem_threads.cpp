@@ -1,16 +1,14 @@
 // The engine's parallel contract: a run gives byte-identical outputs on any thread count (bundled
 // scenes above the one-thread size: the Hertz pour, the roller, the EVCM gyratory, a clump bed), and the step loop
-// allocates nothing once the neighbour list has reached its size (counted by replacing the global
-// operator new of this test binary).
-#include <atomic>
-#include <cstdlib>
+// allocates nothing once the neighbour list has reached its size (counted by tests/allocation_counter.h,
+// which replaces the global operator new of this test binary).
 #include <fstream>
-#include <new>
 #include <sstream>
 
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include "allocation_counter.h"
 #include "dem_fixtures.h"
 #include "temp_dir.h"
 #include "common/config.h"
@@ -20,21 +18,6 @@
 using namespace pavetwin;
 using namespace pavetwin::dem;
 
-namespace {
-std::atomic<long long> g_allocations{0};
-}  // namespace
-
-// Every allocation of this binary goes through these (replaceable functions, [new.delete]).
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -154,9 +137,9 @@ TEST_CASE("threads: the step loop allocates nothing once the neighbour list has 
   System s(test::model_with(test::frictional_rolling()), p, test::servo_lid_box(0.09), o);
   s.run(16000);  // the lid has come down and the packing has settled
   const long long builds = s.neighbors().builds();
-  const long long allocations = g_allocations.load();
+  const long long allocations = test::allocations.load();
   s.run(4000);
-  const long long during = g_allocations.load() - allocations;
+  const long long during = test::allocations.load() - allocations;
   omp_set_num_threads(before);
   CHECK(s.neighbors().builds() > builds + 5);  // the list was rebuilt (and reordered) meanwhile
   CHECK(during == 0);

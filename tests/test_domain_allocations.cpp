@@ -1,15 +1,11 @@
 // The decomposed step loop allocates nothing once its buffers have grown: the ghosts' refresh, the
 // wall sums and the rebuilds' hand-overs (migrants, histories, bodies, the new ghosts, a recut)
-// reuse what the earlier steps sized. Counted by replacing the global operator new of the MPI test
-// binary (as tests/test_dem_threads.cpp does for the one-process loop); Open MPI's own C
-// allocations are not counted.
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+// reuse what the earlier steps sized. Counted by tests/allocation_counter.h in the MPI test binary (as
+// tests/test_dem_threads.cpp counts the one-process loop); Open MPI's own C allocations are not counted.
 #include <catch2/catch.hpp>
 #include <mpi.h>
 
+#include "allocation_counter.h"
 #include "dem/domain.h"
 #include "dem_fixtures.h"
 #include "mpi_world.h"
@@ -17,21 +13,6 @@
 using namespace pavetwin;
 using namespace pavetwin::dem;
 
-namespace {
-std::atomic<long long> g_allocations{0};
-}  // namespace
-
-// Every allocation of this binary goes through these (replaceable functions, [new.delete]).
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n > 0 ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 TEST_CASE("domain: the decomposed step loop allocates nothing once its buffers have grown", "[mpi]") {
   // A packing under a servo lid (friction, rolling resistance, gravity), with a small skin so the
@@ -47,9 +28,9 @@ TEST_CASE("domain: the decomposed step loop allocates nothing once its buffers h
   Domain d(MPI_COMM_WORLD, test::model_with(test::frictional_rolling()), p, test::servo_lid_box(0.09), o);
   d.system().run(16000);  // the lid has come down and the packing has settled
   const long long rebuilds = d.traffic().redistributions;
-  const long long before = g_allocations.load();
+  const long long before = test::allocations.load();
   d.system().run(4000);
-  const long long during = g_allocations.load() - before;
+  const long long during = test::allocations.load() - before;
   long long most = 0;
   MPI_Allreduce(&during, &most, 1, MPI_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
   const long long rebuilt = d.traffic().redistributions - rebuilds;
