@@ -70,7 +70,7 @@ bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, co
     top = i == 0 ? cells.number(i, "z_top", dims::length) : std::max(top, cells.number(i, "z_top", dims::length));
   }
   for (std::size_t i = 0; i < cells.rows(); ++i) {
-    const long pass = std::stol(cells.text(i, "pass"));
+    const long pass = std::lround(cells.number(i, "pass", dims::none));
     const double mid = 0.5 * (cells.number(i, "z_bottom", dims::length) + cells.number(i, "z_top", dims::length));
     const std::string sector = cells.text(i, "sector");
     const double v = 100.0 * cells.number(i, "air_void", dims::none);
