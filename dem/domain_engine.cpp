@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
@@ -70,13 +71,12 @@ class DomainEngine final : public Engine {
     return out;
   }
   ParticleState particle(std::int64_t id) override {
-    // The owner's copy (ghosts are copies of it too, but only one rank owns it): nine numbers and a
-    // flag from every rank, the owner's taken.
+    // The owner's copy (ghosts are copies of it too, but only one rank owns it): ten numbers (with
+    // the radius) and a flag from every rank, the owner's taken.
     const System& s = system();
     const Particles& p = s.particles();
     std::vector<double> mine(11, 0.0);
-    const auto i = s.find_slot(id);
-    if (i && *i >= s.owned_begin() && *i < s.owned_end()) {
+    if (const auto i = own_slot(id)) {
       for (int k = 0; k < 3; ++k) {
         mine[static_cast<std::size_t>(k)] = p.x[*i][k];
         mine[static_cast<std::size_t>(3 + k)] = p.v[*i][k];
@@ -95,10 +95,8 @@ class DomainEngine final : public Engine {
   System::PairReading pair_reading(std::int64_t a, std::int64_t b) override {
     // The owner of a reads the pair when it holds b too (as own or ghost: then it lists their pair,
     // if they are within the list's reach); the ranks agree on whose reading it is.
-    const System& s = system();
-    const auto i = s.find_slot(a);
-    const bool owner = i && *i >= s.owned_begin() && *i < s.owned_end();
-    const System::PairReading r = owner ? s.pair_reading(a, b) : System::PairReading{.seen = false};
+    const bool owner = own_slot(a).has_value();
+    const System::PairReading r = owner ? system().pair_reading(a, b) : System::PairReading{.seen = false};
     const std::vector<double> every = allgather({owner && r.seen ? 1.0 : 0.0, r.normal_force_N, r.overlap_m, r.tangential_force_N,
                                                  r.bending_moment_Nm, r.torsion_moment_Nm});
     for (std::size_t q = 0; q < every.size() / 6; ++q) {
@@ -160,6 +158,12 @@ class DomainEngine final : public Engine {
   }
 
  private:
+  // The slot of particle `id` when this rank owns it.
+  std::optional<std::size_t> own_slot(std::int64_t id) {
+    const System& s = system();
+    const auto i = s.find_slot(id);
+    return i && *i >= s.owned_begin() && *i < s.owned_end() ? i : std::nullopt;
+  }
   // Every rank's values, rank after rank, on every rank.
   std::vector<double> allgather(const std::vector<double>& mine) const {
     std::vector<double> every(mine.size() * static_cast<std::size_t>(domain_->ranks()));

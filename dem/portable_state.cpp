@@ -210,8 +210,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   std::vector<Vec3> shear;
   std::vector<BondState> bonds;
   {
-    const std::string parts = r.get_string();
-    BinaryReader pr(parts, name);
+    BinaryReader pr(r.get_view(), name);
     while (!pr.done()) get_particle_with_walls(pr, unsorted, shear, bonds, layout);
   }
   const std::size_t ns = layout.shear_rows(), nb = layout.bond_rows();
@@ -221,13 +220,11 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
     st.wall_bonds.insert(st.wall_bonds.end(), bonds.begin() + i * nb, bonds.begin() + (i + 1) * nb);
   }
   {
-    const std::string pairs = r.get_string();
-    BinaryReader hr(pairs, name);
+    BinaryReader hr(r.get_view(), name);
     while (!hr.done()) st.histories.push_back(get_pair_history(hr));
   }
   if (version >= 3) {
-    const std::string bodies = r.get_string();
-    BinaryReader br(bodies, name);
+    BinaryReader br(r.get_view(), name);
     Clumps unsorted_bodies;
     while (!br.done()) get_body(br, unsorted_bodies);
     sort_bodies(unsorted_bodies, st.clumps, st.particles, name.c_str());

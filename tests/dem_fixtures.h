@@ -54,6 +54,20 @@ inline dem::InteractionSpec frictional_rolling() {
   return s;
 }
 
+// 800 spheres of 4-4.4 mm on a 9 mm grid filling most of servo_lid_box(0.09) (the allocation tests'
+// bed: the lid comes down onto it and keeps pressing it).
+inline dem::Particles lid_packing() {
+  dem::Particles p;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      for (int k = 0; k < 8; ++k) {
+        p.add(dem::Vec3(0.0045 + 0.009 * i, 0.0045 + 0.009 * j, 0.0045 + 0.009 * k), 0.004 + 0.0002 * ((i + j + k) % 3), 2500, 0);
+      }
+    }
+  }
+  return p;
+}
+
 // box_walls(L) with its lid (walls[5]) under force control: it comes down until the packing pushes
 // back with 50 N (a wall that moves under its own total, as the gyratory's ram and the roller's drum).
 inline std::vector<dem::Wall> servo_lid_box(double L) {

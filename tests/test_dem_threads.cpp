@@ -123,12 +123,7 @@ TEST_CASE("threads: any split of the particles over the threads gives the same b
 TEST_CASE("threads: the step loop allocates nothing once the neighbour list has its size", "[dem][threads]") {
   // Hertz-Mindlin with friction and rolling resistance, gravity, a servo lid pressing the packing,
   // reordering every other rebuild and a small skin (frequent rebuilds), on 2 threads.
-  Particles p;
-  for (int i = 0; i < 10; ++i) {
-    for (int j = 0; j < 10; ++j) {
-      for (int k = 0; k < 8; ++k) p.add(Vec3(0.0045 + 0.009 * i, 0.0045 + 0.009 * j, 0.0045 + 0.009 * k), 0.004 + 0.0002 * ((i + j + k) % 3), 2500, 0);
-    }
-  }
+  const Particles p = test::lid_packing();
   SystemOptions o = test::options(2e-6, true);
   o.reorder_every_builds = 2;
   o.skin_m = 2e-4;

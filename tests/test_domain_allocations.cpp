@@ -13,16 +13,10 @@
 using namespace pavetwin;
 using namespace pavetwin::dem;
 
-
 TEST_CASE("domain: the decomposed step loop allocates nothing once its buffers have grown", "[mpi]") {
   // A packing under a servo lid (friction, rolling resistance, gravity), with a small skin so the
   // list is rebuilt (and particles handed over) often; its lid keeps pressing it.
-  Particles p;
-  for (int i = 0; i < 10; ++i) {
-    for (int j = 0; j < 10; ++j) {
-      for (int k = 0; k < 8; ++k) p.add(Vec3(0.0045 + 0.009 * i, 0.0045 + 0.009 * j, 0.0045 + 0.009 * k), 0.004 + 0.0002 * ((i + j + k) % 3), 2500, 0);
-    }
-  }
+  const Particles p = test::lid_packing();
   SystemOptions o = test::options(2e-6, true);
   o.skin_m = 2e-4;
   Domain d(MPI_COMM_WORLD, test::model_with(test::frictional_rolling()), p, test::servo_lid_box(0.09), o);
