@@ -258,6 +258,9 @@ class System {
   };
   template <bool kEnergy>
   bool pair_force(std::uint32_t k, const PairSide& s, PairOut& out, EnergyBalance& e);
+  // Asks the cache for what pair k's kernel reads of its second particle (the pair passes call it a
+  // few pairs ahead: on a bed larger than the cache the partners' loads stall the kernel otherwise).
+  void prefetch_partner(std::uint32_t k) const;
   // The deferred pairs of slice r (into their slots), and the owner pass of thread range r (its own
   // pairs, the sums, the walls); true when an overlap exceeds a radius.
   template <bool kEnergy>
@@ -304,6 +307,7 @@ class System {
   std::vector<std::uint32_t> row_split_;    // per particle: its row's pairs from here on are deferred
   std::vector<std::uint32_t> col_split_;    // per particle: its column's pairs before here are deferred
   std::uint32_t watched_pair_ = ~0u;        // index of SystemOptions::watched_pair in the list
+  bool prefetch_ = false;                   // the pair passes prefetch partners (a bed beyond the cache)
   std::vector<Vec3> acc_force_, acc_torque_;  // per particle: its sums in progress
   std::vector<Vec3> shear_;             // per pair, when history_
   std::vector<Vec3> wall_shear_;        // per particle x wall, when history_

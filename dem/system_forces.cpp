@@ -126,6 +126,21 @@ template <bool kEnergy>
   return true;
 }
 
+// How many pairs ahead the pair passes prefetch their partners (bench/README.md, "Where the time goes").
+constexpr std::uint32_t kPrefetchAhead = 16;
+
+[[gnu::always_inline]] inline void System::prefetch_partner(std::uint32_t k) const {
+  if (k >= neighbors_.pair_count()) return;
+  const std::uint32_t b = neighbors_.second()[k];
+  const Particles& p = particles_;
+  __builtin_prefetch(&p.x[b]);
+  __builtin_prefetch(&p.radius[b]);
+  __builtin_prefetch(&p.v[b]);
+  __builtin_prefetch(&acc_force_[b], 1);
+  __builtin_prefetch(&p.omega[b]);
+  __builtin_prefetch(&acc_torque_[b], 1);
+}
+
 System::PairSide System::pair_side(std::size_t a) const {
   const Particles& p = particles_;
   return {a, p.x[a], p.v[a], p.omega[a], p.radius[a], p.inv_mass[a], p.inv_inertia[a], p.material[a]};
@@ -145,6 +160,7 @@ template <bool kEnergy>
   std::size_t block = s.a / kBlock;
   for (std::size_t q = begin; q < end; ++q) {
     const std::uint32_t k = deferred_[q];
+    if (prefetch_ && q + kPrefetchAhead < end) prefetch_partner(deferred_[q + kPrefetchAhead]);
     const std::size_t a = first[k];
     if (a != s.a) {
       if constexpr (kEnergy) {
@@ -217,6 +233,7 @@ template <bool kEnergy>
     if (row[i] < split) {
       const PairSide s = pair_side(i);
       for (std::uint32_t k = row[i]; k < split; ++k) {
+        if (prefetch_) prefetch_partner(k + kPrefetchAhead);
         if (!pair_force<kEnergy>(k, s, out, e)) continue;
         const std::uint32_t b = second[k];
         f_row += out.force;

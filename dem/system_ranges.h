@@ -12,6 +12,10 @@ namespace pavetwin::dem {
 
 // Below this many particles a pass runs on one thread: starting threads would cost more than it saves.
 inline constexpr std::size_t kParallelMin = 512;
+// From this many particles the pair passes prefetch each pair's partner (System::prefetch_partner): their
+// hot arrays (position, velocity, spin, radius, force and torque sums: 128 bytes a particle) then
+// exceed a core's 1-2 MB of cache. Below it prefetching only costs instructions (bench/README.md).
+inline constexpr std::size_t kPrefetchMin = 16384;
 // Wall totals and energy terms are summed per block of this many particle slots, the blocks in order.
 inline constexpr std::size_t kBlock = 64;
 

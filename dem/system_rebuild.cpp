@@ -229,6 +229,7 @@ void System::split_pairs() {
   // Rows are sorted by second and columns by first, so a row's deferred pairs (second beyond the
   // range) are its tail and a column's (first before the range) its head.
   const std::size_t n = particles_.size();
+  prefetch_ = n >= kPrefetchMin;
   const auto& row = neighbors_.row_begin();
   const auto& col = neighbors_.col_begin();
   const auto& first = neighbors_.first();

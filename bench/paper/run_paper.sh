@@ -49,7 +49,9 @@ mv "$scene.new" "$scene"
 resume=$([[ -f $out/checkpoint.bin ]] && echo --resume || true)
 ranks=${RANKS:-1}
 launcher=()
-if (( ranks > 1 )); then launcher=(mpirun -np "$ranks" --bind-to none); fi
+# A SIGTERM to mpirun reaches every rank, which then gathers and writes the checkpoint: on the field
+# bed that takes longer than mpirun's default wait before it kills them, so it waits a minute.
+if (( ranks > 1 )); then launcher=(mpirun -np "$ranks" --bind-to none --mca odls_base_sigkill_timeout 60); fi
 setsid nohup "${launcher[@]}" "${PAVETWIN:-build/apps/pavetwin}" simulate "$scene" --out "$out" --threads "$threads" $resume \
   >> "$out/run.log" 2>&1 < /dev/null &
 echo "run_paper: $case_ started in $out (pid $!, $ranks rank(s) of $threads thread(s)${resume:+, resumed}); log $out/run.log"
