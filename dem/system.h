@@ -270,6 +270,8 @@ class System {
   // After the list or the ranges change: which pairs are deferred, where each row and column splits,
   // the watched pair's index.
   void split_pairs();
+  // The estimated cost of pair k in distance checks: 6 touching or bonded, 1 apart (for the splits).
+  double pair_work(std::uint32_t k) const;
   // Fresh (zero) pair slots for the list as built or restored, the thread ranges and the split.
   void reset_pair_slots();
 

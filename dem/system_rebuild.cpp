@@ -129,24 +129,26 @@ void System::build_with_history(bool sorted) {
 }
 
 void System::estimate_work() {
-  // The estimated work of each particle, for the threads' split: its pairs (a touching one costs
-  // about five times a distance check), its columns and its wall checks. Computed with the list; a
+  // The estimated work of each particle, for the threads' split: its pairs (pair_work: a touching or
+  // bonded one costs about six distance checks), its columns and its wall checks. Computed with the list; a
   // new split between rebuilds reuses it.
   const std::size_t n = particles_.size();
   const auto& row = neighbors_.row_begin();
   const auto& col = neighbors_.col_begin();
-  const auto& second = neighbors_.second();
-  const Particles& p = particles_;
   work_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     double w = 1.0 + 0.5 * static_cast<double>(walls_.size()) + static_cast<double>(col[i + 1] - col[i]);
-    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
-      const std::uint32_t j = second[k];
-      const double touch = p.radius[i] + p.radius[j];
-      w += (p.x[i] - p.x[j]).squaredNorm() < touch * touch ? 6.0 : 1.0;
-    }
+    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) w += pair_work(k);
     work_[i] = w;
   }
+}
+
+double System::pair_work(std::uint32_t k) const {
+  const Particles& p = particles_;
+  const std::uint32_t i = neighbors_.first()[k], j = neighbors_.second()[k];
+  const double touch = p.radius[i] + p.radius[j];
+  const bool held = evcm_ && k < bonded_.size() && bonded_[k] == Touch::yes;
+  return held || (p.x[i] - p.x[j]).squaredNorm() < touch * touch ? 6.0 : 1.0;
 }
 
 void System::partition_work() {
@@ -259,9 +261,18 @@ void System::split_pairs() {
     defer_part_.resize(ranges + 1);
     for (std::size_t r = 0; r <= ranges; ++r) defer_part_[r] = row[part_[r]];
   } else {
+    // Slices of equal estimated work (a touching or bonded pair costs about six distance checks).
     const std::size_t slices = nd == 0 ? 0 : ranges;
-    defer_part_.resize(slices + 1);
-    for (std::size_t r = 0; r <= slices; ++r) defer_part_[r] = nd * r / std::max<std::size_t>(slices, 1);
+    defer_part_.assign(slices + 1, nd);
+    defer_part_[0] = 0;
+    double total = 0.0;
+    for (const std::uint32_t k : deferred_) total += pair_work(k);
+    double done = 0.0;
+    std::size_t r = 1;
+    for (std::size_t q = 0; q < nd && r < slices; ++q) {
+      done += pair_work(deferred_[q]);
+      if (done >= total * static_cast<double>(r) / static_cast<double>(slices)) defer_part_[r++] = q + 1;
+    }
   }
   watched_pair_ = ~0u;
   if (options_.watched_pair.size() == 2) {
