@@ -333,7 +333,9 @@ class System {
   std::vector<double> work_;       // estimated work per particle, for part_
   std::vector<double> thread_share_;    // each thread's share of the estimated work
   std::vector<double> range_work_;      // the estimated work of each range
-  std::vector<double> range_time_s_;    // each thread's time in the force passes since the split
+  std::vector<double> range_time_s_;    // each thread's time in the owner pass since the split
+  // The same for the deferred pass, whose slices are balanced on their own (its end is a wait too).
+  std::vector<double> defer_share_, defer_work_, defer_time_s_;
   long long steps_timed_ = 0;
   // Energy bookkeeping: the elastic terms of the last force computation and the cumulative ones; per
   // block of particle slots, summed in block order.

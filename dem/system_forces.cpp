@@ -331,17 +331,20 @@ void System::forces() {
   if constexpr (kEnergy) block_energy_.assign((p.size() + kBlock - 1) / kBlock, EnergyBalance{});
   range_wall_contacts_.resize(std::max<std::size_t>(part_.size() - 1, 1));
   // An overlap beyond a radius: the step is far too large.
-  // Each range's time goes to its thread's speed (balance_threads); slice r of the deferred pass runs on thread r.
-  auto timed = [this](std::size_t r, auto&& pass) {
+  // Each range's and slice's time goes to its thread's speed in that pass (balance_threads); slice r
+  // of the deferred pass runs on thread r.
+  auto timed = [](std::vector<double>& time_s, std::size_t r, auto&& pass) {
     const double t0 = omp_get_wtime();
     const unsigned flag = pass(r) ? 1u : 0u;
-    range_time_s_[r] += omp_get_wtime() - t0;
+    time_s[r] += omp_get_wtime() - t0;
     return flag;
   };
-  bool too_deep = over_ranges(defer_part_, [&](std::size_t r) { return timed(r, [this](std::size_t q) { return deferred_range<kEnergy>(q); }); }) != 0;
+  bool too_deep =
+      over_ranges(defer_part_, [&](std::size_t r) { return timed(defer_time_s_, r, [this](std::size_t q) { return deferred_range<kEnergy>(q); }); }) != 0;
   const std::size_t nw = walls_.size();
   const bool has_clumps = p.has_clumps();
-  too_deep = (over_ranges(part_, [&](std::size_t r) { return timed(r, [this](std::size_t q) { return owner_range<kEnergy>(q); }); }) != 0) || too_deep;
+  too_deep = (over_ranges(part_, [&](std::size_t r) { return timed(range_time_s_, r, [this](std::size_t q) { return owner_range<kEnergy>(q); }); }) != 0) ||
+             too_deep;
   const std::size_t blocks = (p.size() + kBlock - 1) / kBlock;
   if constexpr (kEnergy) {
     // The elastic terms are those of this computation; the rest add up over time (in block order).

@@ -187,32 +187,44 @@ void System::partition_work() {
   block_wall_torque_.resize(blocks * walls_.size());
 }
 
-void System::balance_threads() {
-  // Every few hundred steps, each thread's share of the work moves halfway towards its measured
-  // speed (estimated work per second of its force passes): a core that runs slower (another
-  // tenant, interrupts) gets less. Only the split changes, never the result.
-  const std::size_t threads = thread_share_.size();
-  if (threads < 2 || !options_.balance_threads || ++steps_timed_ < kBalanceSteps) return;
-  // Each thread's speed: its estimated work per second of its force passes.
-  auto speed = [this](std::size_t t) { return range_work_[t] / range_time_s_[t]; };
+namespace {
+
+// Moves each thread's share halfway towards its measured speed (estimated work per second) and
+// returns how far the largest share moved; 0 (shares kept) while a thread has no work or no time.
+double follow_speeds(std::vector<double>& share, const std::vector<double>& work, const std::vector<double>& time_s) {
+  if (share.size() < 2 || work.size() != share.size() || time_s.size() != share.size()) return 0.0;
   double sum = 0.0;
-  for (std::size_t t = 0; t < threads; ++t) {
-    if (!(range_time_s_[t] > 0.0) || !(range_work_[t] > 0.0)) return;  // a thread without work: keep the split
-    sum += speed(t);
+  for (std::size_t t = 0; t < share.size(); ++t) {
+    if (!(time_s[t] > 0.0) || !(work[t] > 0.0)) return 0.0;
+    sum += work[t] / time_s[t];
   }
   double moved = 0.0;
-  for (std::size_t t = 0; t < threads; ++t) {
-    const double share = 0.5 * (thread_share_[t] + speed(t) / sum);
-    moved = std::max(moved, std::abs(share - thread_share_[t]));
-    thread_share_[t] = share;
+  for (std::size_t t = 0; t < share.size(); ++t) {
+    const double next = 0.5 * (share[t] + work[t] / time_s[t] / sum);
+    moved = std::max(moved, std::abs(next - share[t]));
+    share[t] = next;
   }
-  if (moved > 0.005) {
-    partition_work();
+  return moved;
+}
+
+}  // namespace
+
+void System::balance_threads() {
+  // Every few hundred steps, each thread's share of the owner pass and its slice of the deferred
+  // pass move halfway towards its measured speed in that pass: a core that runs slower (another
+  // tenant, interrupts; a slice whose data the other thread wrote) gets less. The two passes each
+  // end in a wait, so each is balanced on its own. Only the split changes, never the result.
+  if (thread_share_.size() < 2 || !options_.balance_threads || ++steps_timed_ < kBalanceSteps) return;
+  const double moved = follow_speeds(thread_share_, range_work_, range_time_s_);
+  const double moved_deferred = follow_speeds(defer_share_, defer_work_, defer_time_s_);
+  if (moved > 0.005) partition_work();
+  if (moved > 0.005 || moved_deferred > 0.005) {
     split_pairs();
   } else {
     std::fill(range_time_s_.begin(), range_time_s_.end(), 0.0);
-    steps_timed_ = 0;
+    std::fill(defer_time_s_.begin(), defer_time_s_.end(), 0.0);
   }
+  steps_timed_ = 0;
 }
 
 void System::reset_pair_slots() {
@@ -254,24 +266,34 @@ void System::split_pairs() {
       col_split_[i] = q;
     }
   }
-  // The deferred pass: by the owners' ranges when the energy terms need whole blocks, else in equal
-  // slices (none without any).
+  // The deferred pass: by the owners' ranges when the energy terms need whole blocks, else in slices
+  // that follow the threads' speeds in it (none without any).
   const std::size_t nd = deferred_.size();
+  defer_time_s_.assign(ranges, 0.0);
+  defer_work_.clear();  // no balancing of the deferred pass by owners' ranges
   if (all) {
     defer_part_.resize(ranges + 1);
     for (std::size_t r = 0; r <= ranges; ++r) defer_part_[r] = row[part_[r]];
   } else {
-    // Slices of equal estimated work (a touching or bonded pair costs about six distance checks).
+    // Each thread's slice holds its share (defer_share_, following its speed in this pass) of the
+    // estimated work (pair_work: a touching or bonded pair costs about six distance checks).
     const std::size_t slices = nd == 0 ? 0 : ranges;
+    if (defer_share_.size() != ranges) defer_share_.assign(ranges, 1.0 / static_cast<double>(ranges));
     defer_part_.assign(slices + 1, nd);
     defer_part_[0] = 0;
     double total = 0.0;
     for (const std::uint32_t k : deferred_) total += pair_work(k);
-    double done = 0.0;
+    defer_work_.assign(slices, 0.0);
+    double done = 0.0, target = slices > 1 ? total * defer_share_[0] : total;
     std::size_t r = 1;
-    for (std::size_t q = 0; q < nd && r < slices; ++q) {
-      done += pair_work(deferred_[q]);
-      if (done >= total * static_cast<double>(r) / static_cast<double>(slices)) defer_part_[r++] = q + 1;
+    for (std::size_t q = 0; q < nd; ++q) {
+      const double w = pair_work(deferred_[q]);
+      done += w;
+      defer_work_[r - 1] += w;
+      if (r < slices && done >= target) {
+        defer_part_[r] = q + 1;
+        target += total * defer_share_[r++];
+      }
     }
   }
   watched_pair_ = ~0u;
