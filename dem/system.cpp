@@ -222,7 +222,8 @@ System::Memory System::memory() const {
   m.particles = held_bytes(p.x) + held_bytes(p.v) + held_bytes(p.omega) + held_bytes(p.force) + held_bytes(p.torque) + held_bytes(p.radius) +
                 held_bytes(p.mass) + held_bytes(p.weight_mass) + held_bytes(p.inv_mass) + held_bytes(p.inv_inertia) + held_bytes(p.material) + held_bytes(p.id) +
                 held_bytes(order_) + held_bytes(inverse_) + held_bytes(morton_code_) + held_bytes(part_) + held_bytes(work_) +
-                held_bytes(thread_share_) + held_bytes(range_work_) + held_bytes(range_time_s_);
+                held_bytes(thread_share_) + held_bytes(range_work_) + held_bytes(range_time_s_) + held_bytes(defer_share_) +
+                held_bytes(defer_work_) + held_bytes(defer_time_s_);
   m.coats = held_bytes(p.core_radius);
   m.clumps = held_bytes(p.clump) + held_bytes(p.body_offset) + held_bytes(clumps_.x) + held_bytes(clumps_.v) + held_bytes(clumps_.q) +
              held_bytes(clumps_.L) + held_bytes(clumps_.force) + held_bytes(clumps_.torque) + held_bytes(clumps_.mass) +

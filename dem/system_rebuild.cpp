@@ -130,8 +130,8 @@ void System::build_with_history(bool sorted) {
 
 void System::estimate_work() {
   // The estimated work of each particle, for the threads' split: its pairs (pair_work: a touching or
-  // bonded one costs about six distance checks), its columns and its wall checks. Computed with the list; a
-  // new split between rebuilds reuses it.
+  // bonded one costs about six distance checks), its columns and its wall checks. Computed with the
+  // list; a new split between rebuilds reuses it.
   const std::size_t n = particles_.size();
   const auto& row = neighbors_.row_begin();
   const auto& col = neighbors_.col_begin();
@@ -255,12 +255,16 @@ void System::split_pairs() {
   col_split_.resize(n);
   reserve_grown(deferred_, neighbors_.pair_count());
   deferred_.clear();
+  double deferred_work = 0.0;  // of all deferred pairs, for the deferred pass's slices
   for (std::size_t r = 0; r < ranges; ++r) {
     for (std::size_t i = part_[r]; i < part_[r + 1]; ++i) {
       std::uint32_t k = row[i];
       while (!all && k < row[i + 1] && second[k] < part_[r + 1]) ++k;
       row_split_[i] = k;
-      for (; k < row[i + 1]; ++k) deferred_.push_back(k);
+      for (; k < row[i + 1]; ++k) {
+        deferred_.push_back(k);
+        if (!all) deferred_work += pair_work(k);
+      }
       std::uint32_t q = all ? col[i + 1] : col[i];
       while (q < col[i + 1] && first[col_pairs[q]] < part_[r]) ++q;
       col_split_[i] = q;
@@ -281,10 +285,8 @@ void System::split_pairs() {
     if (defer_share_.size() != ranges) defer_share_.assign(ranges, 1.0 / static_cast<double>(ranges));
     defer_part_.assign(slices + 1, nd);
     defer_part_[0] = 0;
-    double total = 0.0;
-    for (const std::uint32_t k : deferred_) total += pair_work(k);
     defer_work_.assign(slices, 0.0);
-    double done = 0.0, target = slices > 1 ? total * defer_share_[0] : total;
+    double done = 0.0, target = slices > 1 ? deferred_work * defer_share_[0] : deferred_work;
     std::size_t r = 1;
     for (std::size_t q = 0; q < nd; ++q) {
       const double w = pair_work(deferred_[q]);
@@ -292,7 +294,7 @@ void System::split_pairs() {
       defer_work_[r - 1] += w;
       if (r < slices && done >= target) {
         defer_part_[r] = q + 1;
-        target += total * defer_share_[r++];
+        target += deferred_work * defer_share_[r++];
       }
     }
   }
