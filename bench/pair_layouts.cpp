@@ -9,23 +9,24 @@
 // The velocities are random (1 mm/s, seeded) so the tangential springs and the Coulomb cap work as
 // in a moving bed. Prints one line per layout: pair evaluations and particle-steps per second of
 // the pass alone (no walls, no integration, no rebuild), best of REPEATS.
-// Usage: pavetwin_pair_layouts BED.csv [STEPS [REPEATS]]   (BED: x, y, z, radius in metres, shared/bench)
+// Usage: pavetwin_pair_layouts SCENE.yaml [STEPS [REPEATS]]   (bench/field_bed.yaml, bench/lab_bed.yaml: the
+// shared beds with their physics; the scene's spheres, first material's law and time step are used)
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <omp.h>
 
+#include "common/config.h"
 #include "dem/laws/hertz_mindlin.h"
 #include "dem/neighbor_list.h"
+#include "dem/scene.h"
+#include "dem/system.h"
 
 using namespace pavetwin::dem;
 
@@ -34,50 +35,37 @@ namespace {
 struct Bed {
   std::vector<Vec3> x, v, omega;
   std::vector<double> radius, inv_mass;
+  HertzMindlinParams law;  // of the scene's first material with itself
+  double dt_s = 0.0;
+  double skin_m = 0.0;
 };
 
-Bed read_bed(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open (a bed of x, y, z, radius in metres: shared/bench)");
-  Bed b;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (line.empty() || (number == 1 && line.find("radius") != std::string::npos)) continue;  // the header
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream s(line);
-    double x, y, z, r;
-    if (!(s >> x >> y >> z >> r) || !(r > 0.0)) throw std::runtime_error(path + ":" + std::to_string(number) + ": expected x, y, z, radius (radius > 0), got '" + line + "'");
-    b.x.emplace_back(x, y, z);
-    b.radius.push_back(r);
+// The scene's spheres (through pavetwin's own scene reader) in Morton order, as pavetwin keeps them,
+// with random velocities and spins and the scene's Hertz-Mindlin law and time step.
+Bed read_bed(const std::string& scene_file) {
+  const Scene scene = read_scene(pavetwin::config::Document::load(scene_file));
+  const Particles& p = scene.particles;
+  const PairLaw& law = scene.model.law(0, 0);
+  if (p.size() == 0 || law.normal != NormalLaw::hertz || !(scene.options.dt_s > 0.0)) {
+    throw std::runtime_error(scene_file + ": needs spheres, a Hertz-Mindlin law between its first material and itself and a time step (bench/field_bed.yaml)");
   }
-  if (b.x.empty()) throw std::runtime_error(path + ": no spheres");
-  // Morton order, as pavetwin keeps its particles.
   std::vector<std::uint32_t> order;
   std::vector<std::uint64_t> code;
-  NeighborList::morton_order(b.x, 2.0 * *std::max_element(b.radius.begin(), b.radius.end()), order, code);
-  Bed s;
+  NeighborList::morton_order(p.x, 2.0 * *std::max_element(p.radius.begin(), p.radius.end()), order, code);
+  Bed b;
+  b.law = law.hertz;
+  b.dt_s = scene.options.dt_s;
+  b.skin_m = scene.options.skin_m > 0.0 ? scene.options.skin_m : System::default_skin_m(p);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1e-3, 1e-3);
   for (const std::uint32_t i : order) {
-    s.x.push_back(b.x[i]);
-    s.radius.push_back(b.radius[i]);
-    s.v.emplace_back(u(rng), u(rng), u(rng));
-    s.omega.emplace_back(u(rng), u(rng), u(rng));
-    s.inv_mass.push_back(1.0 / (2650.0 * 4.0 / 3.0 * 3.141592653589793 * std::pow(b.radius[i], 3)));
+    b.x.push_back(p.x[i]);
+    b.radius.push_back(p.radius[i]);
+    b.inv_mass.push_back(p.inv_mass[i]);
+    b.v.emplace_back(u(rng), u(rng), u(rng));
+    b.omega.emplace_back(u(rng), u(rng), u(rng));
   }
-  return s;
-}
-
-// The shared beds' physics (shared/bench/README.md): E = 52 MPa, nu = 0.3, e = 0.3, mu = 0.7.
-HertzMindlinParams law() {
-  const double E = 52e6, nu = 0.3;
-  HertzMindlinParams p;
-  p.E_eff_Pa = E / (2.0 * (1.0 - nu * nu));
-  p.G_eff_Pa = E / (2.0 * (1.0 + nu)) / (2.0 * (2.0 - nu));
-  p.eta_n = p.eta_t = liggghts_eta_for_restitution(0.3);
-  p.friction = 0.7;
-  p.sqrt_st_over_sn = std::sqrt(4.0 * p.G_eff_Pa / p.E_eff_Pa);
-  return p;
+  return b;
 }
 
 // One pair's force on a (partner b), its spring `shear` updated.
@@ -93,7 +81,7 @@ HertzMindlinParams law() {
   c.v_rel = s.v[a] - s.v[b] + (s.radius[a] * s.omega[a] + s.radius[b] * s.omega[b]).cross(c.normal);
   c.r_eff_m = s.radius[a] * s.radius[b] / touch;
   c.m_eff_kg = 1.0 / (s.inv_mass[a] + s.inv_mass[b]);
-  c.dt_s = 5e-6;
+  c.dt_s = s.dt_s;
   f = hertz_mindlin(p, c, shear).force();
   return true;
 }
@@ -123,15 +111,16 @@ double best_seconds(int repeats, Pass&& pass) {
 
 int main(int argc, char** argv) try {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s BED.csv [STEPS [REPEATS]]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENE.yaml [STEPS [REPEATS]]\n", argv[0]);
     return 2;
   }
   const Bed s = read_bed(argv[1]);
   const int steps = argc > 2 ? std::atoi(argv[2]) : 200;
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 3;
+  if (steps < 1 || repeats < 1) throw std::runtime_error("STEPS and REPEATS must be whole numbers of at least 1");
   const std::size_t n = s.x.size();
   NeighborList list;
-  list.build(s.x, s.radius, 1e-3);  // the bench's 1 mm skin
+  list.build(s.x, s.radius, s.skin_m);
   const auto& row = list.row_begin();
   const auto& second = list.second();
   const auto& col = list.col_begin();
@@ -147,7 +136,7 @@ int main(int argc, char** argv) try {
     for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) full_partner.push_back(second[k]);
   }
   full_begin[n] = static_cast<std::uint32_t>(full_partner.size());
-  const HertzMindlinParams p = law();
+  const HertzMindlinParams& p = s.law;
   std::vector<Vec3> force(n), shear_half(np, Vec3::Zero()), shear_full(2 * np, Vec3::Zero());
 
   auto half = [&] {
