@@ -104,22 +104,31 @@ void Domain::exchange(std::vector<std::string_view>& from) {
 }
 
 void Domain::recut(const System& s) {
-  // Load balance by particle count: new cuts when a rank holds more than 5 % above the mean.
+  // Load balance by the estimated work of the steps (System::own_work: the particles and their pairs'
+  // cost with the current list, a deterministic function of the state): new cuts when a rank holds
+  // more than 5 % above the mean. Balancing by particle count alone left the field roller's 2 ranks
+  // 16 % apart (the rank with the denser, bonded part waited for by the other).
   const Particles& p = s.particles();
   const int own = static_cast<int>(s.owned_end() - s.owned_begin());
+  s.own_work(recut_own_work_);
+  const double mine = std::accumulate(recut_own_work_.begin(), recut_own_work_.end(), 0.0);
+  work_.resize(static_cast<std::size_t>(ranks_));
+  MPI_Allgather(&mine, 1, MPI_DOUBLE, work_.data(), 1, MPI_DOUBLE, comm_);
+  const double total = std::accumulate(work_.begin(), work_.end(), 0.0);
+  if (*std::max_element(work_.begin(), work_.end()) <= 1.05 * total / ranks_) return;
+  // Every rank's centres (three doubles each, packed in a Vec3) and their work, in rank order.
   std::vector<int>& counts = counts_;
   counts.resize(static_cast<std::size_t>(ranks_));
   MPI_Allgather(&own, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
-  const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
-  if (*std::max_element(counts.begin(), counts.end()) <= 1.05 * total / ranks_ + 1.0) return;
-  // Every rank's centres (three doubles each, packed in a Vec3), in rank order.
+  recut_work_.resize(static_cast<std::size_t>(displacements(counts, recut_displ_)));
+  MPI_Allgatherv(recut_own_work_.data(), own, MPI_DOUBLE, recut_work_.data(), counts.data(), recut_displ_.data(), MPI_DOUBLE, comm_);
   std::vector<int>& doubles = recut_doubles_;
   doubles.resize(counts.size());
   for (std::size_t q = 0; q < counts.size(); ++q) doubles[q] = 3 * counts[q];
   recut_x_.resize(static_cast<std::size_t>(displacements(doubles, recut_displ_)) / 3);
   MPI_Allgatherv(p.x.data() + s.owned_begin(), 3 * own, MPI_DOUBLE, recut_x_.data(), doubles.data(), recut_displ_.data(), MPI_DOUBLE,
                  comm_);
-  grid_.recut(recut_x_);
+  grid_.recut(recut_x_, recut_work_);
 }
 
 void Domain::redistribute(System& s) {

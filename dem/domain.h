@@ -1,6 +1,6 @@
 // Spatial domain decomposition over MPI (the PAVETWIN_MPI build), as LIGGGHTS and LAMMPS do it: the
 // bed is cut into one box per rank, slabs or a grid chosen from its extent (dem/domain_grid.h), at
-// particle-count quantiles (recut when a rank holds more than 5 % above the mean). Each rank's System
+// quantiles of the particles' estimated work (recut when a rank holds more than 5 % above the mean). Each rank's System
 // integrates the particles in its box; around them it keeps ghosts, copies of the particles of other
 // ranks within the ghost width (twice the largest radius plus the Verlet skin, plus a radius of bond
 // stretch with the EVCM). Per step the ghosts' positions, velocities and spins travel from their
@@ -114,9 +114,11 @@ class Domain final : public Halo {
   std::vector<std::vector<std::uint32_t>> pairs_to_;  // per rank: the histories going with its migrants
   std::vector<BinaryWriter> framed_;                   // per rank: migrants and histories in one message
   std::vector<std::string_view> from_;                 // per rank: what it sent here
-  std::vector<int> counts_;                            // per rank: own particles (the recut's check)
-  std::vector<int> recut_doubles_, recut_displ_;        // the recut's gather: doubles per rank, offsets
+  std::vector<double> work_;                           // per rank: the estimated work (the recut's check)
+  std::vector<int> counts_;                            // per rank: own particles
+  std::vector<int> recut_doubles_, recut_displ_;        // the recut's gathers: doubles per rank, offsets
   std::vector<Vec3> recut_x_;                           // and every rank's centres
+  std::vector<double> recut_own_work_, recut_work_;     // this rank's particles' work, and every rank's
   Particles own_, next_;
   Clumps own_clumps_, next_clumps_;         // the bodies staying or arriving, and those by id
   std::vector<BinaryWriter> bodies_to_;     // per rank: the bodies leaving for it

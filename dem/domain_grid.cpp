@@ -1,29 +1,36 @@
-// The grid of a domain decomposition: its layout and its recursive quantile cuts.
+// The grid of a domain decomposition: its layout and its recursive (weighted) quantile cuts.
 #include "dem/domain_grid.h"
 
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 namespace pavetwin::dem {
 namespace {
 
-// `parts` - 1 cuts at particle-count quantiles of the coordinates c (sorted here), midway between
-// neighbours, into `cuts`; with fewer coordinates than parts the missing cuts repeat the last one
-// (empty boxes).
-void quantile_cuts(std::vector<double>& c, int parts, std::vector<double>& cuts) {
+// `parts` - 1 cuts into `cuts` at the weight quantiles of the points c (coordinate, weight; sorted
+// here): cut q follows the leading points whose weights sum to at most q / parts of the total, midway
+// between the last of them and the next (with unit weights, the particle-count quantiles). With fewer
+// points than parts the missing cuts repeat the last one (empty boxes).
+void quantile_cuts(std::vector<std::pair<double, double>>& c, int parts, std::vector<double>& cuts) {
   std::sort(c.begin(), c.end());
   cuts.clear();
   const std::size_t n = c.size();
+  double total = 0.0;
+  for (const auto& [coordinate, weight] : c) total += weight;
+  std::size_t k = 0;
+  double below = 0.0;  // the weight of the first k points
   for (int q = 1; q < parts; ++q) {
-    const std::size_t k = n * static_cast<std::size_t>(q) / static_cast<std::size_t>(parts);
+    const double target = total * static_cast<double>(q) / static_cast<double>(parts);
+    while (k < n && below + c[k].second <= target) below += c[k++].second;
     if (n == 0) {
       cuts.push_back(0.0);
     } else if (k == 0) {
-      cuts.push_back(c[0]);
+      cuts.push_back(c[0].first);
     } else {
-      cuts.push_back(0.5 * (c[k - 1] + c[std::min(k, n - 1)]));
+      cuts.push_back(0.5 * (c[k - 1].first + c[std::min(k, n - 1)].first));
     }
   }
 }
@@ -62,13 +69,14 @@ std::array<int, 3> DomainGrid::choose(int ranks, const Vec3& extent_m) {
   return best;
 }
 
-DomainGrid::DomainGrid(const std::array<int, 3>& dims, const std::vector<Vec3>& x) : dims_(dims) { recut(x); }
+DomainGrid::DomainGrid(const std::array<int, 3>& dims, const std::vector<Vec3>& x) : dims_(dims) { recut(x, {}); }
 
-void DomainGrid::recut(const std::vector<Vec3>& x) {
+void DomainGrid::recut(const std::vector<Vec3>& x, const std::vector<double>& weight) {
   const int px = dims_[0], py = dims_[1], pz = dims_[2];
-  std::vector<double>& c = coordinates_;
+  auto w = [&weight](std::size_t i) { return weight.empty() ? 1.0 : weight[i]; };
+  std::vector<std::pair<double, double>>& c = coordinates_;
   c.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) c[i] = x[i].x();
+  for (std::size_t i = 0; i < x.size(); ++i) c[i] = {x[i].x(), w(i)};
   quantile_cuts(c, px, x_cuts_);
   // Each slab's particles, then each column's (the lists keep their capacity between cuts).
   slabs_.resize(static_cast<std::size_t>(px));
@@ -80,11 +88,11 @@ void DomainGrid::recut(const std::vector<Vec3>& x) {
   for (int ix = 0; ix < px; ++ix) {
     const auto& members = slabs_[static_cast<std::size_t>(ix)];
     c.clear();
-    for (const auto i : members) c.push_back(x[i].y());
+    for (const auto i : members) c.emplace_back(x[i].y(), w(i));
     auto& y_cuts = y_cuts_[static_cast<std::size_t>(ix)];
     quantile_cuts(c, py, y_cuts);
     for (auto& column : columns_) column.clear();
-    for (const auto i : members) columns_[static_cast<std::size_t>(index_in(y_cuts, x[i].y()))].push_back(x[i].z());
+    for (const auto i : members) columns_[static_cast<std::size_t>(index_in(y_cuts, x[i].y()))].emplace_back(x[i].z(), w(i));
     for (int iy = 0; iy < py; ++iy) quantile_cuts(columns_[static_cast<std::size_t>(iy)], pz, z_cuts_[static_cast<std::size_t>(ix * py + iy)]);
   }
 }

@@ -196,7 +196,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   for (bool* f : {&layout.core, &layout.weight_mass, &layout.load, &layout.wall_shear, &layout.wall_bonds}) *f = r.get<bool>();
   if (version >= 3) layout.clumps = r.get<bool>();
   layout.walls = walls.size();
-  if (dt != dt_s || r.get<std::uint64_t>() != walls.size()) {
+  if (!same_time_step(dt, dt_s) || r.get<std::uint64_t>() != walls.size()) {
     throw InputError(fmt::format("{}: checkpoint of another scene (time step {} s, or its walls); delete it or use the scene it "
                                  "was written for",
                                  name, dt));

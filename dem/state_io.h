@@ -2,11 +2,20 @@
 // (checkpoints, and a domain's hand-over and checkpoints across ranks): no padding bytes travel.
 #pragma once
 
+#include <cmath>
+
 #include "dem/binary_io.h"
 #include "dem/laws/evcm.h"
 #include "dem/walls.h"
 
 namespace pavetwin::dem {
+
+// Whether a checkpoint's time step is the scene's: the same scene gives the same step up to the
+// last bits, which a build for another CPU (-march=native: fused multiply-adds) computes differently.
+// The run goes on with this build's step; a real change of the scene moves it far more than 1e-12.
+inline bool same_time_step(double checkpoint_dt_s, double scene_dt_s) {
+  return std::abs(checkpoint_dt_s - scene_dt_s) <= 1e-12 * std::abs(scene_dt_s);
+}
 
 inline void put_bond(BinaryWriter& w, const BondState& b) {
   w.put(b.bonded);

@@ -162,6 +162,10 @@ class System {
   // Domain decomposition (dem/halo.h): this rank's own particles are the slots [owned_begin(), owned_end()).
   std::size_t owned_begin() const { return own_begin_; }
   std::size_t owned_end() const { return own_end_; }
+  // The estimated work of each own particle [owned_begin(), owned_end()) with the current list, for the
+  // domain's load balance: its integration and wall checks, and its pairs' cost (pair_work), a pair
+  // between two own particles halved between them. A rank's sum is the work of its steps.
+  void own_work(std::vector<double>& out) const;
   // A pair's contact history by the particles' stable ids, oriented first -> second.
   struct PairHistory {
     std::int64_t first = 0, second = 0;

@@ -143,6 +143,20 @@ void System::estimate_work() {
   }
 }
 
+void System::own_work(std::vector<double>& out) const {
+  out.assign(own_end_ - own_begin_, 1.0 + 0.5 * static_cast<double>(walls_.size()));
+  const auto& first = neighbors_.first();
+  const auto& second = neighbors_.second();
+  for (std::uint32_t k = 0; k < neighbors_.pair_count(); ++k) {
+    const std::uint32_t i = first[k], j = second[k];
+    const bool own_i = owns(i), own_j = owns(j);
+    if (!own_i && !own_j) continue;
+    const double w = pair_work(k);
+    if (own_i) out[i - own_begin_] += own_j ? 0.5 * w : w;
+    if (own_j) out[j - own_begin_] += own_i ? 0.5 * w : w;
+  }
+}
+
 double System::pair_work(std::uint32_t k) const {
   const Particles& p = particles_;
   const std::uint32_t i = neighbors_.first()[k], j = neighbors_.second()[k];

@@ -70,7 +70,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   const auto n = r.get<std::uint64_t>();
   const auto nw = r.get<std::uint64_t>();
   const double dt = r.get<double>();
-  if (n != particles_.size() || nw != walls_.size() || dt != options_.dt_s) {
+  if (n != particles_.size() || nw != walls_.size() || !same_time_step(dt, options_.dt_s)) {
     throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, {} walls, step {} s; this scene has {}, {}, {} s); "
                                  "delete it or use the scene it was written for",
                                  name, n, nw, dt, particles_.size(), walls_.size(), options_.dt_s));

@@ -1,6 +1,7 @@
 // The domain decomposition's boxes (dem/domain_grid.h): the layout from the bed's extent, balanced
-// counts, and every point owned by exactly one box (no MPI needed).
+// counts (or work, weighted), and every point owned by exactly one box (no MPI needed).
 #include <algorithm>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -60,4 +61,37 @@ TEST_CASE("domain grid: the recursive quantile cuts balance the counts and each 
   CHECK(g.near(probe, 0, 2e-4));
   CHECK_FALSE(g.near(probe, 0, 0.0));
   CHECK(g.near(probe - Vec3(2e-4, 0, 0), 1, 3e-4));
+}
+
+TEST_CASE("domain grid: weighted cuts balance the work, and unit weights are the count quantiles", "[dem][domain]") {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> x;
+  std::vector<double> w;
+  // A mat whose left third is bonded (six times the work of a loose particle), as a roller bed under
+  // the drum: the count quantiles give the left box most of the work.
+  for (int i = 0; i < 4000; ++i) {
+    x.emplace_back(0.6 * u(rng), 0.4 * u(rng), 0.09 * u(rng));
+    w.push_back(x.back().x() < 0.2 ? 6.0 : 1.0);
+  }
+  for (const std::array<int, 3> dims : {std::array<int, 3>{2, 1, 1}, {2, 2, 1}, {3, 2, 2}}) {
+    DomainGrid g(dims, x);
+    const std::vector<double> unit(x.size(), 1.0);
+    g.recut(x, unit);
+    const DomainGrid by_count(dims, x);
+    for (const Vec3& p : x) REQUIRE(g.owner(p) == by_count.owner(p));  // unit weights: the same cuts
+    auto loads = [&](const DomainGrid& grid) {
+      std::vector<double> load(static_cast<std::size_t>(grid.boxes()), 0.0);
+      for (std::size_t i = 0; i < x.size(); ++i) load[static_cast<std::size_t>(grid.owner(x[i]))] += w[i];
+      return load;
+    };
+    const auto counted = loads(by_count);
+    g.recut(x, w);
+    const auto weighted = loads(g);
+    const double mean = std::accumulate(w.begin(), w.end(), 0.0) / g.boxes();
+    INFO("boxes " << dims[0] << " x " << dims[1] << " x " << dims[2]);
+    CHECK(*std::max_element(counted.begin(), counted.end()) > 1.3 * mean);
+    CHECK(*std::max_element(weighted.begin(), weighted.end()) <= mean + 3 * 6.0);
+    CHECK(*std::min_element(weighted.begin(), weighted.end()) >= mean - 3 * 6.0);
+  }
 }
