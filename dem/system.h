@@ -163,8 +163,9 @@ class System {
   std::size_t owned_begin() const { return own_begin_; }
   std::size_t owned_end() const { return own_end_; }
   // The estimated work of each own particle [owned_begin(), owned_end()) with the current list, for the
-  // domain's load balance: its integration and wall checks, and its pairs' cost (pair_work), a pair
-  // between two own particles halved between them. A rank's sum is the work of its steps.
+  // domain's load balance: its integration and wall checks, and its pairs' cost (a touching or bonded
+  // pair kRankHeldWork distance checks), a pair between two own particles halved between them. A
+  // rank's sum is the work of its steps.
   void own_work(std::vector<double>& out) const;
   // A pair's contact history by the particles' stable ids, oriented first -> second.
   struct PairHistory {
@@ -276,6 +277,12 @@ class System {
   void split_pairs();
   // The estimated cost of pair k in distance checks: 6 touching or bonded, 1 apart (for the splits).
   double pair_work(std::uint32_t k) const;
+  // Whether pair k is bonded or its spheres touch (the pairs that run a contact law).
+  bool pair_held(std::uint32_t k) const;
+  // A held pair's cost in distance checks between ranks: measured on the field roller (2 ranks, bonded
+  // mat), where 6 (the threads' pair_work) left the ranks 9 % apart, 3 left them 8 % apart the other
+  // way and 4.5 3 %.
+  static constexpr double kRankHeldWork = 4.5;
   // Fresh (zero) pair slots for the list as built or restored, the thread ranges and the split.
   void reset_pair_slots();
 

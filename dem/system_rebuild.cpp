@@ -151,19 +151,20 @@ void System::own_work(std::vector<double>& out) const {
     const std::uint32_t i = first[k], j = second[k];
     const bool own_i = owns(i), own_j = owns(j);
     if (!own_i && !own_j) continue;
-    const double w = pair_work(k);
+    const double w = pair_held(k) ? kRankHeldWork : 1.0;
     if (own_i) out[i - own_begin_] += own_j ? 0.5 * w : w;
     if (own_j) out[j - own_begin_] += own_i ? 0.5 * w : w;
   }
 }
 
-double System::pair_work(std::uint32_t k) const {
+bool System::pair_held(std::uint32_t k) const {
   const Particles& p = particles_;
   const std::uint32_t i = neighbors_.first()[k], j = neighbors_.second()[k];
   const double touch = p.radius[i] + p.radius[j];
-  const bool held = evcm_ && k < bonded_.size() && bonded_[k] == Touch::yes;
-  return held || (p.x[i] - p.x[j]).squaredNorm() < touch * touch ? 6.0 : 1.0;
+  return (evcm_ && k < bonded_.size() && bonded_[k] == Touch::yes) || (p.x[i] - p.x[j]).squaredNorm() < touch * touch;
 }
+
+double System::pair_work(std::uint32_t k) const { return pair_held(k) ? 6.0 : 1.0; }
 
 void System::partition_work() {
   // Thread t owns particles [part_[t], part_[t+1]) in the owner pass, so each thread mostly reads
