@@ -106,8 +106,8 @@ void Domain::exchange(std::vector<std::string_view>& from) {
 void Domain::recut(const System& s) {
   // Load balance by the estimated work of the steps (System::own_work: the particles and their pairs'
   // cost with the current list, a deterministic function of the state): new cuts when a rank holds
-  // more than 5 % above the mean. Balancing by particle count alone left the field roller's 2 ranks
-  // 16 % apart (the rank with the denser, bonded part waited for by the other).
+  // more than 5 % above the mean. Cut by particle count, the field roller's 2 ranks were 16 % apart
+  // (perf: one rank's time waiting in MPI; docs/mpi.md).
   const Particles& p = s.particles();
   const int own = static_cast<int>(s.owned_end() - s.owned_begin());
   s.own_work(recut_own_work_);

@@ -1,9 +1,9 @@
 // Spatial domain decomposition over MPI (the PAVETWIN_MPI build), as LIGGGHTS and LAMMPS do it: the
 // bed is cut into one box per rank, slabs or a grid chosen from its extent (dem/domain_grid.h), at
-// quantiles of the particles' estimated work (recut when a rank holds more than 5 % above the mean). Each rank's System
-// integrates the particles in its box; around them it keeps ghosts, copies of the particles of other
-// ranks within the ghost width (twice the largest radius plus the Verlet skin, plus a radius of bond
-// stretch with the EVCM). Per step the ghosts' positions, velocities and spins travel from their
+// quantiles of the particles' estimated work (recut when a rank holds more than 5 % above the mean).
+// Each rank's System integrates the particles in its box; around them it keeps ghosts, copies of
+// the particles of other ranks within the ghost width (twice the largest radius plus the Verlet
+// skin, plus a radius of bond stretch with the EVCM). Per step the ghosts' positions, velocities and spins travel from their
 // owners (72 bytes a ghost); at each neighbour-list rebuild (agreed by all ranks) particles that left
 // their box move to their new owner with their wall histories and their pairs' histories (tangential
 // springs, Burgers bond states), and the ghosts are chosen afresh. A pair across ranks is computed on

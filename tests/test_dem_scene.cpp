@@ -1,4 +1,5 @@
 // Scene files, the stage loop with its outputs, servo walls, checkpoints and kill-and-resume.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -181,6 +182,17 @@ TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][check
   other.particles.add(Vec3(0.02, 0.02, 0.028), 0.001, 2650, 0);
   System b(other.model, other.particles, other.walls, other.options);
   CHECK_THROWS_WITH(b.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin"), Contains("another scene"));
+  // Another time step is another scene; the same step in its last bits (a -march=native build's
+  // fused multiply-adds) is not.
+  Scene stepped = sc;
+  stepped.options.dt_s *= 1.0 + 1e-9;
+  System c(stepped.model, stepped.particles, stepped.walls, stepped.options);
+  CHECK_THROWS_WITH(c.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin"), Contains("another scene"));
+  Scene rounded = sc;
+  rounded.options.dt_s = std::nextafter(sc.options.dt_s, 1.0);
+  System d(rounded.model, rounded.particles, rounded.walls, rounded.options);
+  d.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin");
+  CHECK(d.time_s() == a.time_s());
 }
 
 TEST_CASE("scene: physics a scene does not declare holds no memory", "[dem][scene]") {
