@@ -1,16 +1,17 @@
 // Spatial domain decomposition over MPI (the PAVETWIN_MPI build), as LIGGGHTS and LAMMPS do it: the
 // bed is cut into one box per rank, slabs or a grid chosen from its extent (dem/domain_grid.h), at
 // quantiles of the particles' estimated work (recut when a rank holds more than 5 % above the mean).
-// Each rank's System integrates the particles in its box; around them it keeps ghosts, copies of
-// the particles of other ranks within the ghost width (twice the largest radius plus the Verlet
-// skin, plus a radius of bond stretch with the EVCM). Per step the ghosts' positions, velocities and spins travel from their
-// owners (72 bytes a ghost); at each neighbour-list rebuild (agreed by all ranks) particles that left
-// their box move to their new owner with their wall histories and their pairs' histories (tangential
-// springs, Burgers bond states), and the ghosts are chosen afresh. A pair across ranks is computed on
-// both from identical copies in the same orientation (ghosts from lower ranks sit before a rank's own
-// particles, those from higher ranks after), so the ranks' halves of its force are exact opposites
-// and its histories agree without being sent back. Walls are replicated: their forces are summed over
-// the ranks in rank order, so a servo ram or a floating drum moves identically everywhere.
+// Each rank's System integrates the particles in its box; around them it keeps ghosts, copies of the
+// particles of other ranks within the ghost width (twice the largest radius plus the Verlet skin,
+// plus a radius of bond stretch with the EVCM). Per step the ghosts' positions, velocities and spins
+// travel from their owners (72 bytes a ghost); at each neighbour-list rebuild (agreed by all ranks)
+// particles that left their box move to their new owner with their wall histories and their pairs'
+// histories (tangential springs, Burgers bond states), and the ghosts are chosen afresh. A pair
+// across ranks is computed on both from identical copies in the same orientation (ghosts from lower
+// ranks sit before a rank's own particles, those from higher ranks after), so the ranks' halves of
+// its force are exact opposites and its histories agree without being sent back. Walls are
+// replicated: their forces are summed over the ranks in rank order, so a servo ram or a floating drum
+// moves identically everywhere.
 // One rank runs the System without a halo: bit for bit the build without MPI.
 // Energy terms: a pair across ranks counts on the owner of its first particle, a wall's work on each
 // rank for its own particles' share, so the ranks' terms add up to the scene's.
