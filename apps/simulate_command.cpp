@@ -91,6 +91,29 @@ nlohmann::json sample_summary(const dem::SampleInfo& s) {
   return j;
 }
 
+// Where the time loop's wall-clock time went (rank 0's under MPI): the steps' phases, the device's
+// bookkeeping and the outputs, each in seconds and as a share of the loop, and the two shares that
+// bound thread scaling: the time outside the threaded phases (one thread works, Amdahl's serial
+// fraction) and the threads' waiting at the pair passes' ends.
+nlohmann::json time_breakdown(const dem::RunSummary& s) {
+  const auto& t = s.step_times;
+  const double loop = s.loop_wall_s;
+  const double known = t.integrate_s + t.rebuild_s + t.pair_forces_s + t.reductions_s + t.halo_s + s.device_s + s.output_s;
+  const double threaded = t.integrate_s + t.neighbour_search_s + t.pair_forces_s;
+  nlohmann::json j = {{"integrate_s", t.integrate_s},
+                      {"rebuild_s", t.rebuild_s},
+                      {"neighbour_search_s", t.neighbour_search_s},
+                      {"pair_forces_s", t.pair_forces_s},
+                      {"reductions_s", t.reductions_s},
+                      {"halo_s", t.halo_s},
+                      {"device_s", s.device_s},
+                      {"output_s", s.output_s},
+                      {"other_s", std::max(0.0, loop - known)}};
+  j["single_thread_share"] = loop > 0 ? std::clamp(1.0 - threaded / loop, 0.0, 1.0) : 0.0;
+  j["pair_pass_wait_share"] = t.pair_capacity_s > 0 ? std::clamp(1.0 - t.pair_busy_s / t.pair_capacity_s, 0.0, 1.0) : 0.0;
+  return j;
+}
+
 // The number of processes an MPI launcher started this one among (Open MPI, MPICH and Slurm's PMI
 // set these), 1 when run on its own.
 int launched_ranks() {
@@ -201,6 +224,7 @@ int run_decomposed_or_not(const SimulateOptions& opt, const GlobalOptions& globa
   j["simulated_time_s"] = s.simulated_s;
   j["loop_wall_time_s"] = s.loop_wall_s;
   j["particle_steps_per_s"] = s.particle_steps_per_s;
+  j["time_breakdown"] = time_breakdown(s);
   const auto& m = s.memory;
   j["memory_bytes"] = {{"particles", m.particles},   {"coats", m.coats}, {"clumps", m.clumps}, {"neighbour_list", m.neighbour_list},
                        {"pair_forces", m.pair_forces}, {"tangential_history", m.tangential_history}, {"bonds", m.bonds}, {"total", m.total()}};

@@ -10,7 +10,18 @@ cp bench/liggghts/*.in "$work/"
 python3 bench/liggghts/bed_to_data.py "$shared/bench/lab_bed_3054.csv" "$work/lab_bed.data" -0.08 0.08 -0.08 0.08 -0.001 0.2
 python3 bench/liggghts/bed_to_data.py "$shared/bench/field_bed_60321.csv" "$work/field_bed.data" -0.001 0.601 -0.001 0.401 -0.001 0.3
 
-rate_of() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['particle_steps_per_s'])" "$1/summary.json"; }
+# rate_of FOLDER prints the run's particle-steps/s; with SHARES set it also appends "rate single-thread-share
+# pair-pass-wait-share" (summary.json's time_breakdown) to the file SHARES names.
+rate_of() {
+  python3 - "$1/summary.json" "${SHARES:-}" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+print(s["particle_steps_per_s"])
+if sys.argv[2]:
+    t = s["time_breakdown"]
+    open(sys.argv[2], "a").write(f"{s['particle_steps_per_s']} {t['single_thread_share']} {t['pair_pass_wait_share']}\n")
+PY
+}
 pavetwin_rate() {  # bench-scene threads -> particle-steps/s
   ./build/apps/pavetwin -q simulate "bench/$1.yaml" --threads "$2" --out "$work/out_$1" >/dev/null
   rate_of "$work/out_$1"

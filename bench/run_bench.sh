@@ -11,7 +11,9 @@
 # The engines run alternately, REPEATS times each; the best and the worst of each are kept (the host's
 # speed drifts).
 # Usage: bench/run_bench.sh [lab|field|evcm|clump|all] [REPEATS]     (from the repository root, after a build)
-# Writes bench/results/throughput.md and .csv.
+# Writes bench/results/throughput.md and .csv, with the share of pavetwin's loop outside its threaded
+# phases (one thread works) and its threads' waiting at the pair passes' ends (summary.json's
+# time_breakdown, of the best run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 which="${1:-all}"
@@ -19,7 +21,8 @@ repeats="${2:-3}"
 source bench/rates.sh
 
 csv=bench/results/throughput.csv
-[[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q pavetwin_best || echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio" > "$csv"
+[[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q single_thread_share ||
+  echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio,single_thread_share,pair_pass_wait_share" > "$csv"
 for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
   case "$scene" in
     lab_bed) [[ "$which" == all || "$which" == lab ]] || continue ;;
@@ -35,23 +38,24 @@ for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
   cp "$work/rows.csv" "$csv"
   steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
   for threads in 1 2; do
-    ps=(); rs=()
+    ps=(); rs=(); shares="$work/shares.txt"; : > "$shares"
     for ((i = 0; i < repeats; i++)); do
       if [[ $scene == gyratory_lab_evcm || $scene == clump_bed ]]; then
         if [[ $scene == clump_bed ]]; then
-          ps+=("$(resumed_rate bench/clump_bed.yaml "$work/clump_start" "$threads")")
+          ps+=("$(SHARES=$shares resumed_rate bench/clump_bed.yaml "$work/clump_start" "$threads")")
         else
-          ps+=("$(resumed_rate data/scenes/gyratory_lab.yaml "$work/evcm_start" "$threads")")
+          ps+=("$(SHARES=$shares resumed_rate data/scenes/gyratory_lab.yaml "$work/evcm_start" "$threads")")
         fi
         rs+=("$(pavetwin_rate lab_bed "$threads")"); reference="pavetwin Hertz-Mindlin lab bed"
       else
-        ps+=("$(pavetwin_rate "$scene" "$threads")"); rs+=("$(liggghts_rate "$scene" "$threads" "$steps")"); reference="LIGGGHTS 3.8"
+        ps+=("$(SHARES=$shares pavetwin_rate "$scene" "$threads")"); rs+=("$(liggghts_rate "$scene" "$threads" "$steps")"); reference="LIGGGHTS 3.8"
       fi
     done
-    python3 - "$scene" "$threads" "$reference" "${ps[*]}" "${rs[*]}" <<'PY' | tee -a "$csv"
+    python3 - "$scene" "$threads" "$reference" "${ps[*]}" "${rs[*]}" "$shares" <<'PY' | tee -a "$csv"
 import sys
 scene, threads, ref, ps, rs = sys.argv[1], sys.argv[2], sys.argv[3], list(map(float, sys.argv[4].split())), list(map(float, sys.argv[5].split()))
-print(f"{scene},{threads},{max(ps):.4g},{min(ps):.4g},{ref},{max(rs):.4g},{min(rs):.4g},{max(ps) / max(rs):.3f}")
+best = max((list(map(float, line.split())) for line in open(sys.argv[6])), key=lambda row: row[0])
+print(f"{scene},{threads},{max(ps):.4g},{min(ps):.4g},{ref},{max(rs):.4g},{min(rs):.4g},{max(ps) / max(rs):.3f},{best[1]:.3f},{best[2]:.3f}")
 PY
   done
 done
@@ -65,11 +69,15 @@ out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin ra
        "5000 steps from its t = 0.6 s checkpoint, against the Hertz-Mindlin lab bed in the same run. Clumps:",
        "`bench/clump_bed.yaml` (700 two-sphere clumps, 1200 spheres) for 5000 steps from its t = 0.3 s checkpoint.",
        "A single scene's rerun (`run_bench.sh clump 3`) replaces its own rows only.", "",
-       "| scene | threads | pavetwin best (worst) | reference | reference best (worst) | ratio of the bests |",
-       "|---|---|---|---|---|---|"]
+       "Single-thread share: the part of pavetwin's loop outside its threaded phases (kicks and drifts, the",
+       "neighbour search, the pair passes), where one thread works; pair-pass wait: the threads' idle share",
+       "of the pair passes (both from summary.json's time_breakdown, of pavetwin's best run).", "",
+       "| scene | threads | pavetwin best (worst) | reference | reference best (worst) | ratio of the bests | single-thread share | pair-pass wait |",
+       "|---|---|---|---|---|---|---|---|"]
 for r in rows:
     out.append(f"| {r['scene']} | {r['threads']} | {float(r['pavetwin_best']):.3g} ({float(r['pavetwin_worst']):.3g}) | "
-               f"{r['reference']} | {float(r['reference_best']):.3g} ({float(r['reference_worst']):.3g}) | {r['ratio']} |")
+               f"{r['reference']} | {float(r['reference_best']):.3g} ({float(r['reference_worst']):.3g}) | {r['ratio']} | "
+               f"{r['single_thread_share']} | {r['pair_pass_wait_share']} |")
 scale = {}
 for r in rows:
     scale.setdefault(r["scene"], {})[r["threads"]] = float(r["pavetwin_best"])

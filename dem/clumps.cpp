@@ -214,20 +214,26 @@ std::size_t Clumps::index_of(std::int64_t body, const char* what) const {
   return static_cast<std::size_t>(at - id.begin());
 }
 
-Vec3 Clumps::omega(std::size_t c) const {
-  const Mat3 R = q[c].toRotationMatrix();
+Vec3 Clumps::omega(std::size_t c, const Mat3& R) const {
   const Vec3 Lb = R.transpose() * L[c];
   return R * Vec3(Lb.x() / inertia[c].x(), Lb.y() / inertia[c].y(), Lb.z() / inertia[c].z());
 }
 
 namespace {
 // Exact free rotation about principal axis k for time h: the body-frame momentum turns by -phi about
-// e_k and the orientation by +phi, phi = h L_k / I_k.
+// e_k and the orientation by +phi, phi = h L_k / I_k. One sine and cosine, of phi / 2: the turn's
+// quaternion is (cos phi/2, sin phi/2 e_k), and cos phi = 1 - 2 sin^2 phi/2, sin phi = 2 sin cos phi/2.
 void rotate_about(Quat& q, Vec3& Lb, int k, const Vec3& inertia, double h) {
-  const double phi = h * Lb[k] / inertia[k];
-  const Eigen::AngleAxisd turn(phi, Vec3::Unit(k));
-  Lb = turn.inverse() * Lb;
-  q = q * Quat(turn);
+  const double half = 0.5 * h * Lb[k] / inertia[k];
+  const double s = std::sin(half), c = std::cos(half);
+  const double cos_phi = 1.0 - 2.0 * s * s, sin_phi = 2.0 * s * c;
+  const int a = (k + 1) % 3, b = (k + 2) % 3;  // the plane the turn acts in, right-handed about e_k
+  const double la = Lb[a], lb = Lb[b];
+  Lb[a] = cos_phi * la + sin_phi * lb;
+  Lb[b] = cos_phi * lb - sin_phi * la;
+  Quat turn(c, 0.0, 0.0, 0.0);
+  turn.vec()[k] = s;
+  q = q * turn;
 }
 }  // namespace
 

@@ -68,8 +68,9 @@ struct Clumps {
   std::vector<std::int64_t> id;
 
   std::size_t size() const { return x.size(); }
-  // Angular velocity in the world frame [rad/s].
-  Vec3 omega(std::size_t c) const;
+  // Angular velocity in the world frame [rad/s]; the second form with the body's rotation R (body to world).
+  Vec3 omega(std::size_t c) const { return omega(c, q[c].toRotationMatrix()); }
+  Vec3 omega(std::size_t c, const Mat3& R) const;
   // Appends body c of `src` (a domain's hand-over between ranks), and empties every array keeping
   // its capacity.
   void append(const Clumps& src, std::size_t c);

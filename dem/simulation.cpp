@@ -268,6 +268,11 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
 
   const long long first_step = sys.step_count();
   const auto t0 = std::chrono::steady_clock::now();
+  sys.reset_step_times();
+  // Wall-clock seconds of the loop's device and output work (the steps' own phases: System::step_times).
+  auto since = [](std::chrono::steady_clock::time_point from) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
+  };
   auto save = [&] {
     Checkpoint c;
     c.state = engine->save_state(c.portable);
@@ -306,9 +311,12 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     StageResult result{stage.name, 0.0, false};
     while (sys.step_count() - start_step < stage_steps) {
       sys.step();
+      const auto device_start = std::chrono::steady_clock::now();
       // The device sees every step before any checkpoint of it, so a resumed run sums the same.
       if (stage.gyrations > 0 && gyratory->after_step(*engine, stage.gyrations, stage.stop_height_m, temperature_K)) break;
       if (stage.pass != 0) roller->after_step(sys);
+      const auto output_start = std::chrono::steady_clock::now();
+      summary.device_s += std::chrono::duration<double>(output_start - device_start).count();
       const long long taken = sys.step_count() - start_step;
       const bool every_100 = sys.step_count() % 100 == 0;
       if (scene.output.history_every_s > 0 ? sys.time_s() >= progress.next_history_s - 0.5 * dt : every_100) {
@@ -323,6 +331,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
         progress.next_checkpoint_s += scene.output.checkpoint_every_s;
         save();
       }
+      summary.output_s += since(output_start);
       if (every_100) bar.update(static_cast<double>(taken));
       if (stage.settle && taken % stage.settle->check_every == 0 && static_cast<double>(taken) * dt >= stage.settle->min_time_s &&
           engine->kinetic_ratio() < stage.settle->kinetic_ratio) {
@@ -351,7 +360,8 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     summary.stages.push_back(result);
     if (root) spdlog::info("stage '{}' done at t = {:.6g} s", stage.name, sys.time_s());
   }
-  summary.loop_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.loop_wall_s = since(t0);
+  summary.step_times = sys.step_times();
   summary.steps = sys.step_count() - first_step;
   summary.simulated_s = sys.time_s();
   summary.finished = !stopped;

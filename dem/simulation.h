@@ -40,6 +40,9 @@ struct RunSummary {
   double simulated_s = 0.0;       // simulated time at the end
   double loop_wall_s = 0.0;       // wall time of the time loop
   double particle_steps_per_s = 0.0;
+  System::StepTimes step_times;   // the loop's steps by phase (this rank's)
+  double device_s = 0.0;          // the loop's gyratory or roller bookkeeping after each step
+  double output_s = 0.0;          // the loop's history rows, snapshots and checkpoints
   double dt_s = 0.0;
   double critical_dt_s = 0.0;
   std::string critical_limited_by;

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <spdlog/spdlog.h>
 
 #include "common/errors.h"
@@ -120,13 +121,20 @@ void System::step() {
   const double limit2 = neighbors_.rebuild_distance2();
   const bool has_clumps = p.has_clumps();
   bool rebuild_needed = x_ref.size() != p.size();
+  // Each phase's wall-clock time goes to times_ (`lap` adds the time since the last lap).
+  double clock_s = omp_get_wtime();
+  auto lap = [&clock_s](double& into) {
+    const double now = omp_get_wtime();
+    into += now - clock_s;
+    clock_s = now;
+  };
   // Clumps first: half kick, drift, free rotation; then their spheres follow.
   over_items(clumps_.size(), [&](std::size_t c) {
     clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
     clumps_.L[c] += half * clumps_.torque[c];
     clumps_.x[c] += dt * clumps_.v[c];
     rotate_free(clumps_.q[c], clumps_.L[c], clumps_.inertia[c], dt);
-    update_members_of(c);
+    pose_body(c);
   });
   // External loads at the step's start (the first kick) and end (the second).
   const bool has_loads = !p.load.empty();
@@ -144,8 +152,9 @@ void System::step() {
     p.v[i] += half * p.inv_mass[i] * f;
     p.omega[i] += half * p.inv_inertia[i] * tq;
   };
-  // Half kick, drift and the neighbour-list check in one pass over each thread's own particles.
-  // Only the own particles move: ghosts are refreshed from their owners (dem/halo.h).
+  // Half kick, drift (a clump's member: placed at its body's new pose) and the neighbour-list check in
+  // one pass over each thread's own particles. Only the own particles move: ghosts are refreshed from
+  // their owners (dem/halo.h), and a clump's members are own particles of the rank of its centre.
   auto own_begin = [this](std::size_t t) { return std::max(part_[t], own_begin_); };
   auto own_end = [this](std::size_t t) { return std::min(part_[t + 1], own_end_); };
   auto kick_drift = [&](std::size_t t, bool& rebuild_needed, bool& blown_up) {
@@ -153,6 +162,8 @@ void System::step() {
       if (!has_clumps || p.clump[i] < 0) {
         half_kick(i, load_force_then_.data(), load_torque_then_.data());
         p.x[i] += dt * p.v[i];
+      } else {
+        place_member(i);
       }
       const double d2 = (p.x[i] - x_ref[i]).squaredNorm();
       rebuild_needed = rebuild_needed || d2 > limit2;
@@ -164,8 +175,12 @@ void System::step() {
     kick_drift(t, far, blown);
     return (far ? 1u : 0u) | (blown ? 2u : 0u);
   });
+  lap(times_.integrate_s);
   // Under a domain decomposition every rank learns of a rebuild or a blow-up anywhere.
-  if (halo_ != nullptr) moved = halo_->any(moved | (rebuild_needed ? 1u : 0u));
+  if (halo_ != nullptr) {
+    moved = halo_->any(moved | (rebuild_needed ? 1u : 0u));
+    lap(times_.halo_s);
+  }
   rebuild_needed = rebuild_needed || (moved & 1u) != 0;
   if ((moved & 2u) != 0) {
     const std::string why = fmt::format("the run blew up; reduce the time step ({:.3g} s) below the critical one (or the stiffness)", dt);
@@ -177,17 +192,22 @@ void System::step() {
     throw InputError(fmt::format("a particle of another rank has a non-finite position at step {}: {}", step_, why));
   }
   for (Wall& w : walls_) advance_wall(w, dt);
+  lap(times_.integrate_s);
   if (halo_ != nullptr) {
     if (rebuild_needed) {
       halo_->redistribute(*this);
+      lap(times_.rebuild_s);
     } else {
       halo_->refresh(*this);
+      lap(times_.halo_s);
     }
   } else if (rebuild_needed) {
     rebuild();
+    lap(times_.rebuild_s);
   }
   force_time_s_ = time_s_ + dt;
-  compute_forces();
+  compute_forces();  // times its own phases
+  clock_s = omp_get_wtime();
   if (has_loads && options_.track_energy) {
     // The loads' work over the step: the trapezoid of their values on the displacement (v at the half step).
     for (std::size_t i = own_begin_; i < own_end_; ++i) {
@@ -197,23 +217,31 @@ void System::step() {
                                            (load_torque_then_[k] + load_torque_now_[k]).dot(p.omega[i]));
     }
   }
+  // The bodies' second half kick (their orientation stays), then the spheres': a member takes its
+  // body's new velocity.
+  over_items(clumps_.size(), [&](std::size_t c) {
+    clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
+    clumps_.L[c] += half * clumps_.torque[c];
+    body_spin_[c] = clumps_.omega(c, body_rot_[c]);
+  });
   auto kick = [&](std::size_t t) {
     for (std::size_t i = own_begin(t); i < own_end(t); ++i) {
-      if (!has_clumps || p.clump[i] < 0) half_kick(i, load_force_now_.data(), load_torque_now_.data());
+      if (!has_clumps || p.clump[i] < 0) {
+        half_kick(i, load_force_now_.data(), load_torque_now_.data());
+      } else {
+        place_member(i);
+      }
     }
-    };
+  };
   over_ranges(part_, [&](std::size_t t) {
     kick(t);
     return 0u;
   });
-  over_items(clumps_.size(), [&](std::size_t c) {
-    clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
-    clumps_.L[c] += half * clumps_.torque[c];
-    update_members_of(c);
-  });
   time_s_ += dt;
   ++step_;
+  lap(times_.integrate_s);
   balance_threads();
+  lap(times_.rebuild_s);
 }
 
 System::Memory System::memory() const {

@@ -119,6 +119,23 @@ class System {
     std::size_t total() const { return particles + coats + clumps + neighbour_list + pair_forces + tangential_history + bonds; }
   };
   Memory memory() const;
+  // Where this process's steps spent their wall-clock time, by phase, since the last reset: the
+  // threaded phases (kicks and drifts, the neighbour search, the pair passes) and those that run on
+  // one thread (the rest of a rebuild, the wall and clump sums), for the bench tables. Under a domain
+  // decomposition these are this rank's, and `halo_s` holds its exchanges with the others (their
+  // waits included). Timing never changes a result.
+  struct StepTimes {
+    double integrate_s = 0.0;         // kicks, drifts and the list check, clumps and walls included (threads)
+    double rebuild_s = 0.0;           // list rebuilds (the hand-over's under a halo) and the threads' re-splits
+    double neighbour_search_s = 0.0;  // of which the cell search that lists the pairs (threads)
+    double pair_forces_s = 0.0;       // the deferred and owner pair passes (threads)
+    double pair_busy_s = 0.0;         // the threads' summed time inside those passes, and
+    double pair_capacity_s = 0.0;     // their time times the threads that ran them: the rest is waiting
+    double reductions_s = 0.0;        // wall totals, energy terms and clump sums (one thread)
+    double halo_s = 0.0;              // ghost refreshes and the ranks' agreements
+  };
+  const StepTimes& step_times() const { return times_; }
+  void reset_step_times() { times_ = StepTimes{}; }
   EnergyBalance energy() const;
   // Pairs whose spheres touched in the last force computation, and sphere-wall contacts.
   std::size_t contact_count() const;
@@ -239,10 +256,23 @@ class System {
   bool evcm_step(const EvcmParams& e, const ContactState& c, const EvcmSide& a, const EvcmSide& b, double distance,
                  BondState& bond, double& viscous_J, ContactForce& out) const;
   // Clumps: member slots per clump (after any reordering), member motion from the bodies, and the
-  // reduction of member forces into body forces and torques.
+  // reduction of member forces into body forces and torques. A step sets each body's pose (pose_body)
+  // and each thread then places the members among its own particles (place_member), so that no two
+  // threads write one cache line; update_members does both for all (set-up, hand-over).
   void index_members();
   void update_members();
-  void update_members_of(std::size_t clump);
+  void pose_body(std::size_t clump) {
+    body_rot_[clump] = clumps_.q[clump].toRotationMatrix();
+    body_spin_[clump] = clumps_.omega(clump, body_rot_[clump]);
+  }
+  void place_member(std::size_t i) {
+    Particles& p = particles_;
+    const auto c = static_cast<std::size_t>(p.clump[i]);
+    const Vec3 arm = body_rot_[c] * p.body_offset[i];
+    p.x[i] = clumps_.x[c] + arm;
+    p.v[i] = clumps_.v[c] + body_spin_[c].cross(arm);
+    p.omega[i] = body_spin_[c];
+  }
   void reduce_to_clumps();
   // The forces at the current positions (with the energy terms when options_.track_energy).
   void compute_forces();
@@ -279,6 +309,8 @@ class System {
   double pair_work(std::uint32_t k) const;
   // Whether pair k is bonded or its spheres touch (the pairs that run a contact law).
   bool pair_held(std::uint32_t k) const;
+  // A particle's own estimated cost beside its pairs: its integration and its wall checks.
+  double particle_work() const { return 1.0 + 0.5 * static_cast<double>(walls_.size()); }
   // A held pair's cost in distance checks between ranks: measured on the field roller (2 ranks, bonded
   // mat), where 6 (the threads' pair_work) left the ranks 9 % apart, 3 left them 8 % apart the other
   // way and 4.5 3 %.
@@ -290,6 +322,8 @@ class System {
   Particles particles_;
   Clumps clumps_;
   std::vector<std::uint32_t> member_begin_, member_slots_;
+  std::vector<Mat3> body_rot_;   // per clump: body to world rotation of the step's pose
+  std::vector<Vec3> body_spin_;  // per clump: world angular velocity [rad/s] of the step's pose
   std::vector<Wall> walls_;
   SystemOptions options_;
   Halo* halo_ = nullptr;                 // options_.halo
@@ -348,6 +382,7 @@ class System {
   // The same for the deferred pass, whose slices are balanced on their own (its end is a wait too).
   std::vector<double> defer_share_, defer_work_, defer_time_s_;
   long long steps_timed_ = 0;
+  StepTimes times_;
   // Energy bookkeeping: the elastic terms of the last force computation and the cumulative ones; per
   // block of particle slots, summed in block order.
   EnergyBalance energy_;

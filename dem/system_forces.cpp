@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -339,12 +340,21 @@ void System::forces() {
     time_s[r] += omp_get_wtime() - t0;
     return flag;
   };
+  const double passes_start_s = omp_get_wtime();
+  auto busy_s = [this] {
+    return std::accumulate(range_time_s_.begin(), range_time_s_.end(), 0.0) + std::accumulate(defer_time_s_.begin(), defer_time_s_.end(), 0.0);
+  };
+  const double busy_before_s = busy_s();
   bool too_deep =
       over_ranges(defer_part_, [&](std::size_t r) { return timed(defer_time_s_, r, [this](std::size_t q) { return deferred_range<kEnergy>(q); }); }) != 0;
   const std::size_t nw = walls_.size();
   const bool has_clumps = p.has_clumps();
   too_deep = (over_ranges(part_, [&](std::size_t r) { return timed(range_time_s_, r, [this](std::size_t q) { return owner_range<kEnergy>(q); }); }) != 0) ||
              too_deep;
+  const double passes_end_s = omp_get_wtime();
+  times_.pair_forces_s += passes_end_s - passes_start_s;
+  times_.pair_busy_s += busy_s() - busy_before_s;
+  times_.pair_capacity_s += static_cast<double>(std::max<std::size_t>(part_.size(), 2) - 1) * (passes_end_s - passes_start_s);
   const std::size_t blocks = (p.size() + kBlock - 1) / kBlock;
   if constexpr (kEnergy) {
     // The elastic terms are those of this computation; the rest add up over time (in block order).
@@ -377,8 +387,18 @@ void System::forces() {
     wall.force = f;
     wall.torque = tq;
   }
-  if (halo_ != nullptr) too_deep = halo_->sum_walls(walls_, too_deep ? 1u : 0u) != 0;
-  if (has_clumps) reduce_to_clumps();
+  double sums_end_s = omp_get_wtime();
+  times_.reductions_s += sums_end_s - passes_end_s;
+  if (halo_ != nullptr) {
+    too_deep = halo_->sum_walls(walls_, too_deep ? 1u : 0u) != 0;
+    const double halo_end_s = omp_get_wtime();
+    times_.halo_s += halo_end_s - sums_end_s;
+    sums_end_s = halo_end_s;
+  }
+  if (has_clumps) {
+    reduce_to_clumps();
+    times_.reductions_s += omp_get_wtime() - sums_end_s;
+  }
   if (too_deep) report_deep_overlap();
 }
 

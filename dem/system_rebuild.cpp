@@ -93,7 +93,9 @@ void System::build_with_history(bool sorted) {
   for (std::size_t q = 0; q < old_bonds_.size(); ++q) {
     if (old_bonds_[q].bonded) keep_pairs_.emplace_back(old_first_[q], old_second_[q]);
   }
+  const double search_start_s = omp_get_wtime();
   neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_, {own_begin_, own_end_});
+  times_.neighbour_search_s += omp_get_wtime() - search_start_s;
   reset_pair_slots();
   const std::size_t np = neighbors_.pair_count();
   assign_grown(touching_, np, Touch::no);
@@ -137,14 +139,14 @@ void System::estimate_work() {
   const auto& col = neighbors_.col_begin();
   work_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    double w = 1.0 + 0.5 * static_cast<double>(walls_.size()) + static_cast<double>(col[i + 1] - col[i]);
+    double w = particle_work() + static_cast<double>(col[i + 1] - col[i]);
     for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) w += pair_work(k);
     work_[i] = w;
   }
 }
 
 void System::own_work(std::vector<double>& out) const {
-  out.assign(own_end_ - own_begin_, 1.0 + 0.5 * static_cast<double>(walls_.size()));
+  out.assign(own_end_ - own_begin_, particle_work());
   const auto& first = neighbors_.first();
   const auto& second = neighbors_.second();
   for (std::uint32_t k = 0; k < neighbors_.pair_count(); ++k) {
@@ -336,6 +338,8 @@ void System::index_members() {
     return;
   }
   member_begin_.assign(clumps_.size() + 1, 0);
+  body_rot_.resize(clumps_.size());
+  body_spin_.resize(clumps_.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.clump[i] >= 0) ++member_begin_[static_cast<std::size_t>(p.clump[i]) + 1];
   }
@@ -349,19 +353,9 @@ void System::index_members() {
 }
 
 void System::update_members() {
-  over_items(clumps_.size(), [this](std::size_t c) { update_members_of(c); });
-}
-
-void System::update_members_of(std::size_t c) {
-  Particles& p = particles_;
-  const Mat3 R = clumps_.q[c].toRotationMatrix();
-  const Vec3 w = clumps_.omega(c);
-  for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) {
-    const std::uint32_t i = member_slots_[k];
-    const Vec3 arm = R * p.body_offset[i];
-    p.x[i] = clumps_.x[c] + arm;
-    p.v[i] = clumps_.v[c] + w.cross(arm);
-    p.omega[i] = w;
-  }
+  over_items(clumps_.size(), [this](std::size_t c) {
+    pose_body(c);
+    for (std::uint32_t k = member_begin_[c]; k < member_begin_[c + 1]; ++k) place_member(member_slots_[k]);
+  });
 }
 }  // namespace pavetwin::dem

@@ -166,6 +166,30 @@ TEST_CASE("checkpoint: a killed run resumes and ends exactly like an uninterrupt
   CHECK(read_file(dir / "killed" / "particles.pvd") == read_file(dir / "whole" / "particles.pvd"));
 }
 
+TEST_CASE("scene: the run's time breakdown accounts for its loop", "[dem][scene]") {
+  const auto dir = fresh_dir("breakdown");
+  const auto doc = config::Document::parse(small_scene(), (dir / "scene.yaml").string());
+  RunOptions options;
+  options.progress = false;
+  options.output_folder = dir / "run";
+  const RunSummary s = run_scene(read_scene(doc), doc, options);
+  const System::StepTimes& t = s.step_times;
+  // Every phase ran (the falling spheres rebuild their list; outputs every millisecond).
+  CHECK(t.integrate_s > 0.0);
+  CHECK(t.pair_forces_s > 0.0);
+  CHECK(t.reductions_s > 0.0);
+  CHECK(t.neighbour_search_s > 0.0);
+  CHECK(t.rebuild_s >= t.neighbour_search_s);
+  CHECK(s.output_s > 0.0);
+  CHECK(t.halo_s == 0.0);  // no domain decomposition
+  // The threads' busy time fits their capacity, and the phases fit the loop's wall time.
+  CHECK(t.pair_busy_s <= t.pair_capacity_s * (1.0 + 1e-9));
+  CHECK(t.pair_busy_s > 0.5 * t.pair_forces_s);
+  const double phases = t.integrate_s + t.rebuild_s + t.pair_forces_s + t.reductions_s + t.halo_s + s.device_s + s.output_s;
+  CHECK(phases <= s.loop_wall_s * (1.0 + 1e-9));
+  CHECK(phases > 0.5 * s.loop_wall_s);
+}
+
 TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][checkpoint]") {
   const auto dir = fresh_dir("corrupt");
   const Scene sc = read_scene(config::Document::parse(small_scene(), "scene.yaml"));
