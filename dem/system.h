@@ -260,6 +260,14 @@ class System {
   // and each thread then places the members among its own particles (place_member), so that no two
   // threads write one cache line; update_members does both for all (set-up, hand-over).
   void index_members();
+  // After a Morton reorder: the bodies renumbered in the order of their first member's slot, so that
+  // a thread's range of particles holds a range of bodies and the bodies' loop (split by index)
+  // mostly writes what the same thread's particles then read.
+  void order_bodies();
+  // Puts the bodies in the order of `ids` (a permutation of their stable ids; InputError naming
+  // `what` otherwise), remapping the members' clump indices unless they are already in that order
+  // (a checkpoint's).
+  void reorder_bodies(std::span<const std::int64_t> ids, const std::string& what, bool remap_members = true);
   void update_members();
   void pose_body(std::size_t clump) {
     body_rot_[clump] = clumps_.q[clump].toRotationMatrix();
@@ -324,6 +332,9 @@ class System {
   std::vector<std::uint32_t> member_begin_, member_slots_;
   std::vector<Mat3> body_rot_;   // per clump: body to world rotation of the step's pose
   std::vector<Vec3> body_spin_;  // per clump: world angular velocity [rad/s] of the step's pose
+  Clumps body_scratch_;             // order_bodies' scratch
+  std::vector<std::int64_t> body_ids_;
+  std::vector<std::int32_t> body_index_;
   std::vector<Wall> walls_;
   SystemOptions options_;
   Halo* halo_ = nullptr;                 // options_.halo

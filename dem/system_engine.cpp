@@ -18,7 +18,17 @@ class SystemEngine final : public Engine {
 
   System& system() override { return *system_; }
   bool root() const override { return true; }
-  const Particles& bed() override { return system_->particles(); }
+  // With clumps a copy whose members name their bodies by stable id (the System renumbers them), as
+  // a gathered bed does.
+  const Particles& bed() override {
+    const Particles& p = system_->particles();
+    if (!p.has_clumps()) return p;
+    bed_ = p;
+    for (auto& c : bed_.clump) {
+      if (c >= 0) c = static_cast<std::int32_t>(system_->clumps().id[static_cast<std::size_t>(c)]);
+    }
+    return bed_;
+  }
   EnergyBalance energy() override { return system_->energy(); }
   Counts counts() override { return {system_->contact_count(), system_->wall_contact_count(), system_->bond_count()}; }
   double kinetic_ratio() override { return dem::kinetic_ratio(*system_); }
@@ -57,6 +67,7 @@ class SystemEngine final : public Engine {
  private:
   const Scene& scene_;
   std::unique_ptr<System> system_;
+  Particles bed_;  // bed()'s copy when the scene has clumps
 };
 
 }  // namespace

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <numeric>
 
+#include <fmt/format.h>
 #include <omp.h>
 
+#include "common/errors.h"
 #include "dem/headroom.h"
 #include "dem/system_ranges.h"
 
@@ -54,6 +56,7 @@ void System::rebuild() {
     const double cell = neighbors_.builds() > 0 ? neighbors_.cell_size() : 2.0 * p.radius[0];
     NeighborList::morton_order(p.x, cell, order_, morton_code_);
     p.permute(order_);
+    if (clumps_.size() > 1) order_bodies();
     index_members();
     inverse_.resize(n);
     for (std::size_t s = 0; s < n; ++s) inverse_[order_[s]] = static_cast<std::uint32_t>(s);
@@ -350,6 +353,50 @@ void System::index_members() {
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.clump[i] >= 0) member_slots_[fill[static_cast<std::size_t>(p.clump[i])]++] = static_cast<std::uint32_t>(i);
   }
+}
+
+void System::order_bodies() {
+  const Particles& p = particles_;
+  body_ids_.clear();
+  body_index_.assign(clumps_.size(), 0);
+  std::vector<std::int32_t>& seen = body_index_;  // 1 once the body is listed
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::int32_t c = p.clump[i];
+    if (c < 0 || seen[static_cast<std::size_t>(c)] != 0) continue;
+    seen[static_cast<std::size_t>(c)] = 1;
+    body_ids_.push_back(clumps_.id[static_cast<std::size_t>(c)]);
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    if (seen[c] == 0) body_ids_.push_back(clumps_.id[c]);  // a body without spheres keeps its place at the end
+  }
+  reorder_bodies(body_ids_, "the bodies' reorder");
+}
+
+void System::reorder_bodies(std::span<const std::int64_t> ids, const std::string& what, bool remap_members) {
+  Particles& p = particles_;
+  const std::size_t nc = clumps_.size();
+  // The old index of each id: the ids sorted with their indices, then looked up.
+  id_slot_.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) id_slot_[c] = {clumps_.id[c], static_cast<std::uint32_t>(c)};
+  std::sort(id_slot_.begin(), id_slot_.end());
+  body_index_.assign(nc, -1);  // old index -> new
+  body_scratch_.clear();
+  if (ids.size() != nc) throw InputError(fmt::format("{}: {} bodies named for {}", what, ids.size(), nc));
+  for (std::size_t k = 0; k < nc; ++k) {
+    const auto at = std::lower_bound(id_slot_.begin(), id_slot_.end(), std::pair<std::int64_t, std::uint32_t>{ids[k], 0u});
+    if (at == id_slot_.end() || at->first != ids[k] || body_index_[at->second] >= 0) {
+      throw InputError(fmt::format("{}: clump {} is not one of this scene's bodies, or named twice", what, ids[k]));
+    }
+    body_index_[at->second] = static_cast<std::int32_t>(k);
+    body_scratch_.append(clumps_, at->second);
+  }
+  std::swap(clumps_, body_scratch_);
+  for (auto& c : p.clump) {
+    if (c >= 0 && remap_members) c = body_index_[static_cast<std::size_t>(c)];
+  }
+  // The step's poses follow their bodies (the rotation is the orientation's, so recomputed exactly).
+  for (std::size_t c = 0; c < nc; ++c) body_rot_[c] = clumps_.q[c].toRotationMatrix();
+  for (std::size_t c = 0; c < nc; ++c) body_spin_[c] = clumps_.omega(c, body_rot_[c]);
 }
 
 void System::update_members() {

@@ -10,7 +10,9 @@
 namespace pavetwin::dem {
 
 namespace {
-constexpr std::uint32_t kStateVersion = 10;
+// Version 11 adds the bodies' ids in their current order (a reorder renumbers them); version 10,
+// whose bodies are in the scene's order, is still read.
+constexpr std::uint32_t kStateVersion = 11;
 }
 
 std::string System::save_state() const {
@@ -38,6 +40,7 @@ std::string System::save_state() const {
   w.put(p.load);
   w.put(p.body_offset);
   w.put<std::uint64_t>(clumps_.size());
+  w.put(clumps_.id);
   w.put(clumps_.x);
   w.put(clumps_.v);
   w.put(clumps_.L);
@@ -66,7 +69,8 @@ std::string System::save_state() const {
 
 void System::restore_state(std::string_view bytes, const std::string& name) {
   BinaryReader r(bytes, name);
-  if (r.get<std::uint32_t>() != kStateVersion) throw InputError(fmt::format("{}: checkpoint of another version", name));
+  const auto version = r.get<std::uint32_t>();
+  if (version != kStateVersion && version != 10) throw InputError(fmt::format("{}: checkpoint of another version", name));
   const auto n = r.get<std::uint64_t>();
   const auto nw = r.get<std::uint64_t>();
   const double dt = r.get<double>();
@@ -94,6 +98,10 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   r.get(p.load);
   r.get(p.body_offset);
   if (r.get<std::uint64_t>() != clumps_.size()) throw InputError(fmt::format("{}: checkpoint of another scene (clumps)", name));
+  if (version >= 11) {
+    r.get(body_ids_);
+    reorder_bodies(body_ids_, name, false);  // the members' indices were saved in this order
+  }
   r.get(clumps_.x);
   r.get(clumps_.v);
   r.get(clumps_.L);

@@ -33,9 +33,10 @@ vtkNew<vtkDoubleArray> vector_array(const char* name, const std::vector<Vec3>& v
 }
 
 // The snapshot of `p`; with `contacts`, the pairs `each_pair(f)` gives (f(a, b) with slots a, b) that
-// overlap become lines.
+// overlap become lines. A member's clump is written as its body's stable id: `bodies` maps p.clump's
+// indices to ids (a System's, which renumbers its bodies), or p.clump holds ids (a gathered bed).
 template <class EachPair>
-void write_vtp(const std::filesystem::path& file, const Particles& p, bool contacts, EachPair each_pair) {
+void write_vtp(const std::filesystem::path& file, const Particles& p, const Clumps* bodies, bool contacts, EachPair each_pair) {
   vtkNew<vtkPolyData> poly;
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -62,7 +63,9 @@ void write_vtp(const std::filesystem::path& file, const Particles& p, bool conta
   if (p.has_clumps()) {
     vtkNew<vtkIntArray> clump;
     clump->SetName("clump");
-    for (const auto c : p.clump) clump->InsertNextValue(c);
+    for (const auto c : p.clump) {
+      clump->InsertNextValue(c >= 0 && bodies != nullptr ? static_cast<int>(bodies->id[static_cast<std::size_t>(c)]) : c);
+    }
     poly->GetPointData()->AddArray(clump);
   }
   poly->GetPointData()->AddArray(radius);
@@ -107,13 +110,13 @@ void write_vtp(const std::filesystem::path& file, const Particles& p, bool conta
 
 void write_particles_vtp(const std::filesystem::path& file, const System& s, bool contacts) {
   const NeighborList& nl = s.neighbors();
-  write_vtp(file, s.particles(), contacts, [&](auto&& f) {
+  write_vtp(file, s.particles(), &s.clumps(), contacts, [&](auto&& f) {
     for (std::size_t k = 0; k < nl.pair_count(); ++k) f(nl.first()[k], nl.second()[k]);
   });
 }
 
 void write_particles_vtp(const std::filesystem::path& file, const Particles& p, const std::vector<std::array<std::uint32_t, 2>>* pairs) {
-  write_vtp(file, p, pairs != nullptr, [&](auto&& f) {
+  write_vtp(file, p, nullptr, pairs != nullptr, [&](auto&& f) {
     for (const auto& ab : *pairs) f(ab[0], ab[1]);
   });
 }

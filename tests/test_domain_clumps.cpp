@@ -150,9 +150,19 @@ bool bodies_whole(const Domain& d) {
   return all == 1;
 }
 
+// The largest distance between the centres of the same body (by id) in a and b: a System renumbers
+// its bodies when it reorders its spheres, a gathered set is in id order.
 double largest_distance(const Clumps& a, const Clumps& b) {
+  Clumps sa, sb;
+  Particles none;
+  std::vector<std::uint32_t> order;
+  sort_bodies(a, sa, none, "the test", order);
+  sort_bodies(b, sb, none, "the test", order);
   double worst = 0.0;
-  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a.x[k] - b.x[k]).norm());
+  for (std::size_t k = 0; k < sa.size(); ++k) {
+    REQUIRE(sa.id[k] == sb.id[k]);
+    worst = std::max(worst, (sa.x[k] - sb.x[k]).norm());
+  }
   return worst;
 }
 
