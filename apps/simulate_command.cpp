@@ -201,7 +201,8 @@ int run_decomposed_or_not(const SimulateOptions& opt, const GlobalOptions& globa
 #ifdef PAVETWIN_MPI
   if (ranks > 1) ro.engine = [](const dem::Scene& sc) { return dem::make_domain_engine(MPI_COMM_WORLD, sc); };
 #endif
-  const dem::CriticalStep crit = dem::critical_time_step(scene.particles, scene.model, scene.walls, scene.clumps);
+  // Against the scene's critical step: its coldest stage's when a stage is colder than the start.
+  const dem::CriticalStep& crit = scene.critical;
   spdlog::info("scene '{}': {} particles, {} walls, time step {:.4g} s ({:.3g} of the critical {:.4g} s: {})", scene.name,
                scene.particles.size(), scene.walls.size(), scene.options.dt_s, scene.options.dt_s / crit.dt_s, crit.dt_s,
                crit.limited_by);

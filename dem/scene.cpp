@@ -495,6 +495,7 @@ Scene read_scene(const config::Document& doc, const SceneOverrides& overrides) {
     if (c.dt_s < crit.dt_s) crit = {c.dt_s, fmt::format("{} at stage '{}' ({:.0f} C)", c.limited_by, stage.name, *stage.temperature_K - 273.15)};
   }
   if (sc.step_fraction) sc.options.dt_s = *sc.step_fraction * crit.dt_s;
+  sc.critical = crit;
   try {
     check_time_step(sc.options.dt_s, crit, sc.force_time_step);
   } catch (const InputError& e) {

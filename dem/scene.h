@@ -20,6 +20,7 @@
 #include "dem/roller.h"
 #include "dem/speedup.h"
 #include "dem/system.h"
+#include "dem/time_step.h"
 
 namespace pavetwin::dem {
 
@@ -88,6 +89,9 @@ struct Scene {
   SystemOptions options;
   bool force_time_step = false;
   std::optional<double> step_fraction;  // time step as a fraction of the critical one
+  // The smallest critical step over the temperatures the scene runs at (its own and every stage's):
+  // the one `step_fraction` and the checks refer to (dt_s 0 in a Scene not read from a file).
+  CriticalStep critical;
   SpeedUp speedup;
   std::optional<double> fines_cutoff_m;  // a sample's cut-off (bands at or below it in the mortar)
   std::optional<SampleInfo> sample;      // when the particles are a Table 5 sample or a mix's

@@ -189,8 +189,10 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
     doc.write_resolved(folder / (scene.name + ".resolved.yaml"));
   }
   const Particles& start = engine->bed();  // the whole bed at the start (gathered once)
-  // The gathered bed's members name their bodies by id, which is their index among the scene's.
-  const CriticalStep crit = critical_time_step(start, engine->system().model(), engine->system().walls(), scene.clumps);
+  // The scene's own (over its stages' temperatures) when it has one; otherwise the bed's at the start
+  // (the gathered bed's members name their bodies by id, which is their index among the scene's).
+  const CriticalStep crit = scene.critical.dt_s > 0.0 ? scene.critical
+                                                      : critical_time_step(start, engine->system().model(), engine->system().walls(), scene.clumps);
   summary.critical_dt_s = crit.dt_s;
   summary.critical_limited_by = crit.limited_by;
   summary.dt_s = scene.options.dt_s;

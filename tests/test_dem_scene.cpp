@@ -259,3 +259,18 @@ TEST_CASE("scene: physics a scene does not declare holds no memory", "[dem][scen
   CHECK(plate.bonds > 0);
   CHECK(plate.clumps == 0);
 }
+
+TEST_CASE("scene: the step fraction and the reported critical step are the coldest stage's", "[dem][scene]") {
+  const auto scenes = std::filesystem::path(PAVETWIN_TEST_DATA_DIR) / "scenes";
+  // The field mat, whose step the mortar bonds' Maxwell spring sets (on the small mat the elastic
+  // core contact sets it, at any temperature); case 2's pass 2 at 100 C (bench/paper/run_paper.sh).
+  std::string text = read_file(scenes / "roller_field.yaml");
+  const Scene hot = read_scene(config::Document::parse(text, "roller_field.yaml"));
+  text = replace(text, "{name: pass 2, pass: backward}", "{name: pass 2, pass: backward, temperature: 100 C}");
+  const Scene cold = read_scene(config::Document::parse(text, "roller_field_case2.yaml"));
+  // The stiffer mortar of the colder pass sets a smaller critical step, and the scene's says so.
+  CHECK(cold.critical.dt_s < 0.9 * hot.critical.dt_s);
+  CHECK_THAT(cold.critical.limited_by, Contains("pass 2") && Contains("100 C"));
+  CHECK(cold.options.dt_s == Approx(*cold.step_fraction * cold.critical.dt_s).epsilon(1e-12));
+  CHECK(hot.options.dt_s == Approx(*hot.step_fraction * hot.critical.dt_s).epsilon(1e-12));
+}
