@@ -394,9 +394,8 @@ void System::reorder_bodies(std::span<const std::int64_t> ids, const std::string
   for (auto& c : p.clump) {
     if (c >= 0 && remap_members) c = body_index_[static_cast<std::size_t>(c)];
   }
-  // The step's poses follow their bodies (the rotation is the orientation's, so recomputed exactly).
-  for (std::size_t c = 0; c < nc; ++c) body_rot_[c] = clumps_.q[c].toRotationMatrix();
-  for (std::size_t c = 0; c < nc; ++c) body_spin_[c] = clumps_.omega(c, body_rot_[c]);
+  // The step's poses follow their bodies (recomputed from the same orientation and momentum: exactly).
+  for (std::size_t c = 0; c < nc; ++c) pose_body(c);
 }
 
 void System::update_members() {
