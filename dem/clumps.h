@@ -68,6 +68,8 @@ struct Clumps {
   std::vector<std::int64_t> id;
 
   std::size_t size() const { return x.size(); }
+  // The stable id of the body a sphere's clump index `c` names (-1: a free sphere).
+  std::int64_t id_of(std::int32_t c) const { return c >= 0 ? id[static_cast<std::size_t>(c)] : -1; }
   // Angular velocity in the world frame [rad/s]; the second form with the body's rotation R (body to world).
   Vec3 omega(std::size_t c) const { return omega(c, q[c].toRotationMatrix()); }
   Vec3 omega(std::size_t c, const Mat3& R) const;

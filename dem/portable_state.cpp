@@ -48,7 +48,7 @@ void pack_particle(BinaryWriter& w, const Particles& p, std::size_t i, const Par
   if (layout.load) w.put(p.load[i]);
   if (layout.clumps) {
     const std::int32_t c = p.clump[i];
-    w.put<std::int64_t>(c >= 0 && bodies != nullptr ? bodies->id[static_cast<std::size_t>(c)] : -1);
+    w.put<std::int64_t>(bodies != nullptr ? bodies->id_of(c) : -1);
     w.put(p.body_offset[i]);
   }
 }

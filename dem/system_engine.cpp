@@ -24,9 +24,7 @@ class SystemEngine final : public Engine {
     const Particles& p = system_->particles();
     if (!p.has_clumps()) return p;
     bed_ = p;
-    for (auto& c : bed_.clump) {
-      if (c >= 0) c = static_cast<std::int32_t>(system_->clumps().id[static_cast<std::size_t>(c)]);
-    }
+    for (auto& c : bed_.clump) c = static_cast<std::int32_t>(system_->clumps().id_of(c));
     return bed_;
   }
   EnergyBalance energy() override { return system_->energy(); }

@@ -370,6 +370,8 @@ void System::order_bodies() {
     if (seen[c] == 0) body_ids_.push_back(clumps_.id[c]);  // a body without spheres keeps its place at the end
   }
   reorder_bodies(body_ids_, "the bodies' reorder");
+  // The step's poses follow their bodies (recomputed from the same orientation and momentum: exactly).
+  for (std::size_t c = 0; c < clumps_.size(); ++c) pose_body(c);
 }
 
 void System::reorder_bodies(std::span<const std::int64_t> ids, const std::string& what, bool remap_members) {
@@ -394,8 +396,6 @@ void System::reorder_bodies(std::span<const std::int64_t> ids, const std::string
   for (auto& c : p.clump) {
     if (c >= 0 && remap_members) c = body_index_[static_cast<std::size_t>(c)];
   }
-  // The step's poses follow their bodies (recomputed from the same orientation and momentum: exactly).
-  for (std::size_t c = 0; c < nc; ++c) pose_body(c);
 }
 
 void System::update_members() {

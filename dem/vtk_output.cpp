@@ -63,9 +63,7 @@ void write_vtp(const std::filesystem::path& file, const Particles& p, const Clum
   if (p.has_clumps()) {
     vtkNew<vtkIntArray> clump;
     clump->SetName("clump");
-    for (const auto c : p.clump) {
-      clump->InsertNextValue(c >= 0 && bodies != nullptr ? static_cast<int>(bodies->id[static_cast<std::size_t>(c)]) : c);
-    }
+    for (const auto c : p.clump) clump->InsertNextValue(bodies != nullptr ? static_cast<int>(bodies->id_of(c)) : c);
     poly->GetPointData()->AddArray(clump);
   }
   poly->GetPointData()->AddArray(radius);

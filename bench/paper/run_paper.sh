@@ -12,7 +12,7 @@
 # passes.csv has pass 1's row: its checkpoint may then be in pass 2). Case 2 alone would choose a
 # smaller step than case 1 (its colder pass 2 has the stiffer mortar: 0.2 of the critical step at
 # 100 C), so a case 2 from case 1 keeps case 1's step throughout (OUTDIR/case1_time_step_s; at
-# 100 C that is 0.32 of the critical step) and its passes.csv says so.
+# 100 C that is 0.32 of the critical step), written into its scene.yaml as `time: {step: ...}`.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 case_=${1:?CASE: lab150, lab125, lab100, field1 or field2}
