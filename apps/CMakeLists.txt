@@ -11,6 +11,7 @@ add_executable(pavetwin
   simulate_command.cpp
   tables_command.cpp
   tradeoff_command.cpp
+  voids_command.cpp
 )
 pavetwin_target(pavetwin)
 target_include_directories(pavetwin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")

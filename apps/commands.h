@@ -28,5 +28,6 @@ void add_compare_commands(CLI::App& app, Outcome& outcome);
 void add_tradeoff_command(CLI::App& app, Outcome& outcome);
 void add_run_command(CLI::App& app, const GlobalOptions& global, Outcome& outcome);
 void add_reconstruct_command(CLI::App& app, Outcome& outcome);
+void add_voids_command(CLI::App& app, Outcome& outcome);
 
 }  // namespace pavetwin::app

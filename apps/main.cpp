@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   app::add_run_command(app, global, outcome);
   app::add_tradeoff_command(app, outcome);
   app::add_reconstruct_command(app, outcome);
+  app::add_voids_command(app, outcome);
 
   install_interrupt_handler();
   try {

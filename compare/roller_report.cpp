@@ -34,6 +34,13 @@ bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, co
   const CsvTable passes = CsvTable::load(passes_file);
   if (passes.rows() == 0) return false;
   report.heading("Roller passes");
+  // Runs written before the below-surface measure have no such column; rows restored from their
+  // checkpoints leave it empty.
+  const bool below = passes.has_column("air_void_below_surface");
+  auto below_surface = [&](std::size_t i) {
+    return below && !passes.text(i, "air_void_below_surface").empty() ? percent(passes.number(i, "air_void_below_surface", dims::none))
+                                                                        : std::string("-");
+  };
   std::vector<std::vector<std::string>> rows;
   for (std::size_t i = 0; i < passes.rows(); ++i) {
     const auto temperature = passes.text(i, "temperature");
@@ -46,17 +53,24 @@ bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, co
                     fmt::format("{}, {}, {}", millimetres(passes.number(i, "tracked_x", dims::length)),
                                 millimetres(passes.number(i, "tracked_y", dims::length)), millimetres(passes.number(i, "tracked_z", dims::length))),
                     percent(passes.number(i, "air_void", dims::none))});
+    if (below) rows.back().push_back(below_surface(i));
   }
-  report.table({"pass", "direction", "temperature", "drum centre z [mm]", "drum force: mean / steady / load [N]",
-                "tracked particle x, y, z [mm]", "mat air void"},
-               rows);
+  std::vector<std::string> pass_header{"pass", "direction", "temperature", "drum centre z [mm]", "drum force: mean / steady / load [N]",
+                                  "tracked particle x, y, z [mm]", "mat air void (fixed box)"};
+  if (below) pass_header.push_back("below the mat's surface");
+  report.table(pass_header, rows);
   const std::size_t last = passes.rows() - 1;
   const double sank_m = passes.number(0, "tracked_z", dims::length) - passes.number(last, "tracked_z", dims::length);
   report.paragraph(fmt::format("The mat's air void went from {} before the first pass to {} after pass {}; the tracked particle (the "
                                "one nearest the scene's track point at the start, the paper's Table 6) moved {} mm {}. The paper's "
-                               "DEM field mat ends at 27.9 % (PHYSICS.md section 8).",
+                               "DEM field mat ends at 27.9 % (PHYSICS.md section 8).{}",
                                percent(passes.number(0, "air_void", dims::none)), percent(passes.number(last, "air_void", dims::none)),
-                               passes.text(last, "pass"), millimetres(std::abs(sank_m)), sank_m >= 0.0 ? "down" : "up"));
+                               passes.text(last, "pass"), millimetres(std::abs(sank_m)), sank_m >= 0.0 ? "down" : "up",
+                               below ? fmt::format(" The box is fixed before rolling, so after it the box holds the air above the sunk "
+                                                   "surface; below the mat's own surface (each voxel column up to its highest grain) "
+                                                   "the air void went from {} to {}.",
+                                                   below_surface(0), below_surface(last))
+                                     : std::string()));
   const auto cells_file = sim / "sector_voids.csv";
   if (!std::filesystem::exists(cells_file)) return true;
   // Per pass: the air void of each slice (mean over the sectors) and of each sector (mean over the slices).

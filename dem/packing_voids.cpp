@@ -9,7 +9,7 @@
 
 namespace pavetwin::dem {
 
-double VoidCells::total_air_void() const {
+double VoidVolumes::total_air_void() const {
   double s = 0.0, r = 0.0;
   for (std::size_t c = 0; c < solid_m3.size(); ++c) {
     s += solid_m3[c];
@@ -57,10 +57,20 @@ VoidCells void_cells(const Particles& p, const VoidGrid& g) {
       }
     }
   }
+  // Highest solid voxel of each column (-1: none), for the below-surface measure.
+  std::vector<long> top(static_cast<std::size_t>(vx * vy), -1);
+  for (long k = 0; k < vz; ++k) {
+    const std::uint8_t* layer = solid.data() + k * vy * vx;
+    for (long c = 0; c < vx * vy; ++c) {
+      if (layer[c]) top[static_cast<std::size_t>(c)] = k;
+    }
+  }
   VoidCells out;
   const std::size_t cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(g.nz);
-  out.solid_m3.assign(cells, 0.0);
-  out.region_m3.assign(cells, 0.0);
+  for (VoidVolumes* v : {static_cast<VoidVolumes*>(&out), &out.below_surface}) {
+    v->solid_m3.assign(cells, 0.0);
+    v->region_m3.assign(cells, 0.0);
+  }
   const double voxel_volume = hx * hy * hz;
   const double rc2 = g.cylinder_radius_m * g.cylinder_radius_m;
   for (long k = 0; k < vz; ++k) {
@@ -75,8 +85,13 @@ VoidCells void_cells(const Particles& p, const VoidGrid& g) {
         }
         const auto ci = std::min<long>(g.nx - 1, i * g.nx / vx);
         const std::size_t cell = static_cast<std::size_t>((ck * g.ny + cj) * g.nx + ci);
+        const bool is_solid = solid[static_cast<std::size_t>((k * vy + j) * vx + i)] != 0;
         out.region_m3[cell] += voxel_volume;
-        if (solid[static_cast<std::size_t>((k * vy + j) * vx + i)]) out.solid_m3[cell] += voxel_volume;
+        if (is_solid) out.solid_m3[cell] += voxel_volume;
+        if (k <= top[static_cast<std::size_t>(j * vx + i)]) {
+          out.below_surface.region_m3[cell] += voxel_volume;
+          if (is_solid) out.below_surface.solid_m3[cell] += voxel_volume;
+        }
       }
     }
   }

@@ -2,6 +2,12 @@
 // a voxel is solid when its centre lies in any sphere, so overlapping coats (and a clump's
 // overlapping spheres) count once. The error is of the order of the voxel over the sphere radius;
 // compare/ checks it against the exact sphere-slab volumes. Used per gyration and per roller pass.
+//
+// Besides the whole box, each cell is also measured below the packing's surface: in every vertical
+// column of voxels only those at or below the column's highest solid voxel count (the packing under
+// its own top surface, as a profilometer or a core's height sees it). A box fixed before compaction
+// holds air above the sunk surface afterwards, which the whole-box figure counts as void; the
+// below-surface one leaves it out (and the open texture down to the first grain with it).
 #pragma once
 
 #include <cstddef>
@@ -22,13 +28,19 @@ struct VoidGrid {
   double cylinder_x_m = 0.0, cylinder_y_m = 0.0;
 };
 
-struct VoidCells {
+struct VoidVolumes {
   std::vector<double> solid_m3;   // per cell, index (k * ny + j) * nx + i
   std::vector<double> region_m3;  // volume of the region in the cell
+  // 0 where the cell holds none of the region (see `measured`).
   double air_void(std::size_t cell) const {
     return region_m3[cell] > 0.0 ? 1.0 - solid_m3[cell] / region_m3[cell] : 0.0;
   }
+  bool measured(std::size_t cell) const { return region_m3[cell] > 0.0; }
   double total_air_void() const;
+};
+
+struct VoidCells : VoidVolumes {
+  VoidVolumes below_surface;  // the same cells, counting only voxels under each column's top solid voxel
 };
 
 // Solid and region volume per cell. Memory: one byte per voxel of the box.

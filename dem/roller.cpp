@@ -12,6 +12,11 @@
 
 namespace pavetwin::dem {
 namespace dims = units::dims;
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A percentage for the tables; empty where not measured.
+std::string percent_or_empty(double fraction) { return std::isnan(fraction) ? std::string() : fmt::format("{:.3f}", 100.0 * fraction); }
+}  // namespace
 
 RollerSpec read_roller(const config::Section& s, const std::vector<Wall>& walls, double rate_scale,
                        const Vec3& gravity) {
@@ -75,7 +80,11 @@ PassRow RollerRecorder::measure(Engine& e, int pass, int direction, double tempe
   g.voxel_m = spec_.voxel_m;
   const VoidCells cells = void_cells(e.bed(), g);
   row.air_void = cells.total_air_void();
-  for (std::size_t c = 0; c < cells.solid_m3.size(); ++c) row.cell_air_void.push_back(cells.air_void(c));
+  row.air_void_below_surface = cells.below_surface.total_air_void();
+  for (std::size_t c = 0; c < cells.solid_m3.size(); ++c) {
+    row.cell_air_void.push_back(cells.air_void(c));
+    row.cell_air_void_below_surface.push_back(cells.below_surface.measured(c) ? cells.below_surface.air_void(c) : kNaN);
+  }
   return row;
 }
 
@@ -154,19 +163,20 @@ void RollerRecorder::write_tables() const {
   if (!writes_) return;
   std::string passes = comment_ +
                        "pass,direction,temperature [C],mean_drum_contact_force [N],steady_drum_contact_force [N],drum_load [N],drum_centre_z [mm],"
-                       "tracked_x [mm],tracked_y [mm],tracked_z [mm],air_void [%]\n";
-  std::string cells = comment_ + "pass,slice,z_bottom [mm],z_top [mm],sector,air_void [%]\n";
+                       "tracked_x [mm],tracked_y [mm],tracked_z [mm],air_void [%],air_void_below_surface [%]\n";
+  std::string cells = comment_ + "pass,slice,z_bottom [mm],z_top [mm],sector,air_void [%],air_void_below_surface [%]\n";
   const double dz = (spec_.mat_max.z() - spec_.mat_min.z()) / spec_.slices;
   for (const PassRow& r : rows_) {
-    passes += fmt::format("{},{},{},{:.2f},{:.2f},{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f}\n", r.pass, r.direction,
+    passes += fmt::format("{},{},{},{:.2f},{:.2f},{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n", r.pass, r.direction,
                           r.temperature_K > 0 ? fmt::format("{:.1f}", r.temperature_K - 273.15) : std::string(),
                           r.mean_contact_force_N, r.steady_contact_force_N, r.pass > 0 ? spec_.load_N : 0.0, r.drum_height_m * 1e3, r.tracked.x() * 1e3,
-                          r.tracked.y() * 1e3, r.tracked.z() * 1e3, 100.0 * r.air_void);
+                          r.tracked.y() * 1e3, r.tracked.z() * 1e3, 100.0 * r.air_void, percent_or_empty(r.air_void_below_surface));
     for (int k = 0; k < spec_.slices; ++k) {
       for (std::size_t j = 0; j < spec_.sectors.size(); ++j) {
-        cells += fmt::format("{},{},{:.2f},{:.2f},{},{:.3f}\n", r.pass, k + 1, (spec_.mat_min.z() + k * dz) * 1e3,
-                             (spec_.mat_min.z() + (k + 1) * dz) * 1e3, spec_.sectors[j],
-                             100.0 * r.cell_air_void[static_cast<std::size_t>(k) * spec_.sectors.size() + j]);
+        const std::size_t c = static_cast<std::size_t>(k) * spec_.sectors.size() + j;
+        cells += fmt::format("{},{},{:.2f},{:.2f},{},{:.3f},{}\n", r.pass, k + 1, (spec_.mat_min.z() + k * dz) * 1e3,
+                             (spec_.mat_min.z() + (k + 1) * dz) * 1e3, spec_.sectors[j], 100.0 * r.cell_air_void[c],
+                             percent_or_empty(r.cell_air_void_below_surface[c]));
       }
     }
   }
@@ -187,6 +197,11 @@ std::string RollerRecorder::save() const {
     w.put(r.tracked);
     w.put(r.cell_air_void);
   }
+  // Appended after the rows so that a checkpoint written before the below-surface measure still reads.
+  for (const PassRow& r : rows_) {
+    w.put(r.air_void_below_surface);
+    w.put(r.cell_air_void_below_surface);
+  }
   return w.bytes();
 }
 
@@ -204,6 +219,16 @@ void RollerRecorder::restore(std::string_view bytes) {
     }
     row.tracked = r.get<Vec3>();
     r.get(row.cell_air_void);
+  }
+  const bool below_surface_saved = !r.done();
+  for (PassRow& row : rows_) {
+    if (below_surface_saved) {
+      row.air_void_below_surface = r.get<double>();
+      r.get(row.cell_air_void_below_surface);
+    } else {
+      row.air_void_below_surface = kNaN;
+      row.cell_air_void_below_surface.assign(row.cell_air_void.size(), kNaN);
+    }
   }
 }
 

@@ -5,7 +5,8 @@
 //
 // Before the first pass and after each one the recorder measures the air void of every cell of the
 // mat: slices (9 of 10 mm) by sectors across the width (LL, CL, CR, RR), by voxel union
-// (dem/packing_voids.h); the drum's vertical contact force averaged over the pass against its load;
+// (dem/packing_voids.h), over the whole fixed box and below the mat's surface (the box fixed before
+// rolling holds air above the sunk surface afterwards); the drum's vertical contact force averaged over the pass against its load;
 // and the position of the tracked particle (the one nearest a given point at the start, Table 6).
 #pragma once
 
@@ -51,9 +52,13 @@ struct PassRow {
   double steady_contact_force_N = 0.0;  // ... over its middle half (no entry or exit transient)
   double drum_height_m = 0.0;        // drum centre at the end
   Vec3 tracked = Vec3::Zero();       // tracked particle's centre
-  double air_void = 0.0;             // whole measured mat
+  double air_void = 0.0;             // whole measured mat (the fixed box)
   double temperature_K = 0.0;
   std::vector<double> cell_air_void; // slice-major: slice k (bottom up), sector j -> k * sectors + j
+  // The same below the mat's surface (packing_voids.h); NaN where not measured: a cell wholly above
+  // the surface, or a row restored from a checkpoint written before this measure existed.
+  double air_void_below_surface = 0.0;
+  std::vector<double> cell_air_void_below_surface;
 };
 
 class RollerRecorder {

@@ -1,6 +1,7 @@
 // VTK XML PolyData snapshots and the .pvd collection.
 #include "dem/vtk_output.h"
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include <vtkCellData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include "common/atomic_file.h"
@@ -119,6 +121,32 @@ void write_particles_vtp(const std::filesystem::path& file, const Particles& p, 
   });
 }
 
+
+Particles read_particles_vtp(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  if (!std::filesystem::exists(file)) throw InputError(fmt::format("{}: no such snapshot", name));
+  vtkNew<vtkXMLPolyDataReader> r;
+  if (!r->CanReadFile(name.c_str())) throw InputError(fmt::format("{}: not a VTK XML PolyData file (.vtp)", name));
+  r->SetFileName(name.c_str());
+  r->Update();
+  vtkPolyData* poly = r->GetOutput();
+  vtkDataArray* radius = poly ? poly->GetPointData()->GetArray("radius_m") : nullptr;
+  if (!poly || !poly->GetPoints() || !radius || radius->GetNumberOfComponents() != 1 || radius->GetNumberOfTuples() != poly->GetNumberOfPoints()) {
+    throw InputError(fmt::format("{}: no point array 'radius_m' with one value per point (a particles snapshot of `pavetwin simulate`)", name));
+  }
+  Particles p;
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+    double c[3];
+    poly->GetPoint(i, c);
+    const double rad = radius->GetTuple1(i);
+    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]) || !(rad > 0.0) || !std::isfinite(rad)) {
+      throw InputError(fmt::format("{}: point {} has centre ({}, {}, {}) and radius {}: centres must be finite and radii positive", name, i, c[0],
+                                   c[1], c[2], rad));
+    }
+    p.add(Vec3(c[0], c[1], c[2]), rad, 1.0, 0);
+  }
+  return p;
+}
 
 void PvdSeries::add(double time_s, const std::filesystem::path& snapshot) {
   entries_.emplace_back(time_s, snapshot.filename().string());

@@ -18,6 +18,11 @@ void write_particles_vtp(const std::filesystem::path& file, const System& s, boo
 void write_particles_vtp(const std::filesystem::path& file, const Particles& p,
                          const std::vector<std::array<std::uint32_t, 2>>* pairs = nullptr);
 
+// The spheres of a snapshot written by write_particles_vtp (centres and `radius_m`; the other arrays
+// are not read), for measuring a packing after the run. Throws InputError naming the file and what is
+// missing.
+Particles read_particles_vtp(const std::filesystem::path& file);
+
 // A time series of files for ParaView (.pvd), rewritten atomically after each snapshot.
 class PvdSeries {
  public:

@@ -42,7 +42,7 @@ TEST_CASE("cli: --version and --help", "[cli]") {
 
 TEST_CASE("cli: every subcommand has --help", "[cli]") {
   for (const char* sub : {"segment", "grains", "reconstruct", "generate", "simulate", "compare", "report", "run", "phantom",
-                          "tables", "fit-burgers"}) {
+                          "tables", "fit-burgers", "voids"}) {
     const auto r = run(std::string(sub) + " --help");
     INFO(sub << ": " << r.output);
     CHECK(r.code == 0);
@@ -429,4 +429,36 @@ TEST_CASE("cli: grains without a voxel size counts voxels, states its seed depth
   std::ifstream f(dir / "gb" / "grains.json");
   const std::string js((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   CHECK_THAT(js, Contains("\"grains\": 2") && Contains("binary mask"));
+}
+
+TEST_CASE("cli: voids measures a snapshot in a box, whole and below its surface, and names bad input", "[cli]") {
+  // Two layers of a simple cubic lattice of 5 mm spheres (4 x 4 each) in a box 30 mm high: 65.09 %
+  // air in the box (1 - pi / 9), 27.27 % below the lattice's surface (1 - 8 / 11; see test_compaction).
+  const std::string dir = "/tmp/pavetwin_test_cli_voids";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir + "/lattice.csv");
+    f << "id,x [mm],y [mm],z [mm],radius [mm]\n";
+    for (int k = 0, n = 0; k < 2; ++k) {
+      for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < 4; ++i) f << n++ << "," << -15 + 10 * i << "," << -15 + 10 * j << "," << 5 + 10 * k << ",5\n";
+      }
+    }
+  }
+  const std::string box = " --min \"-20 mm, -20 mm, 0 mm\" --max \"20 mm, 20 mm, 30 mm\" --voxel \"0.125 mm\"";
+  const auto r = run("-q voids " + dir + "/lattice.csv" + box + " --slices 3 --sectors left,right --out " + dir + "/cells.csv");
+  INFO(r.output);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.output, Contains("65.09"));
+  CHECK_THAT(r.output, Contains("27.2"));
+  std::ifstream cells(dir + "/cells.csv");
+  const std::string table((std::istreambuf_iterator<char>(cells)), std::istreambuf_iterator<char>());
+  CHECK_THAT(table, Contains("3,20.00,30.00,right,100.000,\n"));  // above the lattice: no region below the surface
+  const auto two = run("-q voids " + dir + "/lattice.csv --min \"0 mm, 0 mm\" --max \"1 mm, 1 mm, 1 mm\"");
+  CHECK(two.code == 1);
+  CHECK_THAT(two.output, Contains("--min"));
+  std::ofstream(dir + "/no_radius.csv") << "x [m],y [m],z [m]\n0,0,0\n";
+  const auto bad = run("-q voids " + dir + "/no_radius.csv" + box);
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Contains("radius"));
 }

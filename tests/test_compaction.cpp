@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <utility>
 
 #include <catch2/catch.hpp>
 
@@ -17,10 +19,13 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "common/paper_tables.h"
+#include "dem/binary_io.h"
 #include "dem/packing_voids.h"
+#include "dem/roller.h"
 #include "dem/sample_sizes.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
+#include "dem/vtk_output.h"
 #include "dem/walls.h"
 
 using namespace pavetwin;
@@ -129,6 +134,52 @@ TEST_CASE("voids: voxel union of spheres converges to the exact volume, overlaps
   CHECK(halves.solid_m3[0] == Approx(exact / 2).epsilon(3e-3));
   CHECK(halves.region_m3[0] == Approx(std::numbers::pi * 4e-4 * 0.02).epsilon(3e-3));
   CHECK_THROWS_AS(void_cells(p, VoidGrid{Vec3::Zero(), Vec3::Zero()}), InputError);
+}
+
+TEST_CASE("voids: below the surface, a simple cubic lattice gives the analytic 1 - 4n / (6n - 1)", "[compaction]") {
+  // n layers of a simple cubic lattice of spheres of radius r on the floor, in a box 1.5 times as
+  // high: each column of the region below the surface ends on the top sphere's cap, so per lattice
+  // cell the region is pi r^2 (2n - 1) r + (2/3) pi r^3 (the cap) and the solid n (4/3) pi r^3;
+  // the corners of a cell, under no sphere, hold no region at all. Whole box: 1 - n (4/3) pi r^3 / (4 r^2 3 n r).
+  const double r = 5e-3;
+  const int n = 2;
+  Particles p;
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < 4; ++j) {
+      for (int i = 0; i < 4; ++i) p.add(Vec3((2 * i - 3) * r, (2 * j - 3) * r, (2 * k + 1) * r), r, 2650.0, 0);
+    }
+  }
+  VoidGrid g;
+  g.min = Vec3(-8 * r / 2, -8 * r / 2, 0.0);
+  g.max = Vec3(8 * r / 2, 8 * r / 2, 3.0 * n * r);
+  g.nz = 3;
+  const double below = 1.0 - 4.0 * n / (6.0 * n - 1.0), whole = 1.0 - std::numbers::pi / 9.0;
+  for (const auto& [voxel, tolerance] : {std::pair{0.05 * r, 5e-3}, std::pair{0.025 * r, 1.5e-3}}) {
+    g.voxel_m = voxel;
+    const VoidCells c = void_cells(p, g);
+    INFO("voxel " << voxel);
+    CHECK(c.below_surface.total_air_void() == Approx(below).margin(tolerance));
+    CHECK(c.total_air_void() == Approx(whole).margin(tolerance));
+    // The top slice lies above the lattice: in the box it is all air, below the surface it is empty.
+    CHECK(c.air_void(2) == Approx(1.0));
+    CHECK_FALSE(c.below_surface.measured(2));
+    CHECK(c.below_surface.air_void(2) == 0.0);
+  }
+}
+
+TEST_CASE("voids: a snapshot's spheres read back from its .vtp, and a file that is not one is named", "[compaction]") {
+  const auto dir = fresh_dir("voids_vtp");
+  Particles p;
+  p.add(Vec3(0.01, -0.02, 0.03), 0.004, 2650.0, 0);
+  p.add(Vec3(-0.01, 0.02, 0.05), 0.002, 2650.0, 0);
+  write_particles_vtp(dir / "s.vtp", p);
+  const Particles back = read_particles_vtp(dir / "s.vtp");
+  REQUIRE(back.size() == 2);
+  CHECK((back.x[1] - p.x[1]).norm() == 0.0);
+  CHECK(back.radius[0] == p.radius[0]);
+  std::ofstream(dir / "bad.vtp") << "not xml";
+  CHECK_THROWS_WITH(read_particles_vtp(dir / "bad.vtp"), Catch::Contains("bad.vtp"));
+  CHECK_THROWS_WITH(read_particles_vtp(dir / "none.vtp"), Catch::Contains("no such snapshot"));
 }
 
 TEST_CASE("sample: a fraction of Table 5 and a fines cut-off keep the coated volume", "[compaction]") {
@@ -260,6 +311,40 @@ TEST_CASE("roller: the drum carries its load, the rolled sectors densify most an
   // The tracked particle (nearest the given point at the start) goes down.
   CHECK(s.passes[1].tracked.z() < s.passes[0].tracked.z() - 1e-3);
   CHECK(s.passes[2].tracked.z() <= s.passes[1].tracked.z() + 1e-4);
-  CHECK(CsvTable::load(dir / "sector_voids.csv").rows() == 3 * 9 * 4);
-  CHECK(CsvTable::load(dir / "passes.csv").rows() == 3);
+  // Below the mat's surface: the air above the sunk surface left out, so less void than the fixed box.
+  for (const PassRow& r : s.passes) CHECK(r.air_void_below_surface < r.air_void);
+  CHECK(s.passes[2].air_void_below_surface < s.passes[0].air_void_below_surface);
+  const CsvTable cells = CsvTable::load(dir / "sector_voids.csv");
+  CHECK(cells.rows() == 3 * 9 * 4);
+  CHECK(cells.has_column("air_void_below_surface"));
+  const CsvTable passes = CsvTable::load(dir / "passes.csv");
+  REQUIRE(passes.rows() == 3);
+  CHECK(passes.number(2, "air_void_below_surface", units::dims::none) == Approx(s.passes[2].air_void_below_surface).margin(1e-5));
+}
+
+TEST_CASE("roller: a checkpoint written before the below-surface measure restores, that measure left empty", "[compaction]") {
+  // The recorder's bytes as they were: tracked id, direction, four sums, then per row its pass,
+  // direction, five numbers, the tracked centre and the cell voids; nothing after the rows.
+  BinaryWriter w;
+  w.put<std::int64_t>(7);
+  w.put(1);
+  for (const double v : {1.0, 2.0, 3.0, 4.0}) w.put(v);
+  w.put<std::uint64_t>(1);
+  w.put(0);
+  w.put(0);
+  for (const double v : {0.0, 0.0, 0.7, 0.4, 423.15}) w.put(v);
+  w.put(Vec3(0.0, 0.0, 0.08));
+  w.put(std::vector<double>(36, 0.4));
+  const auto dir = fresh_dir("roller_old_checkpoint");
+  RollerRecorder old(RollerSpec{}, dir, "", false);
+  old.restore(w.bytes());
+  REQUIRE(old.rows().size() == 1);
+  CHECK(old.rows()[0].air_void == 0.4);
+  CHECK(std::isnan(old.rows()[0].air_void_below_surface));
+  CHECK(old.rows()[0].cell_air_void_below_surface.size() == 36);
+  // And today's bytes round-trip the measure.
+  RollerRecorder again(RollerSpec{}, dir, "", false);
+  again.restore(old.save());
+  CHECK(std::isnan(again.rows()[0].air_void_below_surface));
+  CHECK(again.save() == old.save());
 }
