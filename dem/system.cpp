@@ -142,39 +142,48 @@ void System::step() {
     evaluate_loads(time_s_, load_force_then_, load_torque_then_);
     evaluate_loads(time_s_ + dt, load_force_now_, load_torque_now_);
   }
-  // A half kick of a free sphere by its forces and its load's (`load_force`, `load_torque`: the loads' values).
-  auto half_kick = [&](std::size_t i, const Vec3* load_force, const Vec3* load_torque) {
-    Vec3 f = p.force[i], tq = p.torque[i];
-    if (has_loads && p.load[i] >= 0) {
-      f += load_force[p.load[i]];
-      tq += load_torque[p.load[i]];
-    }
-    p.v[i] += half * p.inv_mass[i] * f;
-    p.omega[i] += half * p.inv_inertia[i] * tq;
-  };
-  // Half kick, drift (a clump's member: placed at its body's new pose) and the neighbour-list check in
-  // one pass over each thread's own particles. Only the own particles move: ghosts are refreshed from
-  // their owners (dem/halo.h), and a clump's members are own particles of the rank of its centre.
+  // Half kick (by its forces and its load's at the step's start), drift (a clump's member: placed at
+  // its body's new pose) and the neighbour-list check in one pass over each thread's own particles.
+  // Only the own particles move: ghosts are refreshed from their owners (dem/halo.h), and a clump's
+  // members are own particles of the rank of its centre. The arrays are read through local pointers
+  // and the constants copied: through the captured references the compiler reloaded them at every
+  // sphere (a store might have changed them).
   auto own_begin = [this](std::size_t t) { return std::max(part_[t], own_begin_); };
   auto own_end = [this](std::size_t t) { return std::min(part_[t + 1], own_end_); };
-  auto kick_drift = [&](std::size_t t, bool& rebuild_needed, bool& blown_up) {
-    for (std::size_t i = own_begin(t); i < own_end(t); ++i) {
-      if (!has_clumps || p.clump[i] < 0) {
-        half_kick(i, load_force_then_.data(), load_torque_then_.data());
-        p.x[i] += dt * p.v[i];
+  auto kick_drift = [&, half, dt, limit2](std::size_t t) {
+    Vec3* x = p.x.data();
+    Vec3* v = p.v.data();
+    Vec3* omega = p.omega.data();
+    const Vec3* force = p.force.data();
+    const Vec3* torque = p.torque.data();
+    const double* inv_mass = p.inv_mass.data();
+    const double* inv_inertia = p.inv_inertia.data();
+    const Vec3* reference = x_ref.data();
+    const std::int32_t* clump = has_clumps ? p.clump.data() : nullptr;
+    const std::int32_t* load = has_loads ? p.load.data() : nullptr;
+    const Vec3* load_force = load_force_then_.data();
+    const Vec3* load_torque = load_torque_then_.data();
+    bool far = false, blown = false;
+    for (std::size_t i = own_begin(t), end = own_end(t); i < end; ++i) {
+      if (clump == nullptr || clump[i] < 0) {
+        Vec3 f = force[i], tq = torque[i];
+        if (load != nullptr && load[i] >= 0) {
+          f += load_force[load[i]];
+          tq += load_torque[load[i]];
+        }
+        v[i] += half * inv_mass[i] * f;
+        omega[i] += half * inv_inertia[i] * tq;
+        x[i] += dt * v[i];
       } else {
         place_member(i);
       }
-      const double d2 = (p.x[i] - x_ref[i]).squaredNorm();
-      rebuild_needed = rebuild_needed || d2 > limit2;
-      blown_up = blown_up || !std::isfinite(d2);
+      const double d2 = (x[i] - reference[i]).squaredNorm();
+      far = far || d2 > limit2;
+      blown = blown || !std::isfinite(d2);
     }
-    };
-  unsigned moved = over_ranges(part_, [&](std::size_t t) {
-    bool far = false, blown = false;
-    kick_drift(t, far, blown);
     return (far ? 1u : 0u) | (blown ? 2u : 0u);
-  });
+  };
+  unsigned moved = over_ranges(part_, kick_drift);
   lap(times_.integrate_s);
   // Under a domain decomposition every rank learns of a rebuild or a blow-up anywhere.
   if (halo_ != nullptr) {
@@ -206,37 +215,30 @@ void System::step() {
     lap(times_.rebuild_s);
   }
   force_time_s_ = time_s_ + dt;
-  compute_forces();  // times its own phases
-  clock_s = omp_get_wtime();
-  if (has_loads && options_.track_energy) {
-    // The loads' work over the step: the trapezoid of their values on the displacement (v at the half step).
-    for (std::size_t i = own_begin_; i < own_end_; ++i) {
-      const std::int32_t k = p.load[i];
-      if (k < 0 || (has_clumps && p.clump[i] >= 0)) continue;
-      energy_.external_work += 0.5 * dt * ((load_force_then_[k] + load_force_now_[k]).dot(p.v[i]) +
-                                           (load_torque_then_[k] + load_torque_now_[k]).dot(p.omega[i]));
-    }
+  {
+    // compute_forces times its own phases and gives the free spheres their second half kick.
+    struct KickWhileHere {
+      double& half_dt_s;
+      ~KickWhileHere() { half_dt_s = 0.0; }
+    } kick{fused_half_dt_s_ = half};
+    compute_forces();
   }
-  // The bodies' second half kick (their orientation stays), then the spheres': a member takes its
-  // body's new velocity.
-  over_items(clumps_.size(), [&](std::size_t c) {
-    clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
-    clumps_.L[c] += half * clumps_.torque[c];
-    body_spin_[c] = clumps_.omega(c, body_rot_[c]);
-  });
-  auto kick = [&](std::size_t t) {
-    for (std::size_t i = own_begin(t); i < own_end(t); ++i) {
-      if (!has_clumps || p.clump[i] < 0) {
-        half_kick(i, load_force_now_.data(), load_torque_now_.data());
-      } else {
-        place_member(i);
+  clock_s = omp_get_wtime();
+  // The bodies' second half kick (their orientation stays), then their members take the body's new
+  // velocity.
+  if (has_clumps) {
+    over_items(clumps_.size(), [&](std::size_t c) {
+      clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
+      clumps_.L[c] += half * clumps_.torque[c];
+      body_spin_[c] = clumps_.omega(c, body_rot_[c]);
+    });
+    over_ranges(part_, [&](std::size_t t) {
+      for (std::size_t i = own_begin(t); i < own_end(t); ++i) {
+        if (p.clump[i] >= 0) place_member(i);
       }
-    }
-  };
-  over_ranges(part_, [&](std::size_t t) {
-    kick(t);
-    return 0u;
-  });
+      return 0u;
+    });
+  }
   time_s_ += dt;
   ++step_;
   lap(times_.integrate_s);
