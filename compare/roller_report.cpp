@@ -77,6 +77,10 @@ bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, co
   const CsvTable cells = CsvTable::load(cells_file);
   std::map<long, std::map<double, std::vector<double>>> by_slice;  // pass -> slice middle [m] -> voids
   std::map<long, std::map<std::string, std::vector<double>>> by_sector;
+  // The sectors under the drum, below the mat's surface (runs that wrote both columns): the paper's
+  // Fig. 16 (its compacted sectors) and its 27.9 %.
+  const bool rolled = cells.has_column("under_drum") && cells.has_column("air_void_below_surface");
+  std::map<long, std::map<double, std::vector<double>>> rolled_by_slice;
   std::vector<std::string> sector_order;
   double base = 0.0, top = 0.0;
   for (std::size_t i = 0; i < cells.rows(); ++i) {
@@ -89,6 +93,9 @@ bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, co
     const std::string sector = cells.text(i, "sector");
     const double v = 100.0 * cells.number(i, "air_void", dims::none);
     by_slice[pass][mid].push_back(v);
+    if (rolled && cells.text(i, "under_drum") == "1" && !cells.text(i, "air_void_below_surface").empty()) {
+      rolled_by_slice[pass][mid].push_back(100.0 * cells.number(i, "air_void_below_surface", dims::none));
+    }
     by_sector[pass][sector].push_back(v);
     if (std::find(sector_order.begin(), sector_order.end(), sector) == sector_order.end()) sector_order.push_back(sector);
   }
@@ -112,6 +119,23 @@ bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, co
                             colours[static_cast<std::size_t>(pass) % std::size(colours)], pass == 0});
   }
   report.chart(depth);
+  if (!rolled_by_slice.empty()) {
+    Chart under{"Under the drum, below the mat's surface: air void over the height (the mean of the sectors the drum covers), per pass; "
+                "the paper's compacted field mat: 27.9 %",
+                "height [-]", "air void [%]", {}, false, true};
+    for (const auto& [pass, slices] : rolled_by_slice) {
+      std::vector<double> z, v;
+      for (const auto& [mid, voids] : slices) {
+        z.push_back((mid - base) / std::max(top - base, 1e-12));
+        v.push_back(mean(voids));
+      }
+      under.series.push_back({pass == 0 ? std::string("before rolling") : fmt::format("after pass {}", pass), z, v,
+                              colours[static_cast<std::size_t>(pass) % std::size(colours)], pass == 0});
+    }
+    report.chart(under);
+    report.paragraph("Below the surface each voxel column counts up to its highest grain, so the slices the surface cuts read low "
+                     "(their top voxels are solid by construction): compare the bulk slices with the paper's 27.9 %.");
+  }
   std::vector<std::string> header{"pass"};
   for (const auto& s : sector_order) header.push_back(s);
   std::vector<std::vector<std::string>> sector_rows;

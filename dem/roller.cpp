@@ -51,6 +51,13 @@ RollerSpec read_roller(const config::Section& s, const std::vector<Wall>& walls,
     r.sectors = s.string_list("sectors");
     if (r.sectors.empty()) s.fail("sectors", "needs at least one sector name");
   }
+  const Wall& drum = walls[r.drum];
+  const double width = (r.mat_max.y() - r.mat_min.y()) / static_cast<double>(r.sectors.size());
+  for (std::size_t j = 0; j < r.sectors.size(); ++j) {
+    const double lo = r.mat_min.y() + static_cast<double>(j) * width, hi = lo + width;
+    const double covered = std::min(hi, drum.point.y() + drum.half_length_m) - std::max(lo, drum.point.y() - drum.half_length_m);
+    r.under_drum.push_back(covered >= 0.5 * width);
+  }
   r.voxel_m = s.quantity_or("voxel", dims::length, "1 mm", config::Range::positive());
   if (s.has("track")) {
     const auto t = s.quantity_list("track", dims::length);
@@ -164,7 +171,7 @@ void RollerRecorder::write_tables() const {
   std::string passes = comment_ +
                        "pass,direction,temperature [C],mean_drum_contact_force [N],steady_drum_contact_force [N],drum_load [N],drum_centre_z [mm],"
                        "tracked_x [mm],tracked_y [mm],tracked_z [mm],air_void [%],air_void_below_surface [%]\n";
-  std::string cells = comment_ + "pass,slice,z_bottom [mm],z_top [mm],sector,air_void [%],air_void_below_surface [%]\n";
+  std::string cells = comment_ + "pass,slice,z_bottom [mm],z_top [mm],sector,under_drum,air_void [%],air_void_below_surface [%]\n";
   const double dz = (spec_.mat_max.z() - spec_.mat_min.z()) / spec_.slices;
   for (const PassRow& r : rows_) {
     passes += fmt::format("{},{},{},{:.2f},{:.2f},{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n", r.pass, r.direction,
@@ -174,8 +181,8 @@ void RollerRecorder::write_tables() const {
     for (int k = 0; k < spec_.slices; ++k) {
       for (std::size_t j = 0; j < spec_.sectors.size(); ++j) {
         const std::size_t c = static_cast<std::size_t>(k) * spec_.sectors.size() + j;
-        cells += fmt::format("{},{},{:.2f},{:.2f},{},{:.3f},{}\n", r.pass, k + 1, (spec_.mat_min.z() + k * dz) * 1e3,
-                             (spec_.mat_min.z() + (k + 1) * dz) * 1e3, spec_.sectors[j], 100.0 * r.cell_air_void[c],
+        cells += fmt::format("{},{},{:.2f},{:.2f},{},{},{:.3f},{}\n", r.pass, k + 1, (spec_.mat_min.z() + k * dz) * 1e3,
+                             (spec_.mat_min.z() + (k + 1) * dz) * 1e3, spec_.sectors[j], j < spec_.under_drum.size() && spec_.under_drum[j] ? 1 : 0, 100.0 * r.cell_air_void[c],
                              percent_or_empty(r.cell_air_void_below_surface[c]));
       }
     }

@@ -34,6 +34,9 @@ struct RollerSpec {
   Vec3 mat_min = Vec3::Zero(), mat_max = Vec3::Zero();  // the mat box (measure region)
   int slices = 9;
   std::vector<std::string> sectors{"LL", "CL", "CR", "RR"};  // across y, from -y to +y
+  // Per sector: whether the drum covers at least half its width (the drum rolls along x, so this
+  // holds for the whole run; the paper's CL and CR).
+  std::vector<bool> under_drum;
   double voxel_m = 1e-3;
   std::optional<Vec3> track_point;
   Vec3 up = Vec3::UnitZ();

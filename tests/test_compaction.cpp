@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numbers>
 #include <utility>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -317,6 +318,11 @@ TEST_CASE("roller: the drum carries its load, the rolled sectors densify most an
   const CsvTable cells = CsvTable::load(dir / "sector_voids.csv");
   CHECK(cells.rows() == 3 * 9 * 4);
   CHECK(cells.has_column("air_void_below_surface"));
+  // The 60 mm drum covers the middle two of the four 30 mm sectors.
+  CHECK(sc.roller->under_drum == std::vector<bool>{false, true, true, false});
+  CHECK(cells.text(0, "sector") == "LL");
+  CHECK(cells.text(0, "under_drum") == "0");
+  CHECK(cells.text(1, "under_drum") == "1");
   const CsvTable passes = CsvTable::load(dir / "passes.csv");
   REQUIRE(passes.rows() == 3);
   CHECK(passes.number(2, "air_void_below_surface", units::dims::none) == Approx(s.passes[2].air_void_below_surface).margin(1e-5));
