@@ -108,30 +108,26 @@ bool add_roller_section(HtmlReport& report, const std::filesystem::path& sim, co
   Chart depth{fmt::format("Air void over the mat's height (0: the base, 1: {:.0f} mm up; the mean of its sectors), per pass{}", top * 1e3,
                            lab != nullptr ? ", and the lab scan over its own height" : ""),
               "height [-]", "air void [%]", {}, false, true};
-  if (lab != nullptr) depth.series.push_back(*lab);
-  for (const auto& [pass, slices] : by_slice) {
-    std::vector<double> z, v;
-    for (const auto& [mid, voids] : slices) {
-      z.push_back((mid - base) / std::max(top - base, 1e-12));
-      v.push_back(mean(voids));
-    }
-    depth.series.push_back({pass == 0 ? std::string("before rolling") : fmt::format("after pass {}", pass), z, v,
-                            colours[static_cast<std::size_t>(pass) % std::size(colours)], pass == 0});
-  }
-  report.chart(depth);
-  if (!rolled_by_slice.empty()) {
-    Chart under{"Under the drum, below the mat's surface: air void over the height (the mean of the sectors the drum covers), per pass; "
-                "the paper's compacted field mat: 27.9 %",
-                "height [-]", "air void [%]", {}, false, true};
-    for (const auto& [pass, slices] : rolled_by_slice) {
+  // One series a pass: the mean of each slice's voids over the normalised height.
+  auto add_passes = [&](Chart& chart, const std::map<long, std::map<double, std::vector<double>>>& per_pass) {
+    for (const auto& [pass, slices] : per_pass) {
       std::vector<double> z, v;
       for (const auto& [mid, voids] : slices) {
         z.push_back((mid - base) / std::max(top - base, 1e-12));
         v.push_back(mean(voids));
       }
-      under.series.push_back({pass == 0 ? std::string("before rolling") : fmt::format("after pass {}", pass), z, v,
+      chart.series.push_back({pass == 0 ? std::string("before rolling") : fmt::format("after pass {}", pass), z, v,
                               colours[static_cast<std::size_t>(pass) % std::size(colours)], pass == 0});
     }
+  };
+  if (lab != nullptr) depth.series.push_back(*lab);
+  add_passes(depth, by_slice);
+  report.chart(depth);
+  if (!rolled_by_slice.empty()) {
+    Chart under{"Under the drum, below the mat's surface: air void over the height (the mean of the sectors the drum covers), per pass; "
+                "the paper's compacted field mat: 27.9 %",
+                "height [-]", "air void [%]", {}, false, true};
+    add_passes(under, rolled_by_slice);
     report.chart(under);
     report.paragraph("Below the surface each voxel column counts up to its highest grain, so the slices the surface cuts read low "
                      "(their top voxels are solid by construction): compare the bulk slices with the paper's 27.9 %.");
