@@ -70,7 +70,8 @@ dem::Particles read_snapshot(const std::filesystem::path& file) {
   return p;
 }
 
-std::string percent_or_dash(const dem::VoidVolumes& v, std::size_t c) { return v.measured(c) ? fmt::format("{:.3f}", 100.0 * v.air_void(c)) : "-"; }
+// A fraction as a percentage; `missing` where it is NaN (a cell with no region below the surface).
+std::string percent_or(double fraction, const char* missing) { return std::isnan(fraction) ? missing : fmt::format("{:.3f}", 100.0 * fraction); }
 
 int run_voids(const VoidsOptions& opt) {
   const dem::Particles p = read_snapshot(opt.snapshot);
@@ -95,10 +96,10 @@ int run_voids(const VoidsOptions& opt) {
     for (std::size_t j = 0; j < opt.sectors.size(); ++j) {
       const std::size_t c = static_cast<std::size_t>(k) * opt.sectors.size() + j;
       const double z0 = (g.min.z() + k * dz) * 1e3, z1 = (g.min.z() + (k + 1) * dz) * 1e3;
+      const double below = cells.below_surface.air_void_or_nan(c);
       fmt::print("{:5}  {:6.1f}-{:6.1f}  {:>6}  {:7.3f}   {:>7}\n", k + 1, z0, z1, opt.sectors[j], 100.0 * cells.air_void(c),
-                 percent_or_dash(cells.below_surface, c));
-      csv += fmt::format("{},{:.2f},{:.2f},{},{:.3f},{}\n", k + 1, z0, z1, opt.sectors[j], 100.0 * cells.air_void(c),
-                         cells.below_surface.measured(c) ? fmt::format("{:.3f}", 100.0 * cells.below_surface.air_void(c)) : std::string());
+                 percent_or(below, "-"));
+      csv += fmt::format("{},{:.2f},{:.2f},{},{:.3f},{}\n", k + 1, z0, z1, opt.sectors[j], 100.0 * cells.air_void(c), percent_or(below, ""));
     }
   }
   if (!opt.out.empty()) {

@@ -4,10 +4,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "common/errors.h"
 
 namespace pavetwin::dem {
+
+double VoidVolumes::air_void_or_nan(std::size_t cell) const {
+  return measured(cell) ? air_void(cell) : std::numeric_limits<double>::quiet_NaN();
+}
 
 double VoidVolumes::total_air_void() const {
   double s = 0.0, r = 0.0;

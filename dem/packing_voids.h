@@ -36,6 +36,8 @@ struct VoidVolumes {
     return region_m3[cell] > 0.0 ? 1.0 - solid_m3[cell] / region_m3[cell] : 0.0;
   }
   bool measured(std::size_t cell) const { return region_m3[cell] > 0.0; }
+  // As air_void, but NaN where the cell holds none of the region (for tables that leave it empty).
+  double air_void_or_nan(std::size_t cell) const;
   double total_air_void() const;
 };
 

@@ -90,7 +90,7 @@ PassRow RollerRecorder::measure(Engine& e, int pass, int direction, double tempe
   row.air_void_below_surface = cells.below_surface.total_air_void();
   for (std::size_t c = 0; c < cells.solid_m3.size(); ++c) {
     row.cell_air_void.push_back(cells.air_void(c));
-    row.cell_air_void_below_surface.push_back(cells.below_surface.measured(c) ? cells.below_surface.air_void(c) : kNaN);
+    row.cell_air_void_below_surface.push_back(cells.below_surface.air_void_or_nan(c));
   }
   return row;
 }
