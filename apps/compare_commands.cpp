@@ -374,25 +374,42 @@ int run_scan_report(const ReportArgs& a) {
   return 0;
 }
 
+// The recorded curve of a knob (bench/results/STEM*.csv): the one against unscaled physics when there is
+// one (bench/tradeoff/run_unscaled.sh), else the one over several seeds (its errors are between means,
+// with the packings' spread), else the plain one; empty when none was recorded.
+struct Curve {
+  std::filesystem::path file;
+  bool unscaled = false;
+};
+Curve recorded_curve(const std::filesystem::path& curves, const std::string& stem) {
+  if (std::filesystem::exists(curves / (stem + "_unscaled.csv"))) return {curves / (stem + "_unscaled.csv"), true};
+  Curve c{curves / (stem + ".csv"), false};
+  for (const auto& e : std::filesystem::directory_iterator(curves)) {
+    const std::string n = e.path().filename().string();
+    if (n.starts_with(stem + "_seeds") && n.ends_with(".csv")) c.file = e.path();
+  }
+  if (!std::filesystem::exists(c.file)) c.file.clear();
+  return c;
+}
+
 // What a roller run's speed-ups cost, from the roller's recorded curves (bench/results/tradeoff_roller_*.csv:
-// roller_small's pour and pass 1 against unscaled physics where measured, else against the curve's reference).
+// roller_small against unscaled physics where measured, else against the curve's reference).
 void add_roller_costs(compare::HtmlReport& r, const nlohmann::json& simsum) {
   const auto curves = paper::data_dir() / ".." / "bench" / "results";
   if (!std::filesystem::exists(curves) || !simsum.contains("speedup")) return;
   const auto& sp = simsum["speedup"];
   std::vector<std::vector<std::string>> cost;
-  for (const char* knob : {"stiffness_scale", "density_scale", "time_compression"}) {
+  for (const char* knob : {"stiffness_scale", "density_scale", "time_compression", "fines_mass_scale"}) {
+    if (!sp.contains(knob)) continue;
     const double value = sp[knob].get<double>();
-    const std::string stem = fmt::format("tradeoff_roller_{}", knob);
-    const bool unscaled = std::filesystem::exists(curves / (stem + "_unscaled.csv"));
-    const auto file = curves / (stem + (unscaled ? "_unscaled.csv" : ".csv"));
-    if (!std::filesystem::exists(file)) continue;
+    const auto [file, unscaled] = recorded_curve(curves, fmt::format("tradeoff_roller_{}", knob));
+    if (file.empty()) continue;
     const CsvTable t = CsvTable::load(file);
     const std::string key = fmt::format("speedup.{}", knob);
     std::string found = "not measured at this value";
     for (std::size_t i = 0; i < t.rows(); ++i) {
       if (std::abs(t.number(i, key, dims::none) - value) > 1e-6 * std::abs(value)) continue;
-      found = fmt::format("{:.2f} points of air void after pass 1, {:.2f} mm of drum height", 100 * t.number(i, "error: last pass air void", dims::none),
+      found = fmt::format("{:.2f} points of air void after the curve's last pass, {:.2f} mm of drum height", 100 * t.number(i, "error: last pass air void", dims::none),
                           t.number(i, "error: drum height", dims::length) * 1e3);
       if (t.has_column("spread: last pass air void")) {
         found += fmt::format(" (the packings' spread over seeds: {:.2f} points, {:.2f} mm)", 100 * t.number(i, "spread: last pass air void", dims::none),
@@ -403,8 +420,9 @@ void add_roller_costs(compare::HtmlReport& r, const nlohmann::json& simsum) {
   }
   if (cost.empty()) return;
   r.heading("What the speed-ups cost (measured)");
-  r.paragraph("From bench/results/tradeoff_roller_*.csv: roller_small's pour and first pass, each knob varied alone (the others at "
-              "their bundled values), against a run at the reference value (unscaled where marked).");
+  r.paragraph("From bench/results/tradeoff_roller_*.csv: roller_small's pour and first pass (the time compression and the fines' mass: "
+              "both passes, the fines kept), each knob varied alone (the others at their bundled values), against a run at the reference "
+              "value (unscaled where marked).");
   r.table({"setting", "this run", "reference", "error against the reference"}, cost);
 }
 
@@ -595,17 +613,8 @@ int run_report(const ReportArgs& a) {
     if (simsum.contains("fines_cutoff_m")) knobs.push_back({"particles.table5.fines_cutoff", simsum["fines_cutoff_m"].get<double>(), dims::length});
     double together_mm = 0;  // the errors' sum, at this run's settings
     for (const auto& [knob, value, dim] : knobs) {
-      // The curve against unscaled physics when there is one (bench/tradeoff/run_unscaled.sh), else the one
-      // over several seeds (its errors are between means, with the packings' spread), else the plain one.
-      const std::string stem = fmt::format("tradeoff_{}", knob.substr(knob.find('.') + 1));
-      std::filesystem::path file = curves / (stem + ".csv");
-      for (const auto& e : std::filesystem::directory_iterator(curves)) {
-        const std::string n = e.path().filename().string();
-        if (n.starts_with(stem + "_seeds") && n.ends_with(".csv")) file = e.path();
-      }
-      const bool unscaled = std::filesystem::exists(curves / (stem + "_unscaled.csv"));
-      if (unscaled) file = curves / (stem + "_unscaled.csv");
-      if (!std::filesystem::exists(file)) continue;
+      const auto [file, unscaled] = recorded_curve(curves, fmt::format("tradeoff_{}", knob.substr(knob.find('.') + 1)));
+      if (file.empty()) continue;
       const CsvTable t = CsvTable::load(file);
       std::string found = "not measured at this value";
       for (std::size_t i = 0; i < t.rows(); ++i) {

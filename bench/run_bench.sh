@@ -2,7 +2,8 @@
 # Throughput of pavetwin on 1 and 2 threads (OpenMP), against a reference measured in the same run:
 # - lab, field: the shared settled beds (shared/bench) against LIGGGHTS 3.8 (MPI ranks), same
 #   physics, time step and skin;
-# - evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml) for 5000 steps from a
+# - evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml, the fines' mass at 1:
+#   bench/evcm_start.sh) for 5000 steps from a
 #   checkpoint at t = 0.6 s (bonds formed at 0.5 s, ram seating), against pavetwin's own Hertz-Mindlin
 #   lab bed (LIGGGHTS has no Burgers bonds); the checkpoint is made first (about 2 minutes);
 # - clump: bench/clump_bed.yaml (700 two-sphere clumps and 1200 spheres in the lab mould) for 5000
@@ -19,6 +20,7 @@ cd "$(dirname "$0")/.."
 which="${1:-all}"
 repeats="${2:-3}"
 source bench/rates.sh
+source bench/evcm_start.sh
 
 csv=bench/results/throughput.csv
 [[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q single_thread_share ||
@@ -29,7 +31,7 @@ for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
     field_bed) [[ "$which" == all || "$which" == field ]] || continue ;;
     gyratory_lab_evcm)
       [[ "$which" == all || "$which" == evcm ]] || continue
-      ./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --out "$work/evcm_start" --max-steps 430000 >/dev/null ;;
+      make_evcm_start "$work/evcm_start" ;;
     clump_bed)
       [[ "$which" == all || "$which" == clump ]] || continue
       ./build/apps/pavetwin -q simulate bench/clump_bed.yaml --out "$work/clump_start" --max-steps 36600 >/dev/null ;;
@@ -44,7 +46,7 @@ for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
         if [[ $scene == clump_bed ]]; then
           ps+=("$(SHARES=$shares resumed_rate bench/clump_bed.yaml "$work/clump_start" "$threads")")
         else
-          ps+=("$(SHARES=$shares resumed_rate data/scenes/gyratory_lab.yaml "$work/evcm_start" "$threads")")
+          ps+=("$(SHARES=$shares resumed_rate "$evcm_scene" "$work/evcm_start" "$threads")")
         fi
         rs+=("$(pavetwin_rate lab_bed "$threads")"); reference="pavetwin Hertz-Mindlin lab bed"
       else
@@ -65,7 +67,7 @@ rows = list(csv.DictReader(open("bench/results/throughput.csv")))
 out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin rate", "",
        f"Command: `bash bench/run_bench.sh all {sys.argv[1]}` (alternating runs; best and worst of {sys.argv[1]}). Particle-steps",
        "per second of the time loop. Beds: same physics, time step (5e-6 s) and skin (1 mm) from the shared",
-       "settled beds. EVCM: `data/scenes/gyratory_lab.yaml` (3054 spheres, bonded since 0.5 s, ram seating) for",
+       "settled beds. EVCM: `data/scenes/gyratory_lab.yaml` with the fines' mass at 1 (`bench/evcm_start.sh`; 3054 spheres, bonded since 0.5 s, ram seating) for",
        "5000 steps from its t = 0.6 s checkpoint, against the Hertz-Mindlin lab bed in the same run. Clumps:",
        "`bench/clump_bed.yaml` (700 two-sphere clumps, 1200 spheres) for 5000 steps from its t = 0.3 s checkpoint.",
        "A single scene's rerun (`run_bench.sh clump 3`) replaces its own rows only.", "",

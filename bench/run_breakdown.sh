@@ -14,10 +14,11 @@ binaries=("$@")
 (( ${#binaries[@]} )) || binaries=(build/apps/pavetwin)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --out "$work/evcm_start" --max-steps 430000 >/dev/null
+source bench/evcm_start.sh
+make_evcm_start "$work/evcm_start"
 ./build/apps/pavetwin -q simulate bench/clump_bed.yaml --out "$work/clump_start" --max-steps 36600 >/dev/null
 for scene in evcm clump; do
-  file=$([[ $scene == evcm ]] && echo data/scenes/gyratory_lab.yaml || echo bench/clump_bed.yaml)
+  file=$([[ $scene == evcm ]] && echo "$evcm_scene" || echo bench/clump_bed.yaml)
   for threads in 1 2; do
     for ((i = 0; i < repeats; i++)); do
       for b in "${!binaries[@]}"; do

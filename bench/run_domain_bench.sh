@@ -3,7 +3,8 @@
 # on 2 MPI ranks of 1 thread (bench/domain_bed.cpp), pavetwin on 2 OpenMP threads (`pavetwin simulate`),
 # pavetwin's Domain on 1 rank (the plain System), and LIGGGHTS 3.8 on 2 MPI ranks; the four alternate,
 # REPEATS times each, best and worst kept. Also the exchanges' volume and time per step at 2 ranks.
-# evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml) for 5000 steps from its
+# evcm: the paper-size EVCM gyratory (data/scenes/gyratory_lab.yaml, the fines' mass at 1:
+# bench/evcm_start.sh) for 5000 steps from its
 # t = 0.6 s checkpoint (made first, about 2 minutes; bonds formed, ram seating), the same with
 # `pavetwin simulate --resume` on 2 threads (LIGGGHTS has no Burgers bonds: no LIGGGHTS column).
 # clump_bed: bench/clump_bed.yaml (700 two-sphere clumps, 1200 spheres) for 5000 steps from its
@@ -17,11 +18,12 @@ repeats="${1:-3}"
 driver=build/bench/pavetwin_domain_bench
 [[ -x $driver ]] || { echo "run_domain_bench: build $driver first (see the header)" >&2; exit 1; }
 source bench/rates.sh
+source bench/evcm_start.sh
 domain_line() {  # scene ranks steps -> the driver's key=value line (the OpenMP runs keep the default wait policy)
   OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np "$2" --bind-to none "$driver" "bench/$1.yaml" "$3" 100
 }
 rate_in() { sed -n 's/.*particle_steps_per_s=\([^ ]*\).*/\1/p'; }
-./build/apps/pavetwin -q simulate data/scenes/gyratory_lab.yaml --out "$work/evcm_start" --max-steps 430000 >/dev/null
+make_evcm_start "$work/evcm_start"
 ./build/apps/pavetwin -q simulate bench/clump_bed.yaml --out "$work/clump_start" --max-steps 36600 >/dev/null
 rows=()
 for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
@@ -29,7 +31,7 @@ for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
   d2=(); d1=(); t2=(); l2=(); line=""
   for ((i = 0; i < repeats; i++)); do
     if [[ $scene == gyratory_lab_evcm || $scene == clump_bed ]]; then
-      file=data/scenes/gyratory_lab.yaml start=evcm_start
+      file=$evcm_scene start=evcm_start
       [[ $scene == clump_bed ]] && file=bench/clump_bed.yaml start=clump_start
       from=("$file" 5000 100 "$work/$start/checkpoint.bin")
       line=$(OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 2 --bind-to none "$driver" "${from[@]}"); d2+=("$(echo "$line" | rate_in)")

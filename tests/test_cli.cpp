@@ -271,7 +271,8 @@ TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips fin
   std::fclose(rh);
   CHECK_THAT(roller_html, Contains("Roller passes") && Contains("after pass 1") && Contains("lab (CT)") && Contains("tracked particle") &&
                               Contains("CL") && Contains("27.9 %") && Contains("What the speed-ups cost") &&
-                              Contains("speedup.stiffness_scale") && Contains("below the mat's surface") && Contains("Under the drum"));
+                              Contains("speedup.stiffness_scale") && Contains("speedup.fines_mass_scale") && Contains("below the mat's surface") &&
+                              Contains("Under the drum"));
   CHECK(roller_html.find("<svg") != std::string::npos);
   // A gyratory run still needs its comparison.
   CHECK(run("report --lab " + (out / "segment").string() + " --sim " + (out / "simulate").string()).code != 0);

@@ -2,13 +2,15 @@
 # spheres, coat factor 1.0957 from the mortar volume) poured into the 150 mm mould, seated under
 # 600 kPa, then gyrated at 0.82 deg and 30 rpm until 55 mm (or 400 gyrations).
 # SPEED-UPS (explicit, repeated in every output): aggregate stiffness x 0.01, density x 10
-# (weights kept), loading time compressed 50x with the mortar's viscosities / 50; the fines kept.
+# (weights kept), loading time compressed 50x with the mortar's viscosities / 50; the fines kept, their
+# mass and inertia x 4 (the 5.6-2 mm spheres, weights kept: the time step doubles; at 100 gyrations
+# 58.16 mm against 58.03 and 58.25 mm for two packings at x 1, bench/results/paper.md).
 # The stiffness scale is the costly one: against the aggregate's real 52 GPa it adds 7.8 mm of
 # compaction in 12 gyrations of gyratory_small (bench/results/tradeoff.md, against unscaled physics).
-# About 25 minutes for pour, seat and 50 gyrations on one core; at these settings the sample stalls
-# near 58 mm, held by its mortar bonds (bench/results/paper.md).
+# About 14 minutes for pour, seat and 100 gyrations on 2 MPI ranks (docs/mpi.md); at these settings
+# the sample stalls near 58 mm, held by its mortar bonds (bench/results/paper.md).
 name: gyratory_lab
-speedup: {stiffness_scale: 0.01, density_scale: 10, time_compression: 50, materials: [aggregate]}
+speedup: {stiffness_scale: 0.01, density_scale: 10, time_compression: 50, fines_mass_scale: 4, fines_below: 5.6 mm, materials: [aggregate]}
 materials:
   - {name: aggregate, density: 2650 kg/m^3, youngs_modulus: 52 GPa, poisson_ratio: 0.3}
   - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
