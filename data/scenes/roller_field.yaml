@@ -3,13 +3,12 @@
 # wide over CL and CR, 4.6 kN) rolling without slip at 1 m/s from x = -300 mm to +300 mm and back;
 # the tracked particle of Table 6 (nearest (-62, -2, 87) mm).
 # SPEED-UPS (explicit, repeated in every output): aggregate stiffness x 0.01, density x 10
-# (weights kept), no time compression; the fines kept, their mass and inertia x 16 (the 5.6-2 mm
-# spheres, weights kept: the time step x 4). On roller_small with its fines kept the fines' x 16
-# leaves the mat 1.2 points of air void looser after two passes than x 1 (bench/results/tradeoff.md);
-# set fines_mass_scale: 1 for that accuracy at 4 times the steps. Hours on 2 cores (docs/mpi.md):
-# bench/results/paper.md records the runs.
+# (weights kept), no time compression; the fines kept at their mass. About 70 minutes a pass on 2
+# MPI ranks (docs/mpi.md). `fines_mass_scale: 16, fines_below: 5.6 mm` in the speedup line makes the
+# step 4x larger and a pass 21 minutes, but the pour no longer settles by its 1.5 s limit and the
+# rolled mat stays 0.6-2.5 points of air void looser after pass 1 (bench/results/paper.md): not bundled.
 name: roller_field
-speedup: {stiffness_scale: 0.01, density_scale: 10, fines_mass_scale: 16, fines_below: 5.6 mm, materials: [aggregate]}
+speedup: {stiffness_scale: 0.01, density_scale: 10, materials: [aggregate]}
 materials:
   - {name: aggregate, density: 2650 kg/m^3, youngs_modulus: 52 GPa, poisson_ratio: 0.3}
   - {name: steel, density: 7800 kg/m^3, youngs_modulus: 200 GPa, poisson_ratio: 0.3}
