@@ -215,30 +215,52 @@ void System::step() {
     lap(times_.rebuild_s);
   }
   force_time_s_ = time_s_ + dt;
-  {
-    // compute_forces times its own phases and gives the free spheres their second half kick.
-    struct KickWhileHere {
-      double& half_dt_s;
-      ~KickWhileHere() { half_dt_s = 0.0; }
-    } kick{fused_half_dt_s_ = half};
-    compute_forces();
-  }
+  compute_forces();  // times its own phases
   clock_s = omp_get_wtime();
-  // The bodies' second half kick (their orientation stays), then their members take the body's new
-  // velocity.
-  if (has_clumps) {
-    over_items(clumps_.size(), [&](std::size_t c) {
-      clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
-      clumps_.L[c] += half * clumps_.torque[c];
-      body_spin_[c] = clumps_.omega(c, body_rot_[c]);
-    });
-    over_ranges(part_, [&](std::size_t t) {
-      for (std::size_t i = own_begin(t); i < own_end(t); ++i) {
-        if (p.clump[i] >= 0) place_member(i);
-      }
-      return 0u;
-    });
+  if (has_loads && options_.track_energy) {
+    // The loads' work over the step: the trapezoid of their values on the displacement (v at the half step).
+    for (std::size_t i = own_begin_; i < own_end_; ++i) {
+      const std::int32_t k = p.load[i];
+      if (k < 0 || (has_clumps && p.clump[i] >= 0)) continue;
+      energy_.external_work += 0.5 * dt * ((load_force_then_[k] + load_force_now_[k]).dot(p.v[i]) +
+                                           (load_torque_then_[k] + load_torque_now_[k]).dot(p.omega[i]));
+    }
   }
+  // The bodies' second half kick (their orientation stays), then the spheres': a free sphere by its
+  // forces and its load's at the step's end, a clump's member takes its body's new velocity. Local
+  // pointers and copied constants, as in the first pass.
+  over_items(clumps_.size(), [&](std::size_t c) {
+    clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
+    clumps_.L[c] += half * clumps_.torque[c];
+    body_spin_[c] = clumps_.omega(c, body_rot_[c]);
+  });
+  auto kick = [&, half](std::size_t t) {
+    Vec3* v = p.v.data();
+    Vec3* omega = p.omega.data();
+    const Vec3* force = p.force.data();
+    const Vec3* torque = p.torque.data();
+    const double* inv_mass = p.inv_mass.data();
+    const double* inv_inertia = p.inv_inertia.data();
+    const std::int32_t* clump = has_clumps ? p.clump.data() : nullptr;
+    const std::int32_t* load = has_loads ? p.load.data() : nullptr;
+    const Vec3* load_force = load_force_now_.data();
+    const Vec3* load_torque = load_torque_now_.data();
+    for (std::size_t i = own_begin(t), end = own_end(t); i < end; ++i) {
+      if (clump == nullptr || clump[i] < 0) {
+        Vec3 f = force[i], tq = torque[i];
+        if (load != nullptr && load[i] >= 0) {
+          f += load_force[load[i]];
+          tq += load_torque[load[i]];
+        }
+        v[i] += half * inv_mass[i] * f;
+        omega[i] += half * inv_inertia[i] * tq;
+      } else {
+        place_member(i);
+      }
+    }
+    return 0u;
+  };
+  over_ranges(part_, kick);
   time_s_ += dt;
   ++step_;
   lap(times_.integrate_s);

@@ -1,7 +1,7 @@
 // The DEM system: particles, walls and the contact model, advanced in time by velocity Verlet.
 //
 // One step: half kick, drift, wall motion, neighbour-list check (rebuild, with Morton reordering
-// every few rebuilds), forces, half kick (of a free sphere in the force pass itself). Each thread owns a range of particles and computes the
+// every few rebuilds), forces, half kick. Each thread owns a range of particles and computes the
 // pairs inside it, adding each pair's force into both particles' sums; pairs that cross into a later
 // range go through per-pair slots in a pass of their own (system_forces.cpp). Every particle's sum
 // keeps one order, so the result depends neither on the number of OpenMP threads nor on where the
@@ -125,10 +125,10 @@ class System {
   // decomposition these are this rank's, and `halo_s` holds its exchanges with the others (their
   // waits included). Timing never changes a result.
   struct StepTimes {
-    double integrate_s = 0.0;         // first half kick, drift and list check, clumps and walls included (threads)
+    double integrate_s = 0.0;         // kicks, drifts and the list check, clumps and walls included (threads)
     double rebuild_s = 0.0;           // list rebuilds (the hand-over's under a halo) and the threads' re-splits
     double neighbour_search_s = 0.0;  // of which the cell search that lists the pairs (threads)
-    double pair_forces_s = 0.0;       // the deferred and owner pair passes, the latter with the free spheres' second half kick (threads)
+    double pair_forces_s = 0.0;       // the deferred and owner pair passes (threads)
     double pair_busy_s = 0.0;         // the threads' summed time inside those passes, and
     double pair_capacity_s = 0.0;     // their time times the threads that ran them: the rest is waiting
     double reductions_s = 0.0;        // wall totals, energy terms and clump sums (one thread)
@@ -401,11 +401,6 @@ class System {
   std::vector<std::size_t> range_wall_contacts_;  // per thread range, at the last force computation
   // The loads' force and torque at the start and the end of the step in progress.
   std::vector<Vec3> load_force_then_, load_torque_then_, load_force_now_, load_torque_now_;
-  // Half the step [s] while step() computes its forces: the owner pass then gives each own free
-  // sphere its second half kick as soon as the sphere's sum is complete, while its state is in cache
-  // (a separate pass over every sphere cost 30 µs a step of 3054 on this machine); 0 otherwise (the
-  // forces of a set-up or restore kick nobody).
-  double fused_half_dt_s_ = 0.0;
   void evaluate_loads(double t_s, std::vector<Vec3>& force, std::vector<Vec3>& torque) const;
 };
 

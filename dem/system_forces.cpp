@@ -310,22 +310,6 @@ template <bool kEnergy>
     }
     p.force[i] = f;
     p.torque[i] = tq;
-    // The step's second half kick of an own free sphere (System::step), its sums complete: no later
-    // pair of this pass reads sphere i (its rows come after i's, the pairs across ranges before).
-    if (fused_half_dt_s_ > 0.0 && owns(i) && (!has_clumps || p.clump[i] < 0)) {
-      if (!p.load.empty() && p.load[i] >= 0) {
-        const std::int32_t k = p.load[i];
-        if constexpr (kEnergy) {
-          // The load's work over the step: the trapezoid of its values on the displacement (v at the half step).
-          e.external_work += 0.5 * dt * ((load_force_then_[k] + load_force_now_[k]).dot(p.v[i]) +
-                                         (load_torque_then_[k] + load_torque_now_[k]).dot(p.omega[i]));
-        }
-        f += load_force_now_[k];
-        tq += load_torque_now_[k];
-      }
-      p.v[i] += fused_half_dt_s_ * p.inv_mass[i] * f;
-      p.omega[i] += fused_half_dt_s_ * p.inv_inertia[i] * tq;
-    }
   }
   range_wall_contacts_[t] = wall_contacts;
   if constexpr (kEnergy) {
