@@ -41,7 +41,7 @@ struct Source {
 Source table5_source(const std::string& sample) {
   const paper::Tables tables = paper::load_tables(paper::data_dir() / "paper");
   const dem::Sample which = sample == "lab" ? dem::Sample::lab : dem::Sample::field;
-  Source s{sample + " sample", "Table 5", dem::table5_bands(tables.particles, which)};
+  Source s{sample + " sample", "Table 5", dem::table5_bands(tables.particles, which), 0.0, {}, {}};
   // Containers of PHYSICS.md §0: the 150 mm mould at the loose height 61.23 mm, the 600 x 400 x 90 mm mat.
   s.container_m3 = which == dem::Sample::lab ? std::numbers::pi * 0.075 * 0.075 * 0.06123 : 0.6 * 0.4 * 0.09;
   s.container = which == dem::Sample::lab ? "150 mm mould at 61.23 mm" : "600 x 400 x 90 mm mat";
@@ -53,7 +53,7 @@ Source mix_source(const std::string& file) {
   const dem::Mixture m = dem::load_mixture(file);
   const dem::MixBands b = dem::mixture_bands(m);
   for (const auto& note : b.notes) spdlog::warn("{}", note);
-  Source s{m.name, "mix", b.table};
+  Source s{m.name, "mix", b.table, 0.0, {}, {}};
   const double area = m.specimen.footprint_m2();
   const double h0 = b.solid_volume_m3 / area;
   fmt::print("{} ({}): {:.1f} g of mix, {:.2f} cm^3 with no air ({:.2f} mm high in the specimen), binder {:.1f} g, "

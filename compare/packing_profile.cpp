@@ -212,7 +212,7 @@ VirtualScan virtual_scan(const std::vector<Sphere>& spheres, const Cylinder& c, 
   po.subsamples = o.subsamples;
   const double ox = c.x_m - 0.5 * side * o.voxel_m, oy = c.y_m - 0.5 * side * o.voxel_m;
   std::vector<imaging::PhantomSphere> ps;
-  for (const auto& s : spheres) ps.push_back({s.x_m - ox, s.y_m - oy, s.z_m - c.bottom_m, s.radius_m, s.core_m});
+  for (const auto& s : spheres) ps.push_back({s.x_m - ox, s.y_m - oy, s.z_m - c.bottom_m, s.radius_m, s.core_m, {}});
   std::filesystem::remove_all(folder);  // the scan's own folder: no stale slices of another size
   const imaging::PhantomTruth truth = imaging::write_phantom(ps, po, folder);
   const auto stack = imaging::SliceStack::open(folder, {.glob = "slice_*.tif", .voxel_m = o.voxel_m});
