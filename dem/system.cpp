@@ -16,6 +16,46 @@
 
 namespace pavetwin::dem {
 
+namespace {
+
+// A free sphere's half kick by its force and torque sums and its load's (the loads' values at that
+// instant), for both of the step's kick passes. It holds plain pointers and copied constants: through
+// captured references the compiler reloaded them at every sphere (a store might have changed them).
+struct HalfKick {
+  Vec3* v;
+  Vec3* omega;
+  const Vec3* force;
+  const Vec3* torque;
+  const double* inv_mass;
+  const double* inv_inertia;
+  const std::int32_t* load;  // null: no loads
+  const Vec3* load_force;
+  const Vec3* load_torque;
+  double half_dt_s;
+  HalfKick(Particles& p, const std::vector<Vec3>& load_force_N, const std::vector<Vec3>& load_torque_Nm, double half_dt)
+      : v(p.v.data()),
+        omega(p.omega.data()),
+        force(p.force.data()),
+        torque(p.torque.data()),
+        inv_mass(p.inv_mass.data()),
+        inv_inertia(p.inv_inertia.data()),
+        load(p.load.empty() ? nullptr : p.load.data()),
+        load_force(load_force_N.data()),
+        load_torque(load_torque_Nm.data()),
+        half_dt_s(half_dt) {}
+  void operator()(std::size_t i) const {
+    Vec3 f = force[i], tq = torque[i];
+    if (load != nullptr && load[i] >= 0) {
+      f += load_force[load[i]];
+      tq += load_torque[load[i]];
+    }
+    v[i] += half_dt_s * inv_mass[i] * f;
+    omega[i] += half_dt_s * inv_inertia[i] * tq;
+  }
+};
+
+}  // namespace
+
 EnergyBalance& EnergyBalance::operator+=(const EnergyBalance& o) {
   kinetic += o.kinetic;
   rotational += o.rotational;
@@ -146,33 +186,19 @@ void System::step() {
   // its body's new pose) and the neighbour-list check in one pass over each thread's own particles.
   // Only the own particles move: ghosts are refreshed from their owners (dem/halo.h), and a clump's
   // members are own particles of the rank of its centre. The arrays are read through local pointers
-  // and the constants copied: through the captured references the compiler reloaded them at every
-  // sphere (a store might have changed them).
+  // and the constants copied (as in HalfKick).
   auto own_begin = [this](std::size_t t) { return std::max(part_[t], own_begin_); };
   auto own_end = [this](std::size_t t) { return std::min(part_[t + 1], own_end_); };
   auto kick_drift = [&, half, dt, limit2](std::size_t t) {
+    const HalfKick kick(p, load_force_then_, load_torque_then_, half);
     Vec3* x = p.x.data();
-    Vec3* v = p.v.data();
-    Vec3* omega = p.omega.data();
-    const Vec3* force = p.force.data();
-    const Vec3* torque = p.torque.data();
-    const double* inv_mass = p.inv_mass.data();
-    const double* inv_inertia = p.inv_inertia.data();
+    const Vec3* v = p.v.data();
     const Vec3* reference = x_ref.data();
     const std::int32_t* clump = has_clumps ? p.clump.data() : nullptr;
-    const std::int32_t* load = has_loads ? p.load.data() : nullptr;
-    const Vec3* load_force = load_force_then_.data();
-    const Vec3* load_torque = load_torque_then_.data();
     bool far = false, blown = false;
     for (std::size_t i = own_begin(t), end = own_end(t); i < end; ++i) {
       if (clump == nullptr || clump[i] < 0) {
-        Vec3 f = force[i], tq = torque[i];
-        if (load != nullptr && load[i] >= 0) {
-          f += load_force[load[i]];
-          tq += load_torque[load[i]];
-        }
-        v[i] += half * inv_mass[i] * f;
-        omega[i] += half * inv_inertia[i] * tq;
+        kick(i);
         x[i] += dt * v[i];
       } else {
         place_member(i);
@@ -227,40 +253,24 @@ void System::step() {
     }
   }
   // The bodies' second half kick (their orientation stays), then the spheres': a free sphere by its
-  // forces and its load's at the step's end, a clump's member takes its body's new velocity. Local
-  // pointers and copied constants, as in the first pass.
+  // forces and its load's at the step's end, a clump's member takes its body's new velocity.
   over_items(clumps_.size(), [&](std::size_t c) {
     clumps_.v[c] += half / clumps_.mass[c] * clumps_.force[c];
     clumps_.L[c] += half * clumps_.torque[c];
     body_spin_[c] = clumps_.omega(c, body_rot_[c]);
   });
-  auto kick = [&, half](std::size_t t) {
-    Vec3* v = p.v.data();
-    Vec3* omega = p.omega.data();
-    const Vec3* force = p.force.data();
-    const Vec3* torque = p.torque.data();
-    const double* inv_mass = p.inv_mass.data();
-    const double* inv_inertia = p.inv_inertia.data();
+  over_ranges(part_, [&, half](std::size_t t) {
+    const HalfKick kick(p, load_force_now_, load_torque_now_, half);
     const std::int32_t* clump = has_clumps ? p.clump.data() : nullptr;
-    const std::int32_t* load = has_loads ? p.load.data() : nullptr;
-    const Vec3* load_force = load_force_now_.data();
-    const Vec3* load_torque = load_torque_now_.data();
     for (std::size_t i = own_begin(t), end = own_end(t); i < end; ++i) {
       if (clump == nullptr || clump[i] < 0) {
-        Vec3 f = force[i], tq = torque[i];
-        if (load != nullptr && load[i] >= 0) {
-          f += load_force[load[i]];
-          tq += load_torque[load[i]];
-        }
-        v[i] += half * inv_mass[i] * f;
-        omega[i] += half * inv_inertia[i] * tq;
+        kick(i);
       } else {
         place_member(i);
       }
     }
     return 0u;
-  };
-  over_ranges(part_, kick);
+  });
   time_s_ += dt;
   ++step_;
   lap(times_.integrate_s);
