@@ -40,7 +40,7 @@ std::vector<PhantomSphere> random_spheres(int n, std::uint64_t seed, double cx, 
     const double x = (2 * u(rng) - 1) * R, y = (2 * u(rng) - 1) * R;
     if (x * x + y * y > R * R) continue;
     const double core = 1e-3 + 1e-3 * u(rng);
-    out.push_back({cx + x, cy + y, u(rng) * H, 1.25 * core, core});
+    out.push_back({cx + x, cy + y, u(rng) * H, 1.25 * core, core, {}});
   }
   return out;
 }
@@ -294,7 +294,7 @@ TEST_CASE("imaging: stacks sort naturally, read MetaImage and raw, and refuse ba
   CHECK(SliceStack::open(dir / "v.raw", ro).read(0).at(1, 0) == 1000);
   CHECK_THAT(open_error(dir / "v.raw"), Contains("--raw-size"));
   // The phantom refuses impossible spheres.
-  CHECK_THROWS_WITH(write_phantom({{0, 0, 0, -1e-3, 0}}, o, dir / "bad"), Contains("radii must be positive"));
+  CHECK_THROWS_WITH(write_phantom({{0, 0, 0, -1e-3, 0, {}}}, o, dir / "bad"), Contains("radii must be positive"));
 }
 
 TEST_CASE("grains: the exact distance transform matches brute force", "[imaging][grains]") {
@@ -336,7 +336,7 @@ TEST_CASE("grains: touching grains are split, counts within 5 %, volumes within 
     bool free = true;
     for (const auto& s : spheres) free = free && std::hypot(s.x_m - x, s.y_m - y, s.z_m - z) > s.radius_m + r + (spheres.size() % 3 == 0 ? 0.0 : 2 * h);
     // Every third sphere may touch its neighbour (no gap); the others keep two voxels apart.
-    if (free) spheres.push_back({x, y, z, r, r});
+    if (free) spheres.push_back({x, y, z, r, r, {}});
   }
   REQUIRE(spheres.size() >= 30);
   write_phantom(spheres, o, dir);
