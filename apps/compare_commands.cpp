@@ -21,6 +21,7 @@
 #include "compare/html_report.h"
 #include "compare/packing_profile.h"
 #include "compare/profile_metrics.h"
+#include "compare/recorded_curve.h"
 #include "compare/roller_report.h"
 
 namespace pavetwin::app {
@@ -374,24 +375,6 @@ int run_scan_report(const ReportArgs& a) {
   return 0;
 }
 
-// The recorded curve of a knob (bench/results/STEM*.csv): the one against unscaled physics when there is
-// one (bench/tradeoff/run_unscaled.sh), else the one over several seeds (its errors are between means,
-// with the packings' spread), else the plain one; empty when none was recorded.
-struct Curve {
-  std::filesystem::path file;
-  bool unscaled = false;
-};
-Curve recorded_curve(const std::filesystem::path& curves, const std::string& stem) {
-  if (std::filesystem::exists(curves / (stem + "_unscaled.csv"))) return {curves / (stem + "_unscaled.csv"), true};
-  Curve c{curves / (stem + ".csv"), false};
-  for (const auto& e : std::filesystem::directory_iterator(curves)) {
-    const std::string n = e.path().filename().string();
-    if (n.starts_with(stem + "_seeds") && n.ends_with(".csv")) c.file = e.path();
-  }
-  if (!std::filesystem::exists(c.file)) c.file.clear();
-  return c;
-}
-
 // What a roller run's speed-ups cost, from the roller's recorded curves (bench/results/tradeoff_roller_*.csv:
 // roller_small against unscaled physics where measured, else against the curve's reference).
 void add_roller_costs(compare::HtmlReport& r, const nlohmann::json& simsum) {
@@ -402,7 +385,7 @@ void add_roller_costs(compare::HtmlReport& r, const nlohmann::json& simsum) {
   for (const char* knob : {"stiffness_scale", "density_scale", "time_compression", "fines_mass_scale"}) {
     if (!sp.contains(knob)) continue;
     const double value = sp[knob].get<double>();
-    const auto [file, unscaled] = recorded_curve(curves, fmt::format("tradeoff_roller_{}", knob));
+    const auto [file, unscaled] = compare::recorded_curve(curves, fmt::format("tradeoff_roller_{}", knob));
     if (file.empty()) continue;
     const CsvTable t = CsvTable::load(file);
     const std::string key = fmt::format("speedup.{}", knob);
@@ -613,7 +596,7 @@ int run_report(const ReportArgs& a) {
     if (simsum.contains("fines_cutoff_m")) knobs.push_back({"particles.table5.fines_cutoff", simsum["fines_cutoff_m"].get<double>(), dims::length});
     double together_mm = 0;  // the errors' sum, at this run's settings
     for (const auto& [knob, value, dim] : knobs) {
-      const auto [file, unscaled] = recorded_curve(curves, fmt::format("tradeoff_{}", knob.substr(knob.find('.') + 1)));
+      const auto [file, unscaled] = compare::recorded_curve(curves, fmt::format("tradeoff_{}", knob.substr(knob.find('.') + 1)));
       if (file.empty()) continue;
       const CsvTable t = CsvTable::load(file);
       std::string found = "not measured at this value";

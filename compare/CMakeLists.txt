@@ -1,11 +1,12 @@
 # twin_compare: void profiles of packings (exact and by virtual scan), lab-versus-simulation metrics,
-# and the HTML report (with its roller section). VTK (base64) is private.
+# the HTML report (with its roller section) and which recorded trade-off curve it reads. VTK (base64) is private.
 find_package(VTK REQUIRED COMPONENTS CommonCore IOCore)
 add_library(twin_compare
   html_report.cpp
   ladder_fit.cpp
   packing_profile.cpp
   profile_metrics.cpp
+  recorded_curve.cpp
   roller_report.cpp
 )
 pavetwin_target(twin_compare)

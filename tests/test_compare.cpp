@@ -1,5 +1,5 @@
 // Compare (issue 8): exact union-of-disks areas and slab profiles of packings, the virtual scan
-// against them, profile metrics and the HTML report.
+// against them, profile metrics, the HTML report and which recorded trade-off curve it reads.
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -11,6 +11,8 @@
 #include "compare/html_report.h"
 #include "compare/packing_profile.h"
 #include "compare/profile_metrics.h"
+#include "compare/recorded_curve.h"
+#include "temp_dir.h"
 
 using namespace pavetwin;
 using namespace pavetwin::compare;
@@ -180,4 +182,25 @@ TEST_CASE("compare: the union of disks inside a clip disk, and a sphere's exact 
     const double expect = 1.0 - (within(r1) - within(r0)) / (pi * (r1 * r1 - r0 * r0) * 2 * a);
     CHECK(ring[k] == Approx(expect).epsilon(2e-3));
   }
+}
+
+TEST_CASE("compare: a report reads a knob's unscaled curve, else the one over the most seeds, else the plain one", "[compare]") {
+  const auto dir = test::fresh_dir("recorded_curve");
+  auto touch = [&](const std::string& name) { write_file_atomically(dir / name, "x\n"); };
+  CHECK(recorded_curve(dir, "tradeoff_skin").file.empty());
+  touch("tradeoff_skin.csv");
+  CHECK(recorded_curve(dir, "tradeoff_skin").file == dir / "tradeoff_skin.csv");
+  // The seed count is read as a number (10 > 9 > 2, whatever the listing's order); a name with more
+  // than digits after "_seeds", or another knob that shares the prefix, is not this knob's curve.
+  for (const char* n : {"tradeoff_skin_seeds2.csv", "tradeoff_skin_seeds10.csv", "tradeoff_skin_seeds9.csv", "tradeoff_skin_seeds.csv",
+                        "tradeoff_skin_seeds40_old.csv", "tradeoff_skin_seeds3.svg", "tradeoff_skin_depth_seeds50.csv"}) {
+    touch(n);
+  }
+  const RecordedCurve seeds = recorded_curve(dir, "tradeoff_skin");
+  CHECK(seeds.file == dir / "tradeoff_skin_seeds10.csv");
+  CHECK_FALSE(seeds.unscaled);
+  touch("tradeoff_skin_unscaled.csv");
+  const RecordedCurve unscaled = recorded_curve(dir, "tradeoff_skin");
+  CHECK(unscaled.file == dir / "tradeoff_skin_unscaled.csv");
+  CHECK(unscaled.unscaled);
 }
