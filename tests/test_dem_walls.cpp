@@ -41,6 +41,13 @@ TEST_CASE("walls: contact geometry of plane, cylinder and drum", "[dem][walls]")
   CHECK(t.overlap_m == Approx(0.001));
   CHECK(t.normal.isApprox(Vec3(0, 0, 1)));
   CHECK_FALSE(touch_wall(drum, Vec3(0, 0.15, 0.7 - 0.61 - 0.004), 0.005, 0.0, t));  // beyond its width
+  // Below the edge of its width, outside the radius: the drum reaches a sphere within range, not one just beyond.
+  const double below_rim = 0.7 - 0.61 - 0.005 - 0.002;  // 2 mm beyond a 5 mm sphere's reach, radially
+  REQUIRE(touch_wall(drum, Vec3(0, 0.1, below_rim), 0.005, 0.0021, t));
+  CHECK(t.overlap_m == Approx(-0.002));
+  CHECK(t.point.isApprox(Vec3(0, 0.1, 0.7 - 0.61)));
+  CHECK_FALSE(touch_wall(drum, Vec3(0, 0.1, below_rim), 0.005, 0.0019, t));
+  CHECK_FALSE(touch_wall(drum, Vec3(0, 0.05, below_rim - 0.5), 0.005, 0.0021, t));  // far below the face
 }
 
 TEST_CASE("walls: a sphere resting on a floor loads it with its weight", "[dem][walls]") {
