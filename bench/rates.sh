@@ -36,3 +36,16 @@ resumed_rate() {  # scene-file start-folder threads -> particle-steps/s of 5000 
   ./build/apps/pavetwin -q simulate "$1" --threads "$3" --out "$work/resumed" --resume --max-steps 5000 >/dev/null
   rate_of "$work/resumed"
 }
+two_copies_rate() {  # scene-file [start-folder] -> the summed particle-steps/s of two 1-thread runs at once,
+  # pinned to cores 0 and 1 (with a start folder: 5000 steps from its checkpoint): what the two cores
+  # give two processes that share nothing, the yardstick of the 2-thread rate
+  local c pids=()
+  for c in 0 1; do
+    rm -rf "$work/copy$c"
+    [[ -z ${2:-} ]] || cp -r "$2" "$work/copy$c"
+    taskset -c "$c" ./build/apps/pavetwin -q simulate "$1" --threads 1 --out "$work/copy$c" ${2:+--resume --max-steps 5000} >/dev/null &
+    pids+=($!)
+  done
+  wait "${pids[@]}"
+  echo $(( $(rate_of "$work/copy0" | cut -d. -f1) + $(rate_of "$work/copy1" | cut -d. -f1) ))
+}

@@ -14,7 +14,8 @@
 # Usage: bench/run_bench.sh [lab|field|evcm|clump|all] [REPEATS]     (from the repository root, after a build)
 # Writes bench/results/throughput.md and .csv, with the share of pavetwin's loop outside its threaded
 # phases (one thread works) and its threads' waiting at the pair passes' ends (summary.json's
-# time_breakdown, of the best run).
+# time_breakdown, of the best run), and on the 2-thread rows the two cores' yardstick: two
+# single-thread copies of the same run at once, pinned to cores 0 and 1 (taskset), their rates summed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 which="${1:-all}"
@@ -23,8 +24,8 @@ source bench/rates.sh
 source bench/evcm_start.sh
 
 csv=bench/results/throughput.csv
-[[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q single_thread_share ||
-  echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio,single_thread_share,pair_pass_wait_share" > "$csv"
+[[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q two_copies ||
+  echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio,single_thread_share,pair_pass_wait_share,two_copies" > "$csv"
 for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
   case "$scene" in
     lab_bed) [[ "$which" == all || "$which" == lab ]] || continue ;;
@@ -40,24 +41,27 @@ for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
   cp "$work/rows.csv" "$csv"
   steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
   for threads in 1 2; do
-    ps=(); rs=(); shares="$work/shares.txt"; : > "$shares"
+    ps=(); rs=(); cs=(); shares="$work/shares.txt"; : > "$shares"
+    case $scene in
+      gyratory_lab_evcm) file=$evcm_scene; start=$work/evcm_start ;;
+      clump_bed) file=bench/clump_bed.yaml; start=$work/clump_start ;;
+      *) file=bench/$scene.yaml; start= ;;
+    esac
     for ((i = 0; i < repeats; i++)); do
-      if [[ $scene == gyratory_lab_evcm || $scene == clump_bed ]]; then
-        if [[ $scene == clump_bed ]]; then
-          ps+=("$(SHARES=$shares resumed_rate bench/clump_bed.yaml "$work/clump_start" "$threads")")
-        else
-          ps+=("$(SHARES=$shares resumed_rate "$evcm_scene" "$work/evcm_start" "$threads")")
-        fi
+      if [[ -n $start ]]; then
+        ps+=("$(SHARES=$shares resumed_rate "$file" "$start" "$threads")")
         rs+=("$(pavetwin_rate lab_bed "$threads")"); reference="pavetwin Hertz-Mindlin lab bed"
       else
         ps+=("$(SHARES=$shares pavetwin_rate "$scene" "$threads")"); rs+=("$(liggghts_rate "$scene" "$threads" "$steps")"); reference="LIGGGHTS 3.8"
       fi
+      [[ $threads == 2 && $(nproc) -ge 2 ]] && cs+=("$(two_copies_rate "$file" "$start")")
     done
-    python3 - "$scene" "$threads" "$reference" "${ps[*]}" "${rs[*]}" "$shares" <<'PY' | tee -a "$csv"
+    python3 - "$scene" "$threads" "$reference" "${ps[*]}" "${rs[*]}" "$shares" "${cs[*]:-}" <<'PY' | tee -a "$csv"
 import sys
 scene, threads, ref, ps, rs = sys.argv[1], sys.argv[2], sys.argv[3], list(map(float, sys.argv[4].split())), list(map(float, sys.argv[5].split()))
 best = max((list(map(float, line.split())) for line in open(sys.argv[6])), key=lambda row: row[0])
-print(f"{scene},{threads},{max(ps):.4g},{min(ps):.4g},{ref},{max(rs):.4g},{min(rs):.4g},{max(ps) / max(rs):.3f},{best[1]:.3f},{best[2]:.3f}")
+copies = f"{max(map(float, sys.argv[7].split())):.4g}" if sys.argv[7].strip() else ""
+print(f"{scene},{threads},{max(ps):.4g},{min(ps):.4g},{ref},{max(rs):.4g},{min(rs):.4g},{max(ps) / max(rs):.3f},{best[1]:.3f},{best[2]:.3f},{copies}")
 PY
   done
 done
@@ -73,20 +77,27 @@ out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin ra
        "A single scene's rerun (`run_bench.sh clump 3`) replaces its own rows only.", "",
        "Single-thread share: the part of pavetwin's loop outside its threaded phases (kicks and drifts, the",
        "neighbour search, the pair passes), where one thread works; pair-pass wait: the threads' idle share",
-       "of the pair passes (both from summary.json's time_breakdown, of pavetwin's best run).", "",
-       "| scene | threads | pavetwin best (worst) | reference | reference best (worst) | ratio of the bests | single-thread share | pair-pass wait |",
-       "|---|---|---|---|---|---|---|---|"]
+       "of the pair passes (both from summary.json's time_breakdown, of pavetwin's best run). Two copies",
+       "(2-thread rows): two single-thread runs of the same scene at once, pinned to cores 0 and 1, their",
+       "rates summed (best of the repeats): what the two cores give work that shares nothing.", "",
+       "| scene | threads | pavetwin best (worst) | reference | reference best (worst) | ratio of the bests | single-thread share | pair-pass wait | two copies |",
+       "|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
     out.append(f"| {r['scene']} | {r['threads']} | {float(r['pavetwin_best']):.3g} ({float(r['pavetwin_worst']):.3g}) | "
                f"{r['reference']} | {float(r['reference_best']):.3g} ({float(r['reference_worst']):.3g}) | {r['ratio']} | "
-               f"{r['single_thread_share']} | {r['pair_pass_wait_share']} |")
-scale = {}
+               f"{r['single_thread_share']} | {r['pair_pass_wait_share']} | {(r.get('two_copies') or '—')} |")
+scale, copies = {}, {}
 for r in rows:
     scale.setdefault(r["scene"], {})[r["threads"]] = float(r["pavetwin_best"])
+    if r.get("two_copies"):
+        copies[r["scene"]] = float(r["two_copies"])
 out.append("")
 for s, v in scale.items():
     if "1" in v and "2" in v:
-        out.append(f"- {s}: pavetwin 1 -> 2 threads: {v['2'] / v['1']:.2f}x")
+        line = f"- {s}: pavetwin 1 -> 2 threads: {v['2'] / v['1']:.2f}x"
+        if s in copies:
+            line += f"; two single-thread copies at once: {copies[s] / v['1']:.2f}x of one"
+        out.append(line)
 open("bench/results/throughput.md", "w").write("\n".join(out) + "\n")
 PY
 cat bench/results/throughput.md
