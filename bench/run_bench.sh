@@ -12,7 +12,8 @@
 # The engines run alternately, REPEATS times each; the best and the worst of each are kept (the host's
 # speed drifts).
 # Usage: bench/run_bench.sh [lab|field|evcm|clump|all] [REPEATS]     (from the repository root, after a build)
-# Writes bench/results/throughput.md and .csv, with the share of pavetwin's loop outside its threaded
+# Writes bench/results/throughput.md (with bench/results/throughput_notes.md, the run's notes, when
+# present) and .csv, with the share of pavetwin's loop outside its threaded
 # phases (one thread works) and its threads' waiting at the pair passes' ends (summary.json's
 # time_breakdown, of the best run), and on the 2-thread rows the two cores' yardstick: two
 # single-thread copies of the same run at once, pinned to cores 0 and 1 (taskset), their rates summed.
@@ -66,7 +67,7 @@ PY
   done
 done
 python3 - "$repeats" <<'PY'
-import csv, sys
+import csv, os, sys
 rows = list(csv.DictReader(open("bench/results/throughput.csv")))
 out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin rate", "",
        f"Command: `bash bench/run_bench.sh all {sys.argv[1]}` (alternating runs; best and worst of {sys.argv[1]}). Particle-steps",
@@ -74,7 +75,13 @@ out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin ra
        "settled beds. EVCM: `data/scenes/gyratory_lab.yaml` with the fines' mass at 1 (`bench/evcm_start.sh`; 3054 spheres, bonded since 0.5 s, ram seating) for",
        "5000 steps from its t = 0.6 s checkpoint, against the Hertz-Mindlin lab bed in the same run. Clumps:",
        "`bench/clump_bed.yaml` (700 two-sphere clumps, 1200 spheres) for 5000 steps from its t = 0.3 s checkpoint.",
-       "A single scene's rerun (`run_bench.sh clump 3`) replaces its own rows only.", "",
+       "A single scene's rerun (`run_bench.sh clump 3`) replaces its own rows only.", ""]
+# What the person who ran it noted (the commit, the host, which invocation gave which rows): kept in
+# its own file, so that a rerun does not lose it.
+notes = "bench/results/throughput_notes.md"
+if os.path.exists(notes):
+    out += open(notes).read().strip().split("\n") + [""]
+out += [
        "Single-thread share: the part of pavetwin's loop outside its threaded phases (kicks and drifts, the",
        "neighbour search, the pair passes), where one thread works; pair-pass wait: the threads' idle share",
        "of the pair passes (both from summary.json's time_breakdown, of pavetwin's best run). Two copies",
