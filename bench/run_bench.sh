@@ -28,26 +28,25 @@ csv=bench/results/throughput.csv
 [[ -f "$csv" && "$which" != all ]] && head -1 "$csv" | grep -q two_copies ||
   echo "scene,threads,pavetwin_best,pavetwin_worst,reference,reference_best,reference_worst,ratio,single_thread_share,pair_pass_wait_share,two_copies" > "$csv"
 for scene in lab_bed field_bed gyratory_lab_evcm clump_bed; do
+  # Each scene's file and, for those timed from a checkpoint, its start folder.
+  file=bench/$scene.yaml; start=
   case "$scene" in
     lab_bed) [[ "$which" == all || "$which" == lab ]] || continue ;;
     field_bed) [[ "$which" == all || "$which" == field ]] || continue ;;
     gyratory_lab_evcm)
       [[ "$which" == all || "$which" == evcm ]] || continue
-      make_evcm_start "$work/evcm_start" ;;
+      file=$evcm_scene; start=$work/evcm_start
+      make_evcm_start "$start" ;;
     clump_bed)
       [[ "$which" == all || "$which" == clump ]] || continue
-      ./build/apps/pavetwin -q simulate bench/clump_bed.yaml --out "$work/clump_start" --max-steps 36600 >/dev/null ;;
+      start=$work/clump_start
+      ./build/apps/pavetwin -q simulate "$file" --out "$start" --max-steps 36600 >/dev/null ;;
   esac
   grep -v "^$scene," "$csv" > "$work/rows.csv" || true
   cp "$work/rows.csv" "$csv"
   steps=$([[ $scene == field_bed ]] && echo 1000 || echo 5000)
   for threads in 1 2; do
     ps=(); rs=(); cs=(); shares="$work/shares.txt"; : > "$shares"
-    case $scene in
-      gyratory_lab_evcm) file=$evcm_scene; start=$work/evcm_start ;;
-      clump_bed) file=bench/clump_bed.yaml; start=$work/clump_start ;;
-      *) file=bench/$scene.yaml; start= ;;
-    esac
     for ((i = 0; i < repeats; i++)); do
       if [[ -n $start ]]; then
         ps+=("$(SHARES=$shares resumed_rate "$file" "$start" "$threads")")
