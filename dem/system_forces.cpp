@@ -23,21 +23,14 @@ namespace pavetwin::dem {
 namespace {
 
 // Evaluates the pair law chosen for the two materials.
+// The result is built in place (no default-built copy assigned over), and one copy of the
+// Hertz-Mindlin law serves both of its uses.
 [[gnu::always_inline]] inline ContactForce evaluate(const PairLaw& law, const ContactState& c, Vec3& shear) {
-  ContactForce f;
-  switch (law.normal) {
-    case NormalLaw::hertz:
-      f = hertz_mindlin(law.hertz, c, shear);
-      break;
-    case NormalLaw::linear:
-      f = linear_spring_dashpot(law.linear, c, shear);
-      break;
-    case NormalLaw::evcm:  // bonded pairs take their own path; unbonded ones are Hertz-Mindlin on the coats
-      f = hertz_mindlin(law.evcm.unbonded, c, shear);
-      break;
-    case NormalLaw::none:
-      return f;
-  }
+  if (law.normal == NormalLaw::none) return {};
+  // Bonded EVCM pairs take their own path; unbonded ones are Hertz-Mindlin on the coats.
+  ContactForce f = law.normal == NormalLaw::linear
+                       ? linear_spring_dashpot(law.linear, c, shear)
+                       : hertz_mindlin(law.normal == NormalLaw::evcm ? law.evcm.unbonded : law.hertz, c, shear);
   if (law.rolling_friction > 0.0) {
     f.torque_dissipative = rolling_resistance_torque(law.rolling_friction, f.normal_force_N, c);
     f.torque += f.torque_dissipative;
@@ -104,26 +97,34 @@ template <bool kEnergy>
   c.inv_inertia_sum = s.inv_inertia + p.inv_inertia[b];
   c.dt_s = options_.dt_s;
   c.energy = kEnergy;
-  Vec3 no_history = Vec3::Zero();
-  ContactForce cf;
-  bool bond_force = false;
-  double viscous_J = 0.0;
+  Vec3 no_history;  // zeroed only where it serves (no law of the scene keeps a tangential history)
+  if (!history_) no_history.setZero();
+  Vec3& shear = history_ ? shear_[k] : no_history;
+  // The force on `first` and the torques on both; a pair across ranks is computed on both, its
+  // energy counts on the owner of its first particle.
+  auto finish = [&](const ContactForce& cf, bool bond_force, double viscous_J) [[gnu::always_inline]] {
+    out.force = cf.force();
+    const Vec3 nxf = c.normal.cross(out.force);
+    out.torque_first = la * nxf + cf.torque;
+    out.torque_second = lb * nxf - cf.torque;
+    if constexpr (kEnergy) {
+      if (owns(s.a)) add_energy(cf, c, bond_force, viscous_J, e);
+    }
+  };
   if (law.normal != NormalLaw::evcm) {
-    cf = evaluate(law, c, history_ ? shear_[k] : no_history);
-  } else {
-    bond_force = evcm_step(law.evcm, c, evcm_side(s.a), evcm_side(b), dist, bonds_[k], viscous_J, cf);
-    bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
-    // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
-    if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, history_ ? shear_[k] : no_history);
+    // The law's result stays a local that nothing else sees (the bonds' path hands theirs to
+    // evcm_step), so that the compiler keeps it out of memory.
+    finish(evaluate(law, c, shear), false, 0.0);
+    return true;
   }
-  out.force = cf.force();
-  const Vec3 nxf = c.normal.cross(out.force);
-  out.torque_first = la * nxf + cf.torque;
-  out.torque_second = lb * nxf - cf.torque;
-  // A pair across ranks is computed on both: its energy counts on the owner of its first particle.
-  if constexpr (kEnergy) {
-    if (owns(s.a)) add_energy(cf, c, bond_force, viscous_J, e);
-  }
+  ContactForce cf;
+  double viscous_J = 0.0;
+  const ContactState bond_c = c;  // evcm_step's own copy, for the same reason
+  const bool bond_force = evcm_step(law.evcm, bond_c, evcm_side(s.a), evcm_side(b), dist, bonds_[k], viscous_J, cf);
+  bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
+  // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
+  if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, shear);
+  finish(cf, bond_force, viscous_J);
   return true;
 }
 
@@ -287,7 +288,8 @@ template <bool kEnergy>
       c.inv_inertia_sum = p.inv_inertia[i];
       c.dt_s = dt;
       c.energy = kEnergy;
-      Vec3 no_history = Vec3::Zero();
+      Vec3 no_history;
+      if (!history_) no_history.setZero();
       ContactForce cf;
       bool bond_force = false;
       double viscous_J = 0.0;
