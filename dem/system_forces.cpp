@@ -82,27 +82,34 @@ template <bool kEnergy>
   }
   touching_[k] = dist2 < touch * touch ? Touch::yes : Touch::bond;
   const double dist = std::sqrt(dist2);
-  ContactState c;
-  c.normal = (1.0 / dist) * d;
-  c.overlap_m = touch - dist;
-  out.too_deep = out.too_deep || (c.overlap_m > std::min(s.r, rb) && cores_too_deep(s.a, b, dist));
+  const double overlap = touch - dist;
+  out.too_deep = out.too_deep || (overlap > std::min(s.r, rb) && cores_too_deep(s.a, b, dist));
   const PairLaw& law = model_.law(s.material, p.material[b]);
-  const double half_overlap = law.lever_radius ? 0.0 : 0.5 * c.overlap_m;
+  const double half_overlap = law.lever_radius ? 0.0 : 0.5 * overlap;
   const double la = s.r - half_overlap, lb = rb - half_overlap;
-  c.v_rel = s.v - p.v[b] + (la * s.omega + lb * p.omega[b]).cross(c.normal);
-  c.omega_rel = s.omega - p.omega[b];
-  c.r_eff_m = s.r * rb / touch;
-  const double inv_m = s.inv_mass + p.inv_mass[b];  // 0 between two prescribed particles
-  c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
-  c.inv_inertia_sum = s.inv_inertia + p.inv_inertia[b];
-  c.dt_s = options_.dt_s;
-  c.energy = kEnergy;
+  // The contact's kinematics. Each path builds its own: the bonds' path hands its copy to evcm_step,
+  // which keeps that one in memory, while the Hertz-Mindlin path's (and its law's result) are seen
+  // by nothing else, so that the compiler keeps them in registers.
+  auto kinematics = [&]() [[gnu::always_inline]] {
+    ContactState c;
+    c.normal = (1.0 / dist) * d;
+    c.overlap_m = overlap;
+    c.v_rel = s.v - p.v[b] + (la * s.omega + lb * p.omega[b]).cross(c.normal);
+    c.omega_rel = s.omega - p.omega[b];
+    c.r_eff_m = s.r * rb / touch;
+    const double inv_m = s.inv_mass + p.inv_mass[b];  // 0 between two prescribed particles
+    c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
+    c.inv_inertia_sum = s.inv_inertia + p.inv_inertia[b];
+    c.dt_s = options_.dt_s;
+    c.energy = kEnergy;
+    return c;
+  };
   Vec3 no_history;  // zeroed only where it serves (no law of the scene keeps a tangential history)
   if (!history_) no_history.setZero();
   Vec3& shear = history_ ? shear_[k] : no_history;
   // The force on `first` and the torques on both; a pair across ranks is computed on both, its
   // energy counts on the owner of its first particle.
-  auto finish = [&](const ContactForce& cf, bool bond_force, double viscous_J) [[gnu::always_inline]] {
+  auto finish = [&](const ContactForce& cf, const ContactState& c, bool bond_force, double viscous_J) [[gnu::always_inline]] {
     out.force = cf.force();
     const Vec3 nxf = c.normal.cross(out.force);
     out.torque_first = la * nxf + cf.torque;
@@ -112,19 +119,18 @@ template <bool kEnergy>
     }
   };
   if (law.normal != NormalLaw::evcm) {
-    // The law's result stays a local that nothing else sees (the bonds' path hands theirs to
-    // evcm_step), so that the compiler keeps it out of memory.
-    finish(evaluate(law, c, shear), false, 0.0);
+    const ContactState c = kinematics();
+    finish(evaluate(law, c, shear), c, false, 0.0);
     return true;
   }
+  const ContactState c = kinematics();
   ContactForce cf;
   double viscous_J = 0.0;
-  const ContactState bond_c = c;  // evcm_step's own copy, for the same reason
-  const bool bond_force = evcm_step(law.evcm, bond_c, evcm_side(s.a), evcm_side(b), dist, bonds_[k], viscous_J, cf);
+  const bool bond_force = evcm_step(law.evcm, c, evcm_side(s.a), evcm_side(b), dist, bonds_[k], viscous_J, cf);
   bonded_[k] = bonds_[k].bonded ? Touch::yes : Touch::no;
   // Unbonded: a contact only while the spheres overlap (a bond may just have ended).
-  if (!bond_force && c.overlap_m > 0.0) cf = evaluate(law, c, shear);
-  finish(cf, bond_force, viscous_J);
+  if (!bond_force && overlap > 0.0) cf = evaluate(law, c, shear);
+  finish(cf, c, bond_force, viscous_J);
   return true;
 }
 
