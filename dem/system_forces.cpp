@@ -87,9 +87,10 @@ template <bool kEnergy>
   const PairLaw& law = model_.law(s.material, p.material[b]);
   const double half_overlap = law.lever_radius ? 0.0 : 0.5 * overlap;
   const double la = s.r - half_overlap, lb = rb - half_overlap;
-  // The contact's kinematics. Each path builds its own: the bonds' path hands its copy to evcm_step,
-  // which keeps that one in memory, while the Hertz-Mindlin path's (and its law's result) are seen
-  // by nothing else, so that the compiler keeps them in registers.
+  // The contact's kinematics. Each path builds its own: the bonds' path hands its copy to the
+  // out-of-line evcm_step, which keeps that one in memory, while the Hertz-Mindlin path's (and its
+  // law's result) are seen by nothing else and need not be stored (4 % fewer instructions in the
+  // owner pass of the bench beds: bench/results/instructions.md).
   auto kinematics = [&]() [[gnu::always_inline]] {
     ContactState c;
     c.normal = (1.0 / dist) * d;
