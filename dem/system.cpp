@@ -290,7 +290,7 @@ System::Memory System::memory() const {
   m.clumps = held_bytes(p.clump) + held_bytes(p.body_offset) + held_bytes(clumps_.x) + held_bytes(clumps_.v) + held_bytes(clumps_.q) +
              held_bytes(clumps_.L) + held_bytes(clumps_.force) + held_bytes(clumps_.torque) + held_bytes(clumps_.mass) +
              held_bytes(clumps_.inertia) + held_bytes(clumps_.id) + held_bytes(member_begin_) + held_bytes(member_slots_) + held_bytes(member_fill_);
-  m.neighbour_list = neighbors_.bytes() + held_bytes(old_first_) + held_bytes(old_second_) + held_bytes(old_sorted_) + held_bytes(touching_);
+  m.neighbour_list = neighbors_.bytes() + held_bytes(near_walls_) + held_bytes(walls_as_found_) + held_bytes(old_first_) + held_bytes(old_second_) + held_bytes(old_sorted_) + held_bytes(touching_);
   m.pair_forces = held_bytes(col_force_) + held_bytes(col_torque_) + held_bytes(first_torque_) + held_bytes(acc_force_) +
                   held_bytes(acc_torque_) + held_bytes(deferred_) + held_bytes(defer_part_) + held_bytes(row_split_) + held_bytes(col_split_) +
                   held_bytes(wall_scratch_) + held_bytes(block_wall_force_) + held_bytes(block_wall_torque_);

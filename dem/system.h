@@ -385,6 +385,22 @@ class System {
   std::vector<Vec3> wall_scratch_;
   // Wall sums per block of particle slots (system.cpp's kBlock), summed in block order.
   std::vector<Vec3> block_wall_force_, block_wall_torque_;
+  // Which walls each sphere may reach before the list's next build (bit w of near_walls_[i]): found
+  // after each build from the spheres' positions then, within the skin (twice what a sphere moves
+  // before the list is rebuilt), and the walls' geometry then (walls_as_found_). The owner pass skips
+  // a wall a sphere cannot reach while that wall's geometry is as found (filtered_walls_); a moved
+  // wall is checked for every sphere. None are skipped with more than 32 walls or with wall bonds
+  // (they hold beyond the skin): near_walls_ is then empty.
+  struct WallGeometry {
+    Vec3 point, axis;
+    double radius_m, half_length_m;
+  };
+  static WallGeometry geometry_of(const Wall& w) { return {w.point, w.axis, w.radius_m, w.half_length_m}; }
+  void find_near_walls();
+  std::vector<std::uint32_t> near_walls_;
+  std::vector<WallGeometry> walls_as_found_;
+  std::uint32_t filtered_walls_ = 0;
+  bool near_walls_stale_ = true;
   std::vector<std::size_t> part_;  // particle ranges of the threads, rebuilt with the list
   std::vector<double> work_;       // estimated work per particle, for part_
   std::vector<double> thread_share_;    // each thread's share of the estimated work

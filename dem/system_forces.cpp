@@ -265,7 +265,9 @@ template <bool kEnergy>
     if (!has_clumps || p.clump[i] < 0) f += p.gravity_mass(i) * g;
     // A ghost's walls are its owner's to compute (dem/halo.h).
     const std::size_t walls_of_i = owns(i) ? nw : 0;
+    const std::uint32_t beyond_reach = near_walls_.empty() ? 0u : filtered_walls_ & ~near_walls_[i];
     for (std::size_t w = 0; w < walls_of_i; ++w) {
+      if ((beyond_reach >> w) & 1u) continue;  // apart since the build and until the next one
       const Wall& wall = walls_[w];
       // A mortar bond to the wall holds beyond touching (up to a radius of stretch). The law is
       // looked up here only when some wall law bonds; otherwise once the sphere touches.
@@ -337,6 +339,14 @@ void System::compute_forces() {
 
 template <bool kEnergy>
 void System::forces() {
+  if (near_walls_stale_) find_near_walls();
+  filtered_walls_ = 0;
+  for (std::size_t w = 0; w < walls_as_found_.size() && !near_walls_.empty(); ++w) {
+    const WallGeometry now = geometry_of(walls_[w]), found = walls_as_found_[w];
+    if (now.point == found.point && now.axis == found.axis && now.radius_m == found.radius_m && now.half_length_m == found.half_length_m) {
+      filtered_walls_ |= 1u << w;
+    }
+  }
   Particles& p = particles_;
   if constexpr (kEnergy) block_energy_.assign((p.size() + kBlock - 1) / kBlock, EnergyBalance{});
   range_wall_contacts_.resize(std::max<std::size_t>(part_.size() - 1, 1));
@@ -409,6 +419,32 @@ void System::forces() {
     times_.reductions_s += omp_get_wtime() - sums_end_s;
   }
   if (too_deep) report_deep_overlap();
+}
+
+void System::find_near_walls() {
+  near_walls_stale_ = false;
+  const Particles& p = particles_;
+  const std::size_t nw = walls_.size();
+  const auto& x = neighbors_.reference_positions();
+  if (nw == 0 || nw > 32 || !wall_bonds_.empty() || x.size() != p.size()) {
+    near_walls_.clear();
+    return;
+  }
+  near_walls_.resize(p.size());
+  walls_as_found_.resize(nw);
+  for (std::size_t w = 0; w < nw; ++w) walls_as_found_[w] = geometry_of(walls_[w]);
+  const double reach = 2.0 * std::sqrt(neighbors_.rebuild_distance2());  // the skin: twice what a sphere moves before a rebuild
+  over_ranges(part_, [&](std::size_t t) {
+    for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
+      std::uint32_t near = 0;
+      for (std::size_t w = 0; w < nw; ++w) {
+        WallTouch touch;
+        if (touch_wall(walls_[w], x[i], p.radius[i], reach, touch)) near |= 1u << w;
+      }
+      near_walls_[i] = near;
+    }
+    return 0u;
+  });
 }
 
 void System::reduce_to_clumps() {

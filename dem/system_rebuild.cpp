@@ -98,6 +98,7 @@ void System::build_with_history(bool sorted) {
   }
   const double search_start_s = omp_get_wtime();
   neighbors_.build(p.x, p.radius, options_.skin_m, p.clump, keep_pairs_, {own_begin_, own_end_});
+  near_walls_stale_ = true;
   times_.neighbour_search_s += omp_get_wtime() - search_start_s;
   reset_pair_slots();
   const std::size_t np = neighbors_.pair_count();

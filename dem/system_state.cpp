@@ -114,6 +114,7 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   index_members();
   for (Wall& wall : walls_) get_wall_state(r, wall);
   neighbors_.restore(r);
+  near_walls_stale_ = true;
   r.get(shear_);
   r.get(wall_shear_);
   r.get(touching_);

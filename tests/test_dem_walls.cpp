@@ -95,3 +95,29 @@ TEST_CASE("walls: a sphere under a rotating drum rolls at the drum's rim speed",
   // The sphere's friction resists the drum's spin: a torque against +y on the drum.
   CHECK(max_torque > 0.0);
 }
+
+TEST_CASE("walls: a wall that moves onto a sphere at rest meets it, though the sphere was out of its reach at the list's build",
+          "[dem][walls]") {
+  // The owner pass skips a wall a sphere could not reach at the neighbour list's build while the
+  // wall keeps its geometry; a moving wall is checked for every sphere. Here nothing moves the
+  // sphere, so the list is never rebuilt: only that check lets the wall push it.
+  InteractionSpec spec;
+  spec.restitution = 0.5;
+  Particles p;
+  const double r = 0.01;
+  p.add(Vec3(0, 0, 0), r, 2500, 0);
+  Wall pusher;
+  pusher.material = 1;
+  pusher.point = Vec3(-r - 0.04, 0, 0);  // 40 mm away, 20 skins
+  pusher.axis = Vec3(1, 0, 0);
+  pusher.velocity = Vec3(1, 0, 0);
+  Wall floor;  // a static wall far below, skipped throughout
+  floor.material = 1;
+  floor.point = Vec3(0, 0, -0.5);
+  System s(test::model_with(spec), p, {floor, pusher}, test::options(2e-6, false));
+  s.run(19000);  // 38 ms: the wall is still 2 mm short of the sphere
+  CHECK(s.particles().v[0].norm() == 0.0);
+  s.run(6000);  // 12 ms more: it has met the sphere and thrown it ahead (1 + e of its speed)
+  CHECK(s.particles().v[0].x() == Approx(1.5).epsilon(0.05));
+  CHECK(std::abs(s.particles().v[0].z()) < 1e-12);
+}
