@@ -385,21 +385,19 @@ class System {
   std::vector<Vec3> wall_scratch_;
   // Wall sums per block of particle slots (system.cpp's kBlock), summed in block order.
   std::vector<Vec3> block_wall_force_, block_wall_torque_;
-  // Which walls each sphere may reach before the list's next build (bit w of near_walls_[i]): found
-  // after each build from the spheres' positions then, within the skin (twice what a sphere moves
-  // before the list is rebuilt), and the walls' geometry then (walls_as_found_). The owner pass skips
-  // a wall a sphere cannot reach while that wall's geometry is as found (filtered_walls_); a moved
-  // wall is checked for every sphere. None are skipped with more than 32 walls or with wall bonds
-  // (they hold beyond the skin): near_walls_ is then empty.
-  struct WallGeometry {
-    Vec3 point, axis;
-    double radius_m, half_length_m;
-  };
-  static WallGeometry geometry_of(const Wall& w) { return {w.point, w.axis, w.radius_m, w.half_length_m}; }
+  // Which walls each sphere may reach (bit w of near_walls_[i]): found from the spheres' positions at
+  // the list's build (the reference positions; a sphere moves at most half the skin from its own
+  // before a rebuild) and the walls' geometry then (walls_as_found_), within the skin. The owner pass
+  // skips the walls a sphere cannot reach. A wall that moves is found again before it could have
+  // moved by half the skin (geometry_shift_bound_m, for centres in the ball of found_centre_ and
+  // found_extent_m_). None are skipped with more than 32 walls or with wall bonds (they hold beyond
+  // the skin): near_walls_ is then empty.
   void find_near_walls();
+  bool walls_moved_from_found() const;
   std::vector<std::uint32_t> near_walls_;
   std::vector<WallGeometry> walls_as_found_;
-  std::uint32_t filtered_walls_ = 0;
+  Vec3 found_centre_ = Vec3::Zero();  // a ball holding every centre until the next build [m]
+  double found_extent_m_ = 0.0;
   bool near_walls_stale_ = true;
   std::vector<std::size_t> part_;  // particle ranges of the threads, rebuilt with the list
   std::vector<double> work_;       // estimated work per particle, for part_

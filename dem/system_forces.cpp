@@ -265,7 +265,7 @@ template <bool kEnergy>
     if (!has_clumps || p.clump[i] < 0) f += p.gravity_mass(i) * g;
     // A ghost's walls are its owner's to compute (dem/halo.h).
     const std::size_t walls_of_i = owns(i) ? nw : 0;
-    const std::uint32_t beyond_reach = near_walls_.empty() ? 0u : filtered_walls_ & ~near_walls_[i];
+    const std::uint32_t beyond_reach = near_walls_.empty() ? 0u : ~near_walls_[i];
     for (std::size_t w = 0; w < walls_of_i; ++w) {
       if ((beyond_reach >> w) & 1u) continue;  // apart since the build and until the next one
       const Wall& wall = walls_[w];
@@ -339,14 +339,7 @@ void System::compute_forces() {
 
 template <bool kEnergy>
 void System::forces() {
-  if (near_walls_stale_) find_near_walls();
-  filtered_walls_ = 0;
-  for (std::size_t w = 0; w < walls_as_found_.size() && !near_walls_.empty(); ++w) {
-    const WallGeometry now = geometry_of(walls_[w]), found = walls_as_found_[w];
-    if (now.point == found.point && now.axis == found.axis && now.radius_m == found.radius_m && now.half_length_m == found.half_length_m) {
-      filtered_walls_ |= 1u << w;
-    }
-  }
+  if (near_walls_stale_ || walls_moved_from_found()) find_near_walls();
   Particles& p = particles_;
   if constexpr (kEnergy) block_energy_.assign((p.size() + kBlock - 1) / kBlock, EnergyBalance{});
   range_wall_contacts_.resize(std::max<std::size_t>(part_.size() - 1, 1));
@@ -421,30 +414,58 @@ void System::forces() {
   if (too_deep) report_deep_overlap();
 }
 
+// The reach is the skin: a sphere moves at most half of it from its reference position before the
+// list is rebuilt, and the walls are found again before they move by the other half.
 void System::find_near_walls() {
-  near_walls_stale_ = false;
   const Particles& p = particles_;
   const std::size_t nw = walls_.size();
   const auto& x = neighbors_.reference_positions();
   if (nw == 0 || nw > 32 || !wall_bonds_.empty() || x.size() != p.size()) {
     near_walls_.clear();
+    near_walls_stale_ = false;
     return;
+  }
+  const double reach = 2.0 * std::sqrt(neighbors_.rebuild_distance2());
+  if (near_walls_stale_) {
+    // A ball around the reference positions, widened by what a centre moves before the next build.
+    Eigen::AlignedBox3d box;
+    for (const Vec3& xi : x) box.extend(xi);
+    found_centre_ = box.isEmpty() ? Vec3(Vec3::Zero()) : Vec3(box.center());
+    double extent2 = 0.0;
+    for (const Vec3& xi : x) extent2 = std::max(extent2, (xi - found_centre_).squaredNorm());
+    found_extent_m_ = std::sqrt(extent2) + 0.5 * reach;
+    near_walls_stale_ = false;
   }
   near_walls_.resize(p.size());
   walls_as_found_.resize(nw);
   for (std::size_t w = 0; w < nw; ++w) walls_as_found_[w] = geometry_of(walls_[w]);
-  const double reach = 2.0 * std::sqrt(neighbors_.rebuild_distance2());  // the skin: twice what a sphere moves before a rebuild
   over_ranges(part_, [&](std::size_t t) {
     for (std::size_t i = part_[t]; i < part_[t + 1]; ++i) {
       std::uint32_t near = 0;
       for (std::size_t w = 0; w < nw; ++w) {
+        const Wall& wall = walls_[w];
+        // Past a mould's open end a sphere touches nothing, but it may move in: count it near.
+        const bool past_open_end = wall.shape == WallShape::cylinder && std::abs((x[i] - wall.point).dot(wall.axis)) > wall.half_length_m;
         WallTouch touch;
-        if (touch_wall(walls_[w], x[i], p.radius[i], reach, touch)) near |= 1u << w;
+        if (past_open_end || touch_wall(wall, x[i], p.radius[i], reach, touch)) near |= 1u << w;
       }
       near_walls_[i] = near;
     }
     return 0u;
   });
+}
+
+// Whether some wall may have moved (since its near spheres were found) by 90 % of the half skin that
+// find_near_walls leaves it, for centres in the ball of the reference positions.
+bool System::walls_moved_from_found() const {
+  if (near_walls_.empty()) return false;
+  const double limit_m = 0.9 * std::sqrt(neighbors_.rebuild_distance2());
+  for (std::size_t w = 0; w < walls_as_found_.size(); ++w) {
+    const WallGeometry& found = walls_as_found_[w];
+    const double extent_m = (found_centre_ - found.point).norm() + found_extent_m_;
+    if (geometry_shift_bound_m(found, geometry_of(walls_[w]), extent_m) >= limit_m) return true;
+  }
+  return false;
 }
 
 void System::reduce_to_clumps() {

@@ -136,6 +136,30 @@ inline bool touch_wall(const Wall& w, const Vec3& x, double r, double range, Wal
   return false;
 }
 
+// Where a wall is and its size: all that touch_wall reads of it.
+struct WallGeometry {
+  Vec3 point, axis;
+  double radius_m, half_length_m;
+  bool operator==(const WallGeometry&) const = default;
+};
+inline WallGeometry geometry_of(const Wall& w) { return {w.point, w.axis, w.radius_m, w.half_length_m}; }
+
+// How far touch_wall's distances can change between two placements of one rigid wall, for centres
+// within `extent_m` of `from.point` [m]; infinite when the size changed. The distances: its overlaps
+// up to the sphere's radius (beyond it a centre is inside a drum's solid) and a centre's axial
+// distance past a wall's end. The move is a rigid one, y -> to.point + Q (y - from.point), with Q the
+// least rotation taking from.axis to to.axis (a plane's normal, a cylinder's axis: each shape is
+// symmetric about the rest). Distances are unchanged when centre and wall move together, and change
+// by at most the centre's displacement otherwise (they are 1-Lipschitz). So a centre at x sees the
+// moved wall as it saw the first one from Q^T (x - to.point) + from.point, which lies within
+// |to.point - from.point| + |I - Q| |x - from.point| of x, where |I - Q| = 2 sin(angle / 2) =
+// |to.axis - from.axis|.
+inline double geometry_shift_bound_m(const WallGeometry& from, const WallGeometry& to, double extent_m) {
+  if (from == to) return 0.0;
+  if (from.radius_m != to.radius_m || from.half_length_m != to.half_length_m) return std::numeric_limits<double>::infinity();
+  return (to.point - from.point).norm() + (to.axis - from.axis).norm() * extent_m;
+}
+
 // Velocity of the wall's material at a point [m/s].
 inline Vec3 wall_velocity_at(const Wall& w, const Vec3& p) { return w.velocity + w.omega.cross(p - w.point); }
 

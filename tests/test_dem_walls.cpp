@@ -2,6 +2,7 @@
 // forces recorded on them.
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <catch2/catch.hpp>
 
@@ -98,8 +99,8 @@ TEST_CASE("walls: a sphere under a rotating drum rolls at the drum's rim speed",
 
 TEST_CASE("walls: a wall that moves onto a sphere at rest meets it, though the sphere was out of its reach at the list's build",
           "[dem][walls]") {
-  // The owner pass skips a wall a sphere could not reach at the neighbour list's build while the
-  // wall keeps its geometry; a moving wall is checked for every sphere. Here nothing moves the
+  // The owner pass skips a wall a sphere could not reach at the neighbour list's build, and finds
+  // the near spheres again once the wall may have moved by half the skin. Here nothing moves the
   // sphere, so the list is never rebuilt: only that check lets the wall push it.
   InteractionSpec spec;
   spec.restitution = 0.5;
@@ -120,4 +121,78 @@ TEST_CASE("walls: a wall that moves onto a sphere at rest meets it, though the s
   s.run(6000);  // 12 ms more: it has met the sphere and thrown it ahead (1 + e of its speed)
   CHECK(s.particles().v[0].x() == Approx(1.5).epsilon(0.05));
   CHECK(std::abs(s.particles().v[0].z()) < 1e-12);
+}
+
+TEST_CASE("walls: a sphere past a mould's open end that slides in meets the wall before the list is rebuilt", "[dem][walls]") {
+  // Past the end of a mould of finite length a sphere touches nothing, however close to the wall's
+  // radius it is; it must still count as near, or it would pass through the wall until the list's
+  // next build. The sphere moves 0.4 mm (less than the half skin, 0.5 mm: no rebuild) and its centre
+  // crosses the end 0.2 mm in, where it overlaps the wall by 0.1 mm.
+  InteractionSpec spec = test::elastic_frictionless();
+  Particles p;
+  const double r = 0.005, R = 0.05;
+  p.add(Vec3(R - r + 1e-4, 0, 0.05 + 2e-4), r, 2500, 0);
+  p.v[0] = Vec3(0, 0, -0.1);
+  Wall mould;
+  mould.shape = WallShape::cylinder;
+  mould.material = 1;
+  mould.radius_m = R;
+  mould.half_length_m = 0.05;
+  SystemOptions o = test::options(1e-6, false);
+  o.skin_m = 0.001;
+  System s(test::model_with(spec), p, {mould}, o);
+  s.run(4000);  // 4 ms, 0.4 mm
+  CHECK(s.particles().v[0].x() < -1e-3);  // pushed back towards the axis
+}
+
+TEST_CASE("walls: the bound on how far a moved wall's distances shift holds for planes, moulds and drums", "[dem][walls]") {
+  // geometry_shift_bound_m lets the owner pass keep skipping a moving wall: for rigid moves (a
+  // translation and a rotation, as the gyrating mould, the servo ram and the rolling drum make), no
+  // centre within the extent may see the wall's distance change by more than the bound.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto random_unit = [&] {
+    Vec3 v;
+    do v = Vec3(u(rng), u(rng), u(rng));
+    while (v.norm() < 0.1 || v.norm() > 1.0);
+    return Vec3(v.normalized());
+  };
+  const double extent = 0.15;
+  double tightest = 0.0;  // the largest observed shift over its bound
+  for (WallShape shape : {WallShape::plane, WallShape::cylinder, WallShape::drum}) {
+    for (int move = 0; move < 200; ++move) {
+      Wall from;
+      from.shape = shape;
+      from.point = 0.05 * Vec3(u(rng), u(rng), u(rng));
+      from.axis = random_unit();
+      from.radius_m = shape == WallShape::plane ? 0.0 : 0.08;
+      from.half_length_m = shape == WallShape::drum ? 0.05 : std::numeric_limits<double>::infinity();
+      Wall to = from;
+      const Eigen::AngleAxisd turn(0.05 * std::abs(u(rng)), random_unit());
+      to.axis = turn * from.axis;
+      to.point = from.point + 0.003 * Vec3(u(rng), u(rng), u(rng));
+      const double bound = geometry_shift_bound_m(geometry_of(from), geometry_of(to), extent);
+      for (int k = 0; k < 50; ++k) {
+        const Vec3 x = from.point + extent * std::abs(u(rng)) * random_unit();
+        WallTouch before, after;
+        // A range wide enough that every centre reports its distance.
+        REQUIRE(touch_wall(from, x, 0.005, 10.0, before));
+        REQUIRE(touch_wall(to, x, 0.005, 10.0, after));
+        // Capped at the radius: with its centre inside a drum a sphere's overlap is not a distance.
+        const double shift = std::abs(std::min(after.overlap_m, 0.005) - std::min(before.overlap_m, 0.005));
+        CHECK(shift <= bound + 1e-12);
+        tightest = std::max(tightest, shift / bound);
+      }
+    }
+  }
+  CHECK(tightest > 0.5);  // a bound, not an arbitrarily loose one
+  Wall plane;
+  const WallGeometry at = geometry_of(plane);
+  CHECK(geometry_shift_bound_m(at, at, extent) == 0.0);
+  Wall lowered = plane;
+  lowered.point.z() -= 0.001;
+  CHECK(geometry_shift_bound_m(at, geometry_of(lowered), extent) == Approx(0.001));
+  Wall wider = plane;
+  wider.radius_m = 0.01;
+  CHECK(std::isinf(geometry_shift_bound_m(at, geometry_of(wider), extent)));
 }
