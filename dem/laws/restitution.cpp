@@ -4,6 +4,8 @@
 // m* delta'' = -(4/3) E* sqrt(R*) delta^1.5 - eta sqrt(2 E* sqrt(R*) m*) delta^0.25 delta'
 // becomes X'' = -X^1.5 - c X^0.25 X' with c = eta sqrt(3/2): the restitution depends on eta only.
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -59,13 +61,19 @@ double hertz_eta_for_restitution(double e) {
     throw InputError(fmt::format("restitution {} is outside (0, 1]; give a coefficient of restitution such as 0.3", e));
   }
   if (e == 1.0) return 0.0;
+  // The bisection integrates some 40 rebounds (a tenth of a second); a scene's pair laws, and a
+  // process's scenes, mostly share a few coefficients: each is solved once.
+  static std::mutex solved_mutex;
+  static std::map<double, double> solved;
+  const std::lock_guard lock(solved_mutex);
+  if (const auto it = solved.find(e); it != solved.end()) return it->second;
   double lo = 0.0, hi = 1.0;
   while (hertz_restitution_for_eta(hi) > e) hi *= 2.0;
   for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
     (hertz_restitution_for_eta(mid) > e ? lo : hi) = mid;
   }
-  return 0.5 * (lo + hi);
+  return solved[e] = 0.5 * (lo + hi);
 }
 
 }  // namespace pavetwin::dem
