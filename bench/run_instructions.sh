@@ -10,7 +10,8 @@
 # (System::owner_range) is the time loop's kernel alone. The binaries' outputs are compared too: a
 # kernel change that should not change a result shows "same" against the first binary.
 # Usage: bench/run_instructions.sh BINARY [BINARY ...]   (from the repository root, after a build;
-# needs valgrind and ../shared). Prints a Markdown table; record it with the commits compared.
+# needs valgrind and ../shared; SCENES="field evcm" runs those only). Prints a Markdown table; record
+# it with the commits compared.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 (( $# )) || { echo "usage: bench/run_instructions.sh BINARY [BINARY ...]" >&2; exit 2; }
@@ -19,11 +20,11 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source bench/evcm_start.sh
 start="${EVCM_START:-$work/evcm_start}"
-[[ -f $start/checkpoint.bin ]] || make_evcm_start "$start"
+if [[ " ${SCENES:-evcm} " == *" evcm "* && ! -f $start/checkpoint.bin ]]; then make_evcm_start "$start"; fi
 
 echo "| scene | steps | binary | instructions | owner pass | owner pass against the first | history |"
 echo "|---|---|---|---|---|---|---|"
-for scene in lab field evcm; do
+for scene in ${SCENES:-lab field evcm}; do
   case "$scene" in
     lab) file=bench/lab_bed.yaml; steps=300 ;;
     field) file=bench/field_bed.yaml; steps=40 ;;
@@ -38,7 +39,8 @@ for scene in lab field evcm; do
     valgrind --tool=cachegrind --cache-sim=no --cachegrind-out-file="$work/cg.out" \
       "$b" -q simulate "$file" --threads 1 --out "$out" "${resume[@]}" --max-steps "$steps" >/dev/null 2>"$work/valgrind.log"
     total=$(sed -n 's/.*I *refs: *//p' "$work/valgrind.log" | tr -d ,)
-    owner=$(cg_annotate "$work/cg.out" 2>/dev/null | awk '/owner_range/ {gsub(",", "", $1); print $1; exit}')
+    # awk reads to the end: an early exit would stop cg_annotate with SIGPIPE, and pipefail would end the script.
+    owner=$(cg_annotate "$work/cg.out" 2>/dev/null | awk '/owner_range/ && !found {gsub(",", "", $1); print $1; found = 1}')
     history=same
     if [[ -z $first ]]; then
       first=$owner; cp "$out/history.csv" "$work/history_first.csv"; history="(first)"
