@@ -425,7 +425,7 @@ void System::find_near_walls() {
     near_walls_stale_ = false;
     return;
   }
-  const double reach = 2.0 * std::sqrt(neighbors_.rebuild_distance2());
+  const double reach = neighbors_.skin();
   if (near_walls_stale_) {
     // A ball around the reference positions, widened by what a centre moves before the next build.
     Eigen::AlignedBox3d box;
@@ -459,7 +459,7 @@ void System::find_near_walls() {
 // find_near_walls leaves it, for centres in the ball of the reference positions.
 bool System::walls_moved_from_found() const {
   if (near_walls_.empty()) return false;
-  const double limit_m = 0.9 * std::sqrt(neighbors_.rebuild_distance2());
+  const double limit_m = 0.9 * 0.5 * neighbors_.skin();
   for (std::size_t w = 0; w < walls_as_found_.size(); ++w) {
     const WallGeometry& found = walls_as_found_[w];
     const double extent_m = (found_centre_ - found.point).norm() + found_extent_m_;
