@@ -192,7 +192,8 @@ int run_decomposed_or_not(const SimulateOptions& opt, const GlobalOptions& globa
   const auto doc = config::Document::load(opt.scene);
   dem::SceneOverrides overrides;
   overrides.sample_grains = opt.grains;
-  const dem::Scene scene = dem::read_scene(doc, overrides);
+  dem::Scene scene = dem::read_scene(doc, overrides);
+  scene.options.accept_other_step = opt.new_time_step;
   dem::RunOptions ro;
   ro.resume = opt.resume;
   ro.progress = !global.quiet;
@@ -287,7 +288,11 @@ void add_simulate_command(CLI::App& app, const GlobalOptions& global, Outcome& o
   CLI::App* sub = app.add_subcommand("simulate", "run a DEM scene (SCENE.yaml): ParaView series, CSV history, checkpoints");
   sub->add_option("scene", opt->scene, "scene file (see docs/scenes.md and data/scenes/)")->required();
   sub->add_option("--out", opt->out, "output folder (default: the scene's output.folder)");
-  sub->add_flag("--resume", opt->resume, "continue from the output folder's checkpoint.bin");
+  CLI::Option* resume = sub->add_flag("--resume", opt->resume, "continue from the output folder's checkpoint.bin");
+  sub->add_flag("--new-time-step", opt->new_time_step,
+                "with --resume: continue a checkpoint written at another time step at the scene's (after a blow-up, with a "
+                "smaller time.step_fraction; or a later stage at a larger one); the run then differs from one that never stopped")
+      ->needs(resume);
   sub->add_option("--threads", opt->threads, "OpenMP threads (default: all cores)");
   sub->add_option("--grains", opt->grains, "a template library (pavetwin reconstruct's library.json) whose grains make the scene's "
                                            "Table 5 or mix sample, by size")

@@ -47,6 +47,7 @@ struct SimulateOptions {
   std::string scene;
   std::string out;
   bool resume = false;
+  bool new_time_step = false;  // with resume: continue a checkpoint of another time step at the scene's
   int threads = 0;
   long long max_steps = 0;
   std::string grains;  // a template library for the scene's sample (dem::SceneOverrides::sample_grains)

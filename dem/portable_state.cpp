@@ -182,7 +182,8 @@ std::string portable_state(const System& s) {
   return portable_state(s, layout, own_state_parts(s, layout), s.accumulated_energy());
 }
 
-PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, const std::string& name) {
+PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, bool accept_other_step,
+                                  const std::string& name) {
   BinaryReader r(bytes, name);
   const auto version = r.get<std::uint32_t>();
   if (version < 1 || version > kPortableStateVersion) {
@@ -196,11 +197,10 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   for (bool* f : {&layout.core, &layout.weight_mass, &layout.load, &layout.wall_shear, &layout.wall_bonds}) *f = r.get<bool>();
   if (version >= 3) layout.clumps = r.get<bool>();
   layout.walls = walls.size();
-  if (!same_time_step(dt, dt_s) || r.get<std::uint64_t>() != walls.size()) {
-    throw InputError(fmt::format("{}: checkpoint of another scene (time step {} s, or its walls); delete it or use the scene it "
-                                 "was written for",
-                                 name, dt));
+  if (r.get<std::uint64_t>() != walls.size()) {
+    throw InputError(fmt::format("{}: checkpoint of another scene (its walls); delete it or use the scene it was written for", name));
   }
+  check_checkpoint_step(dt, dt_s, accept_other_step, name);
   for (Wall& wall : walls) get_wall_state(r, wall);
   st.walls = std::move(walls);
   if (version >= 2) {

@@ -17,6 +17,11 @@ inline bool same_time_step(double checkpoint_dt_s, double scene_dt_s) {
   return std::abs(checkpoint_dt_s - scene_dt_s) <= 1e-12 * std::abs(scene_dt_s);
 }
 
+// Refuses a checkpoint written at another time step than the scene's (InputError naming `name` and
+// the fix), unless `accept` (SystemOptions::accept_other_step): then it warns that the run goes on at
+// the scene's step.
+void check_checkpoint_step(double checkpoint_dt_s, double scene_dt_s, bool accept, const std::string& name);
+
 inline void put_bond(BinaryWriter& w, const BondState& b) {
   w.put(b.bonded);
   w.put(b.broken);

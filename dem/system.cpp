@@ -218,7 +218,7 @@ void System::step() {
   }
   rebuild_needed = rebuild_needed || (moved & 1u) != 0;
   if ((moved & 2u) != 0) {
-    const std::string why = fmt::format("the run blew up; reduce the time step ({:.3g} s) below the critical one (or the stiffness)", dt);
+    const std::string why = blow_up_fix();
     for (std::size_t i = own_begin_; i < own_end_; ++i) {
       if (!p.x[i].allFinite()) {
         throw InputError(fmt::format("particle {} has a non-finite position at step {}: {}", p.id[i], step_, why));

@@ -63,6 +63,11 @@ struct SystemOptions {
   // Warn at set-up about spheres that start overlapping (off for a restart, whose overlaps are the
   // state it continues).
   bool warn_overlaps = true;
+  // restore_state continues a checkpoint written at another time step (at dt_s from then on, with a
+  // warning) instead of refusing it: `simulate --resume --new-time-step`, after a blow-up or to take
+  // a later stage at a larger step. Velocity Verlet's state (positions, full-step velocities, the
+  // forces at those positions) and the contact and bond histories hold for any step.
+  bool accept_other_step = false;
 };
 
 // Energy terms [J]. The kinetic and potential terms always; the others with track_energy. Then
@@ -237,6 +242,8 @@ class System {
   // deep as the coats reach) without its aggregate touching; cores overlapping by more than the
   // smaller core radius is a blow-up.
   void report_deep_overlap() const;
+  // What a blow-up's message tells the user to do.
+  std::string blow_up_fix() const;
   std::string deep_overlap() const;  // the message of the first overlap beyond a core radius ("": none)
   bool cores_too_deep(std::size_t a, std::size_t b, double dist) const {
     const double ca = particles_.core(a), cb = particles_.core(b);

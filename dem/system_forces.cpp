@@ -483,14 +483,24 @@ void System::reduce_to_clumps() {
   });
 }
 
+std::string System::blow_up_fix() const {
+  // The critical step is one contact's or bond's; a sphere held by several at once is stiffer (on the
+  // small roller with its fines kept, 0.8 of the critical step blew up and 0.5 did not:
+  // bench/results/tradeoff.md).
+  return fmt::format("the run blew up at a time step of {:.4g} s; lower it (time.step_fraction: the critical step is one contact's "
+                     "or bond's, and a sphere held by several is stiffer) or the stiffness, and continue from the last checkpoint "
+                     "with --resume --new-time-step",
+                     options_.dt_s);
+}
+
 void System::report_deep_overlap() const {
   const std::string found = deep_overlap();
   // Under a domain decomposition every rank stops: the one that found it with the particles' ids.
   const bool anywhere = halo_ != nullptr ? halo_->any(found.empty() ? 0u : 1u) != 0 : !found.empty();
   if (!found.empty()) throw InputError(found);
-  if (anywhere) throw InputError(fmt::format("particles of another rank overlap by more than a core radius at step {}: the run "
-                                             "blew up; reduce the time step ({:.3g} s) below the critical one (or the stiffness)",
-                                             step_ + 1, options_.dt_s));
+  if (anywhere) {
+    throw InputError(fmt::format("particles of another rank overlap by more than a core radius at step {}: {}", step_ + 1, blow_up_fix()));
+  }
 }
 
 std::string System::deep_overlap() const {
@@ -500,9 +510,7 @@ std::string System::deep_overlap() const {
   const bool initial = force_time_s_ == time_s_;
   const std::string why = initial ? std::string("at the start: the initial positions overlap by more than a radius; "
                                                 "place the spheres apart (or outside the walls)")
-                                  : fmt::format("at step {}: the run blew up; reduce the time step ({:.3g} s) below the critical "
-                                                "one (or the stiffness)",
-                                                step_ + 1, options_.dt_s);
+                                  : fmt::format("at step {}: {}", step_ + 1, blow_up_fix());
   const auto& first = neighbors_.first();
   const auto& second = neighbors_.second();
   for (std::size_t k = 0; k < neighbors_.pair_count(); ++k) {

@@ -2,6 +2,7 @@
 #include "dem/system.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "common/errors.h"
 #include "dem/binary_io.h"
@@ -13,6 +14,18 @@ namespace {
 // Version 11 adds the bodies' ids in their current order (a reorder renumbers them); version 10,
 // whose bodies are in the scene's order, is still read.
 constexpr std::uint32_t kStateVersion = 11;
+}
+
+void check_checkpoint_step(double checkpoint_dt_s, double scene_dt_s, bool accept, const std::string& name) {
+  if (same_time_step(checkpoint_dt_s, scene_dt_s)) return;
+  if (!accept) {
+    throw InputError(fmt::format("{}: checkpoint written at a time step of {:.10g} s, the scene's is {:.10g} s; delete it, use the "
+                                 "scene it was written for, or continue it at the new step with --resume --new-time-step",
+                                 name, checkpoint_dt_s, scene_dt_s));
+  }
+  spdlog::warn("{}: written at a time step of {:.10g} s; continuing at the scene's {:.10g} s (--new-time-step): the run no longer "
+               "repeats one that never stopped",
+               name, checkpoint_dt_s, scene_dt_s);
 }
 
 std::string System::save_state() const {
@@ -74,11 +87,12 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
   const auto n = r.get<std::uint64_t>();
   const auto nw = r.get<std::uint64_t>();
   const double dt = r.get<double>();
-  if (n != particles_.size() || nw != walls_.size() || !same_time_step(dt, options_.dt_s)) {
-    throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, {} walls, step {} s; this scene has {}, {}, {} s); "
-                                 "delete it or use the scene it was written for",
-                                 name, n, nw, dt, particles_.size(), walls_.size(), options_.dt_s));
+  if (n != particles_.size() || nw != walls_.size()) {
+    throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, {} walls; this scene has {}, {}); delete it or "
+                                 "use the scene it was written for",
+                                 name, n, nw, particles_.size(), walls_.size()));
   }
+  check_checkpoint_step(dt, options_.dt_s, options_.accept_other_step, name);
   time_s_ = r.get<double>();
   step_ = r.get<long long>();
   Particles& p = particles_;

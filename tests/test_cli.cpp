@@ -192,6 +192,34 @@ TEST_CASE("cli: Ctrl-C stops simulate with a checkpoint, and --resume finishes t
   CHECK(r.code == 0);
 }
 
+TEST_CASE("cli: a checkpoint of another time step is refused, or continued at the new one with --new-time-step", "[cli]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "pavetwin_new_step";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scene = (fs::path(PAVETWIN_TEST_FIXTURES_DIR) / "tiny_gyratory.yaml").string();
+  const std::string out = (dir / "run").string();
+  REQUIRE(run("-q simulate " + scene + " --out " + out + " --threads 1 --max-steps 3000").code == 0);
+  REQUIRE(fs::exists(out + "/checkpoint.bin"));
+  // The same scene at a smaller step (what a blow-up's message advises).
+  std::ifstream in(scene);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "time: {step_fraction: 0.2}";
+  REQUIRE(text.find(from) != std::string::npos);
+  text.replace(text.find(from), from.size(), "time: {step_fraction: 0.1}");
+  const std::string smaller = (dir / "smaller.yaml").string();
+  std::ofstream(smaller) << text;
+  const auto refused = run("simulate " + smaller + " --out " + out + " --threads 1 --resume --max-steps 100");
+  CHECK(refused.code == 1);
+  CHECK_THAT(refused.output, Contains("checkpoint.bin") && Contains("--resume --new-time-step"));
+  const auto continued = run("simulate " + smaller + " --out " + out + " --threads 1 --resume --new-time-step --max-steps 100");
+  INFO(continued.output);
+  CHECK(continued.code == 0);
+  CHECK_THAT(continued.output, Contains("continuing at the scene's") && Contains("resumed from"));
+  // The flag only means something with --resume.
+  CHECK(run("-q simulate " + smaller + " --out " + out + " --new-time-step").code != 0);
+}
+
 TEST_CASE("cli: the pipeline runs a project to its report, and a rerun skips finished stages", "[cli][pipeline]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "pavetwin_pipeline";

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "dem_fixtures.h"
 #include "temp_dir.h"
 
 #include "common/atomic_file.h"
@@ -206,17 +207,48 @@ TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][check
   other.particles.add(Vec3(0.02, 0.02, 0.028), 0.001, 2650, 0);
   System b(other.model, other.particles, other.walls, other.options);
   CHECK_THROWS_WITH(b.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin"), Contains("another scene"));
-  // Another time step is another scene; the same step in its last bits (a -march=native build's
-  // fused multiply-adds) is not.
+  // Another time step is refused, naming the way to go on at it; the same step in its last bits (a
+  // -march=native build's fused multiply-adds) is not another.
   Scene stepped = sc;
   stepped.options.dt_s *= 1.0 + 1e-9;
   System c(stepped.model, stepped.particles, stepped.walls, stepped.options);
-  CHECK_THROWS_WITH(c.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin"), Contains("another scene"));
+  CHECK_THROWS_WITH(c.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin"),
+                    Contains("c.bin") && Contains("time step") && Contains("--resume --new-time-step"));
+  stepped.options.accept_other_step = true;  // simulate --resume --new-time-step
+  System accepted(stepped.model, stepped.particles, stepped.walls, stepped.options);
+  accepted.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin");
+  CHECK(accepted.time_s() == a.time_s());
   Scene rounded = sc;
   rounded.options.dt_s = std::nextafter(sc.options.dt_s, 1.0);
   System d(rounded.model, rounded.particles, rounded.walls, rounded.options);
   d.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin");
   CHECK(d.time_s() == a.time_s());
+}
+
+TEST_CASE("checkpoint: a run continued at another time step is still velocity Verlet", "[dem][checkpoint]") {
+  // Under gravity alone velocity Verlet is exact whatever the steps: z = z0 + v0 t - g t^2 / 2 and
+  // v = v0 - g t. A state that kept half-step velocities (leapfrog's) would be off by g (h1 - h2) / 2
+  // after a change of step; the checkpoint keeps full-step ones.
+  auto falling = [](double dt_s, bool accept) {
+    Particles p;
+    p.add(Vec3(0.0, 0.0, 1.0), 0.001, 2500.0, 0, Vec3(0.3, 0.0, 2.0));
+    SystemOptions o = test::options(dt_s, true);
+    o.accept_other_step = accept;
+    return System(test::model_with(test::elastic_frictionless()), std::move(p), {}, o);
+  };
+  const double h1 = 1e-4, h2 = 3.7e-4;
+  System first = falling(h1, false);
+  first.run(1000);
+  System second = falling(h2, true);
+  second.restore_state(first.save_state(), "memory");
+  second.run(500);
+  const double t = 1000 * h1 + 500 * h2, g = 9.81;
+  CHECK(second.time_s() == Approx(t).epsilon(1e-12));
+  CHECK(second.step_count() == 1500);
+  const Particles& p = second.particles();
+  CHECK(p.x[0].z() == Approx(1.0 + 2.0 * t - 0.5 * g * t * t).epsilon(1e-12));
+  CHECK(p.v[0].z() == Approx(2.0 - g * t).epsilon(1e-12));
+  CHECK(p.x[0].x() == Approx(0.3 * t).epsilon(1e-12));
 }
 
 TEST_CASE("scene: physics a scene does not declare holds no memory", "[dem][scene]") {

@@ -6,7 +6,9 @@
 #     bench/results/tradeoff_fines_mass_scale*.{csv,svg} (about 3 minutes a seed);
 #   roller: roller_small.yaml (pour and two passes); writes bench/results/tradeoff_roller_fines_mass_scale*
 #     (about 10 minutes a seed).
-# SEEDS=N runs each value over N packings (the spread says how much of an error is chaos).
+# SEEDS=N runs each value over N packings (the spread says how much of an error is chaos). KNOBS and
+# PREFIX (run_tradeoff.sh's) vary another knob on the fines-kept scene, e.g. the time step with the
+# fines setting it: KNOBS="time.step_fraction=0.2,0.3,0.5" PREFIX=roller_fines_ ... roller.
 # Usage: [SEEDS=N] bash bench/tradeoff/run_fines.sh [gyratory|roller]   (from the repository root, after a build)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -29,4 +31,4 @@ case $scene in
 esac
 grep -q "fines_cutoff: 0 mm" "$work/fines_kept.yaml" && grep -q "fines_below" "$work/fines_kept.yaml" \
   || { echo "run_fines: the $scene scene changed; update the edits above" >&2; exit 1; }
-SCENE="$work/fines_kept.yaml" PREFIX=$prefix KNOBS="speedup.fines_mass_scale=1,4,16" bash bench/tradeoff/run_tradeoff.sh
+SCENE="$work/fines_kept.yaml" PREFIX=${PREFIX:-$prefix} KNOBS="${KNOBS:-speedup.fines_mass_scale=1,4,16}" bash bench/tradeoff/run_tradeoff.sh

@@ -6,7 +6,7 @@
 #   packings (particles.seed 1..N; the files then end in _seedsN).
 # Writes bench/results/tradeoff_<knob>.{csv,svg}. Usage: bash bench/tradeoff/run_tradeoff.sh
 # (values may hold spaces: KNOBS="neighbors.skin=0.5 mm,1 mm,2 mm"). SCENE=file runs another scene,
-# PREFIX=name_ names its files bench/results/tradeoff_name_<knob>.
+# PREFIX=name_ names its files bench/results/tradeoff_name_<knob>; PAVETWIN=binary runs another build.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 work=$(mktemp -d)
@@ -18,7 +18,7 @@ for knob in "${knobs[@]}"; do
   name=${knob%%=*}
   seeds=${SEEDS:-1}
   suffix=$([[ $seeds -gt 1 ]] && echo "_seeds$seeds" || true)
-  build/apps/pavetwin -q tradeoff "${SCENE:-$work/gyratory_12.yaml}" --vary "$knob" --seeds "$seeds" --out "$work/$name" > /dev/null
+  "${PAVETWIN:-build/apps/pavetwin}" -q tradeoff "${SCENE:-$work/gyratory_12.yaml}" --vary "$knob" --seeds "$seeds" --out "$work/$name" > /dev/null
   { echo "# bench/tradeoff/run_tradeoff.sh: ${SCENE:-gyratory_small cut to 12 gyrations}, 2 threads, $seeds seed(s) a value"; cat "$work/$name/tradeoff.csv"; } \
     > "bench/results/tradeoff_${PREFIX:-}${name#*.}$suffix.csv"
   cp "$work/$name/tradeoff.svg" "bench/results/tradeoff_${PREFIX:-}${name#*.}$suffix.svg"
