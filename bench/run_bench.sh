@@ -75,6 +75,9 @@ out = ["# Throughput: pavetwin against LIGGGHTS 3.8 and its own Hertz-Mindlin ra
        "5000 steps from its t = 0.6 s checkpoint, against the Hertz-Mindlin lab bed in the same run. Clumps:",
        "`bench/clump_bed.yaml` (700 two-sphere clumps, 1200 spheres) for 5000 steps from its t = 0.3 s checkpoint.",
        "A single scene's rerun (`run_bench.sh clump 3`) replaces its own rows only.", ""]
+# The host of the last invocation, as the kernel reports it (rates move with it).
+models = [l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")]
+out += [f"Host of the last invocation: {models[0] if models else 'unknown CPU'}, {os.cpu_count()} logical cores.", ""]
 # What the person who ran it noted (the commit, the host, which invocation gave which rows): kept in
 # its own file, so that a rerun does not lose it.
 notes = "bench/results/throughput_notes.md"

@@ -162,6 +162,12 @@ double check_time_step(double dt_s, const CriticalStep& critical, bool force) {
                                         critical.dt_s, critical.limited_by);
     if (!force) throw InputError(msg + "; use a step below it (0.2 to 0.5 of it is usual) or set force_time_step: true");
     spdlog::warn("{}; running anyway because force_time_step is set", msg);
+  } else if (ratio > 0.5) {
+    // The critical step is one contact's or bond's; a sphere held by several at once is stiffer.
+    spdlog::warn("time step {:.4g} s is {:.3g} of the critical {:.4g} s ({}): the critical step is one contact's or bond's, and a "
+                 "sphere held by several is stiffer; with bonds, 0.8 of it blew up on the small roller (bench/results/tradeoff.md), "
+                 "0.2 to 0.3 is usual",
+                 dt_s, ratio, critical.dt_s, critical.limited_by);
   }
   return ratio;
 }

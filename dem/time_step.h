@@ -32,7 +32,9 @@ double rayleigh_time_step(double radius_m, double density_kg_m3, const Material&
 CriticalStep critical_time_step(const Particles& p, const ContactModel& model, const std::vector<Wall>& walls,
                                 const Clumps& clumps = {});
 
-// Throws InputError naming both numbers when dt > critical, unless `force`; returns dt / critical.
+// Throws InputError naming both numbers when dt > critical, unless `force` (then warns); warns above
+// half of it (a sphere held by several contacts or bonds is stiffer than the one the estimate sees);
+// returns dt / critical.
 double check_time_step(double dt_s, const CriticalStep& critical, bool force);
 
 }  // namespace pavetwin::dem
