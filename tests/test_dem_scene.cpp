@@ -12,6 +12,7 @@
 #include "common/config.h"
 #include "common/errors.h"
 #include "dem/checkpoint.h"
+#include "dem/portable_state.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
 
@@ -218,6 +219,11 @@ TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][check
   System accepted(stepped.model, stepped.particles, stepped.walls, stepped.options);
   accepted.restore_state(read_checkpoint(dir / "c.bin").state, "c.bin");
   CHECK(accepted.time_s() == a.time_s());
+  // The same for a decomposed run's (portable) checkpoint.
+  const std::string portable = portable_state(a);
+  CHECK_THROWS_WITH(read_portable_state(portable, sc.walls, stepped.options.dt_s, false, "p.bin"),
+                    Contains("p.bin") && Contains("--resume --new-time-step"));
+  CHECK(read_portable_state(portable, sc.walls, stepped.options.dt_s, true, "p.bin").time_s == a.time_s());
   Scene rounded = sc;
   rounded.options.dt_s = std::nextafter(sc.options.dt_s, 1.0);
   System d(rounded.model, rounded.particles, rounded.walls, rounded.options);

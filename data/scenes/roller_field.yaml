@@ -3,10 +3,14 @@
 # wide over CL and CR, 4.6 kN) rolling without slip at 1 m/s from x = -300 mm to +300 mm and back;
 # the tracked particle of Table 6 (nearest (-62, -2, 87) mm).
 # SPEED-UPS (explicit, repeated in every output): aggregate stiffness x 0.01, density x 10
-# (weights kept), no time compression; the fines kept at their mass. About 70 minutes a pass on 2
-# MPI ranks (docs/mpi.md). `fines_mass_scale: 16, fines_below: 5.6 mm` in the speedup line makes the
-# step 4x larger and a pass 21 minutes, but the pour no longer settles by its 1.5 s limit and the
-# rolled mat stays 0.6-2.5 points of air void looser after pass 1 (bench/results/paper.md): not bundled.
+# (weights kept), no time compression; the fines kept at their mass. 60-80 minutes a pass on 2
+# cores. `time: {step_fraction: 0.5}` ran pass 1 in 34 minutes and left the mat as 0.2 does (within
+# 0.03 points of air void and 0.23 mm of drum height), but its stability margin is thin (0.8 blew up
+# on the small roller with its fines kept; bench/results/tradeoff.md): not bundled. `--resume
+# --new-time-step` continues a run at a changed step. `fines_mass_scale: 16, fines_below: 5.6 mm` in
+# the speedup line makes the step 4x larger and a pass 21 minutes, but the pour no longer settles by
+# its 1.5 s limit and the rolled mat stays 0.6-2.5 points of air void looser after pass 1
+# (bench/results/paper.md): not bundled.
 name: roller_field
 speedup: {stiffness_scale: 0.01, density_scale: 10, materials: [aggregate]}
 materials:
