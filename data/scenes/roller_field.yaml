@@ -4,8 +4,8 @@
 # the tracked particle of Table 6 (nearest (-62, -2, 87) mm).
 # SPEED-UPS (explicit, repeated in every output): aggregate stiffness x 0.01, density x 10
 # (weights kept), no time compression; the fines kept at their mass. 60-80 minutes a pass on 2
-# cores. `time: {step_fraction: 0.5}` ran pass 1 in 34 minutes and left the mat as 0.2 does (within
-# 0.03 points of air void and 0.23 mm of drum height), but its stability margin is thin (0.8 blew up
+# cores. `time: {step_fraction: 0.5}` ran the passes in 34 and 31 minutes and left the mat as 0.2 does
+# (within 0.03 points of air void and 0.25 mm of drum height), but its stability margin is thin (0.8 blew up
 # on the small roller with its fines kept; bench/results/tradeoff.md): not bundled. `--resume
 # --new-time-step` continues a run at a changed step. `fines_mass_scale: 16, fines_below: 5.6 mm` in
 # the speedup line makes the step 4x larger and a pass 21 minutes, but the pour no longer settles by
