@@ -207,6 +207,12 @@ int run_decomposed_or_not(const SimulateOptions& opt, const GlobalOptions& globa
   spdlog::info("scene '{}': {} particles, {} walls, time step {:.4g} s ({:.3g} of the critical {:.4g} s: {})", scene.name,
                scene.particles.size(), scene.walls.size(), scene.options.dt_s, scene.options.dt_s / crit.dt_s, crit.dt_s,
                crit.limited_by);
+  const dem::CriticalStep& before = scene.critical_before_bonds;
+  if (scene.options.dt_before_bonds_s > 0.0) {
+    spdlog::info("before the bonds form at {:g} s: time step {:.4g} s ({:.3g} of the critical {:.4g} s without them: {})",
+                 scene.options.bonds_start_s, scene.options.dt_before_bonds_s, scene.options.dt_before_bonds_s / before.dt_s,
+                 before.dt_s, before.limited_by);
+  }
   const dem::RunSummary s = dem::run_scene(scene, doc, ro);
   int rank = 0;
 #ifdef PAVETWIN_MPI
@@ -222,6 +228,13 @@ int run_decomposed_or_not(const SimulateOptions& opt, const GlobalOptions& globa
   j["critical_time_step_s"] = s.critical_dt_s;
   j["critical_time_step_from"] = s.critical_limited_by;
   j["time_step_fraction_of_critical"] = s.dt_s / s.critical_dt_s;
+  if (scene.options.dt_before_bonds_s > 0.0) {
+    j["before_bonds"] = {{"until_s", scene.options.bonds_start_s},
+                         {"time_step_s", scene.options.dt_before_bonds_s},
+                         {"critical_time_step_s", before.dt_s},
+                         {"critical_time_step_from", before.limited_by},
+                         {"time_step_fraction_of_critical", scene.options.dt_before_bonds_s / before.dt_s}};
+  }
   j["steps_this_run"] = s.steps;
   j["simulated_time_s"] = s.simulated_s;
   j["loop_wall_time_s"] = s.loop_wall_s;

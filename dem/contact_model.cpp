@@ -1,6 +1,7 @@
 // Registry of contact laws and the per-material-pair table.
 #include "dem/contact_model.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -157,6 +158,14 @@ bool ContactModel::any_evcm() const {
     if (l.normal == NormalLaw::evcm) return true;
   }
   return false;
+}
+
+double ContactModel::first_bond_start_s() const {
+  double first = std::numeric_limits<double>::infinity();
+  for (const auto& l : table_) {
+    if (l.normal == NormalLaw::evcm) first = std::min(first, l.evcm.bond_start_s);
+  }
+  return first;
 }
 
 void ContactModel::update_mortar(const BurgersMaterial& mortar, double temperature_K) {

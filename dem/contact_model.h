@@ -87,6 +87,8 @@ class ContactModel {
   bool any_tangential() const;
   bool any_rolling() const;
   bool any_evcm() const;
+  // The earliest bonding time T_b0 of the EVCM laws [s]; infinite without one.
+  double first_bond_start_s() const;
   // A change of temperature for every EVCM law: the mortar's Burgers constants at T and the bond
   // strengths at T.
   void update_mortar(const BurgersMaterial& mortar, double temperature_K);

@@ -367,7 +367,7 @@ std::string Domain::save_state() const {
 
 std::unique_ptr<Domain> Domain::restore(MPI_Comm comm, ContactModel model, std::string_view bytes, std::vector<Wall> walls,
                                         SystemOptions options, const std::string& name) {
-  const PortableState state = read_portable_state(bytes, std::move(walls), options.dt_s, options.accept_other_step, name);
+  const PortableState state = read_portable_state(bytes, std::move(walls), options, name);
   options.warn_overlaps = false;
   auto domain = std::make_unique<Domain>(comm, std::move(model), state.particles, state.walls, std::move(options), state.clumps);
   apply_portable_state(domain->system(), state, domain->rank() == 0);

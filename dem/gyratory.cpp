@@ -92,7 +92,7 @@ double GyrationRecorder::height_m(const System& s) const {
 bool GyrationRecorder::after_step(Engine& e, long max_gyrations, std::optional<double> stop_height_m, double temperature_K) {
   if (reached_) return true;
   const System& s = e.system();
-  const double dt = s.options().dt_s;
+  const double dt = s.step_s();
   const Wall& ram = s.walls()[spec_.ram];
   push_time_ += -ram.force.dot(ram.axis) * dt;
   time_ += dt;

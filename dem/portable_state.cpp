@@ -163,7 +163,7 @@ StateParts own_state_parts(const System& s, const ParticleLayout& layout) {
 std::string portable_state(const System& s, const ParticleLayout& layout, const StateParts& parts, const EnergyBalance& accumulated) {
   BinaryWriter w;
   w.put(kPortableStateVersion);
-  w.put(s.options().dt_s);
+  w.put(time_step_at(s.options(), s.time_s()));  // the step the run takes next
   w.put(s.time_s());
   w.put(s.step_count());
   for (const bool f : {layout.core, layout.weight_mass, layout.load, layout.wall_shear, layout.wall_bonds, layout.clumps}) w.put(f);
@@ -182,7 +182,7 @@ std::string portable_state(const System& s) {
   return portable_state(s, layout, own_state_parts(s, layout), s.accumulated_energy());
 }
 
-PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, bool accept_other_step,
+PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, const SystemOptions& options,
                                   const std::string& name) {
   BinaryReader r(bytes, name);
   const auto version = r.get<std::uint32_t>();
@@ -200,7 +200,7 @@ PortableState read_portable_state(std::string_view bytes, std::vector<Wall> wall
   if (r.get<std::uint64_t>() != walls.size()) {
     throw InputError(fmt::format("{}: checkpoint of another scene (its walls); delete it or use the scene it was written for", name));
   }
-  check_checkpoint_step(dt, dt_s, accept_other_step, name);
+  check_checkpoint_step(dt, time_step_at(options, st.time_s), options.accept_other_step, name);
   for (Wall& wall : walls) get_wall_state(r, wall);
   st.walls = std::move(walls);
   if (version >= 2) {

@@ -79,9 +79,10 @@ struct PortableState {
   std::vector<System::PairHistory> histories;
   EnergyBalance accumulated;           // zero in a state of version 1
 };
-// Reads such bytes for a scene with these walls and time step; InputError naming `name` for bytes of
-// another version or scene (or of another time step, unless `accept_other_step`: check_checkpoint_step).
-PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, double dt_s, bool accept_other_step,
+// Reads such bytes for a scene with these walls and options; InputError naming `name` for bytes of
+// another version or scene (or of another time step than time_step_at(options, its time), unless
+// options.accept_other_step: check_checkpoint_step).
+PortableState read_portable_state(std::string_view bytes, std::vector<Wall> walls, const SystemOptions& options,
                                   const std::string& name);
 // Puts a portable state into a System built from its particles (and, decomposed, the ghosts around
 // them): their saved forces, wall rows, pair histories, the walls' forces and the clock; with

@@ -147,7 +147,7 @@ void RollerRecorder::start_pass(Engine& e, int direction, double temperature_K) 
 }
 
 void RollerRecorder::after_step(const System& s) {
-  const double dt = s.options().dt_s;
+  const double dt = s.step_s();
   const double f = s.walls()[spec_.drum].force.dot(spec_.up);
   force_time_ += f * dt;
   time_ += dt;

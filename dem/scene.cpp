@@ -263,6 +263,36 @@ std::vector<ExternalLoad> read_loads(const Section& root, const ContactModel& mo
   return out;
 }
 
+// time.before_bonds: {step_fraction: f} of the critical step without the bonds, or {step: dt}; the
+// steps until the first bond_start take it (SystemOptions::dt_before_bonds_s). Physics a scene does
+// not hold yet costs no steps: the bonds' springs are what set the critical step of a coated mix.
+void read_step_before_bonds(const Section& s, Scene& sc) {
+  if (!sc.model.any_evcm()) s.fail("step_fraction", "the scene has no evcm interaction, so no bonds form; remove before_bonds");
+  const double start = sc.model.first_bond_start_s();
+  if (!(start > 0.0)) {
+    s.fail("step_fraction", "the bonds form at t = 0 (bond_start: 0 s); give the evcm interactions a later bond_start or remove "
+                            "before_bonds");
+  }
+  if (s.has("step") == s.has("step_fraction")) {
+    s.fail("step", "give exactly one of 'step' (e.g. 1e-5 s) or 'step_fraction' (of the critical step without the bonds, e.g. 0.2)");
+  }
+  sc.critical_before_bonds = critical_time_step(sc.particles, sc.model, sc.walls, sc.clumps, true);
+  double dt = 0.0;
+  if (s.has("step")) {
+    dt = s.quantity("step", dims::time, Range::positive());
+  } else {
+    sc.step_fraction_before_bonds = s.number("step_fraction", Range{0.0, 10.0, true, false});
+    dt = *sc.step_fraction_before_bonds * sc.critical_before_bonds.dt_s;
+  }
+  try {
+    check_time_step(dt, sc.critical_before_bonds, sc.force_time_step);
+  } catch (const InputError& e) {
+    s.fail(s.has("step") ? "step" : "step_fraction", fmt::format("{} (before the bonds form at {:g} s)", e.what(), start));
+  }
+  sc.options.dt_before_bonds_s = dt;
+  sc.options.bonds_start_s = start;
+}
+
 }  // namespace
 
 void read_particle_file(const std::filesystem::path& file, std::optional<std::uint16_t> material, const ContactModel& model,
@@ -501,6 +531,7 @@ Scene read_scene(const config::Document& doc, const SceneOverrides& overrides) {
   } catch (const InputError& e) {
     time.fail(time.has("step") ? "step" : "step_fraction", e.what());
   }
+  if (time.has("before_bonds")) read_step_before_bonds(time.section("before_bonds"), sc);
 
   // One step of slack so the last gyration's phase is reached.
   for (Stage& stage : sc.stages) {

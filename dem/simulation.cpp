@@ -197,7 +197,6 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
   summary.critical_limited_by = crit.limited_by;
   summary.dt_s = scene.options.dt_s;
   summary.particles = scene.particles.size();
-  const double dt = scene.options.dt_s;
 
   // The compaction device's recorder, when the scene has one.
   const std::string comment = fmt::format("# scene {}; {}{}\n", scene.name, scene.speedup.describe(),
@@ -307,19 +306,24 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
       progress.stage_start_s = sys.time_s();
     }
     const double length = stage.settle ? stage.settle->max_time_s : stage.duration_s;
-    const auto stage_steps = static_cast<long long>(std::llround(length / dt));
-    const long long start_step = static_cast<long long>(std::llround(progress.stage_start_s / dt));
-    Progress bar(fmt::format("{}: {}", scene.name, stage.name), static_cast<double>(stage_steps), "steps", options.progress && root);
+    // The stage's steps so far, counted in steps of dt: a stage runs by time, so one whose step
+    // changes (time.before_bonds) or that resumes at another (--new-time-step) still ends at its length.
+    auto steps_in = [&](double dt) { return static_cast<long long>(std::llround((sys.time_s() - progress.stage_start_s) / dt)); };
+    auto stage_steps = [&](double dt) { return static_cast<long long>(std::llround(length / dt)); };
+    Progress bar(fmt::format("{}: {}", scene.name, stage.name), length * 1e3, "simulated ms", options.progress && root);
     StageResult result{stage.name, 0.0, false};
-    while (sys.step_count() - start_step < stage_steps) {
+    while (true) {
+      const double next_dt = time_step_at(sys.options(), sys.time_s());
+      if (steps_in(next_dt) >= stage_steps(next_dt)) break;
       sys.step();
+      const double dt = sys.step_s();
       const auto device_start = std::chrono::steady_clock::now();
       // The device sees every step before any checkpoint of it, so a resumed run sums the same.
       if (stage.gyrations > 0 && gyratory->after_step(*engine, stage.gyrations, stage.stop_height_m, temperature_K)) break;
       if (stage.pass != 0) roller->after_step(sys);
       const auto output_start = std::chrono::steady_clock::now();
       summary.device_s += std::chrono::duration<double>(output_start - device_start).count();
-      const long long taken = sys.step_count() - start_step;
+      const long long taken = steps_in(dt);
       const bool every_100 = sys.step_count() % 100 == 0;
       if (scene.output.history_every_s > 0 ? sys.time_s() >= progress.next_history_s - 0.5 * dt : every_100) {
         history_line();
@@ -334,7 +338,7 @@ RunSummary run_scene(const Scene& scene, const config::Document& doc, const RunO
         save();
       }
       summary.output_s += since(output_start);
-      if (every_100) bar.update(static_cast<double>(taken));
+      if (every_100) bar.update((sys.time_s() - progress.stage_start_s) * 1e3);
       if (stage.settle && taken % stage.settle->check_every == 0 && static_cast<double>(taken) * dt >= stage.settle->min_time_s &&
           engine->kinetic_ratio() < stage.settle->kinetic_ratio) {
         result.settled = true;

@@ -80,6 +80,11 @@ System::System(ContactModel model, Particles particles, std::vector<Wall> walls,
   if (!(options_.dt_s > 0.0) || !std::isfinite(options_.dt_s)) {
     throw InputError(fmt::format("time step {} s is not positive; give a time step such as 1e-6 s", options_.dt_s));
   }
+  if (!(options_.dt_before_bonds_s >= 0.0) || !std::isfinite(options_.dt_before_bonds_s)) {
+    throw InputError(fmt::format("time step before the bonds {} s is not positive; give one such as 1e-5 s, or none",
+                                 options_.dt_before_bonds_s));
+  }
+  step_s_ = time_step_at(options_, time_s_);
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (!(particles_.radius[i] > 0.0) || !std::isfinite(particles_.radius[i])) {
       throw InputError(fmt::format("particle {} has radius {} m; radii must be positive and finite", particles_.id[i],
@@ -155,7 +160,8 @@ void System::warn_initial_overlaps() const {
 
 void System::step() {
   Particles& p = particles_;
-  const double dt = options_.dt_s;
+  step_s_ = time_step_at(options_, time_s_);
+  const double dt = step_s_;
   const double half = 0.5 * dt;
   const auto& x_ref = neighbors_.reference_positions();
   const double limit2 = neighbors_.rebuild_distance2();

@@ -68,7 +68,18 @@ struct SystemOptions {
   // a later stage at a larger step. Velocity Verlet's state (positions, full-step velocities, the
   // forces at those positions) and the contact and bond histories hold for any step.
   bool accept_other_step = false;
+  // `time.before_bonds` (dem/scene.h): until the EVCM bonds can form (bonds_start_s, the earliest
+  // bond_start), each step is dt_before_bonds_s, set against the critical step without the bonds;
+  // from then on dt_s. 0: dt_s throughout. time_step_at says which a step takes.
+  double dt_before_bonds_s = 0.0;
+  double bonds_start_s = 0.0;
 };
+
+// The step that a step starting at t_s takes: the step before the bonds while its force time
+// t_s + step is still before bonds_start_s (no bond can form in it), else dt_s.
+inline double time_step_at(const SystemOptions& o, double t_s) {
+  return o.dt_before_bonds_s > 0.0 && t_s + o.dt_before_bonds_s < o.bonds_start_s ? o.dt_before_bonds_s : o.dt_s;
+}
 
 // Energy terms [J]. The kinetic and potential terms always; the others with track_energy. Then
 // total() (kinetic + rotational + elastic + potential + dissipated - wall work) is conserved up to the
@@ -108,6 +119,8 @@ class System {
   void run(long long steps);
 
   double time_s() const { return time_s_; }
+  // The time step of the step in progress, or of the last one; before the first, the first's.
+  double step_s() const { return step_s_; }
   long long step_count() const { return step_; }
   const Particles& particles() const { return particles_; }
   Particles& particles() { return particles_; }
@@ -221,6 +234,7 @@ class System {
   void resume_at(double t_s, long long step) {
     time_s_ = force_time_s_ = t_s;
     step_ = step;
+    step_s_ = time_step_at(options_, t_s);
   }
 
  private:
@@ -351,6 +365,7 @@ class System {
   NeighborList neighbors_;
   double time_s_ = 0.0;
   double force_time_s_ = 0.0;  // the time of the positions of the force computation in progress
+  double step_s_ = 0.0;        // step_s()
   long long step_ = 0;
 
   bool history_ = false;                // some law keeps tangential springs

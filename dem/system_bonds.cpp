@@ -24,7 +24,7 @@ System::EvcmSide System::evcm_side(std::size_t i) const {
     if (has_mortar) {
       // Mortar bonds form in the step that reaches T_b0 for every contact, later only if re-bonding
       // is on. Bare aggregate has no bond: its elastic contact forms whenever the spheres touch.
-      const bool window = force_time_s_ >= e.bond_start_s && (e.rebond || force_time_s_ < e.bond_start_s + options_.dt_s);
+      const bool window = force_time_s_ >= e.bond_start_s && (e.rebond || force_time_s_ < e.bond_start_s + step_s_);
       if (!window || (bond.broken && !e.rebond)) return false;
     }
     bond = BondState{};

@@ -50,7 +50,7 @@ class SystemEngine final : public Engine {
       return;
     }
     // A decomposed run's checkpoint: the System is built afresh from its bed and bodies.
-    PortableState st = read_portable_state(state, scene_.walls, scene_.options.dt_s, scene_.options.accept_other_step, name);
+    PortableState st = read_portable_state(state, scene_.walls, scene_.options, name);
     if (st.particles.size() != scene_.particles.size() || st.clumps.size() != scene_.clumps.size()) {
       throw InputError(fmt::format("{}: checkpoint of another scene ({} particles, the scene has {}); delete it or use the scene "
                                    "it was written for",

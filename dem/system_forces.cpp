@@ -101,7 +101,7 @@ template <bool kEnergy>
     const double inv_m = s.inv_mass + p.inv_mass[b];  // 0 between two prescribed particles
     c.m_eff_kg = inv_m > 0.0 ? 1.0 / inv_m : 0.0;
     c.inv_inertia_sum = s.inv_inertia + p.inv_inertia[b];
-    c.dt_s = options_.dt_s;
+    c.dt_s = step_s_;
     c.energy = kEnergy;
     return c;
   };
@@ -203,7 +203,7 @@ template <bool kEnergy>
   const auto& col_slot = neighbors_.col_slot();
   const Vec3 g = options_.gravity;
   const bool has_clumps = p.has_clumps();
-  const double dt = options_.dt_s;
+  const double dt = step_s_;
   const std::size_t begin = part_[t], end = part_[t + 1];
   for (std::size_t i = begin; i < end; ++i) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
@@ -389,7 +389,7 @@ void System::forces() {
       const Vec3 f_then = halo_ != nullptr ? own_wall_force_[w] : wall.force;
       const Vec3 tq_then = halo_ != nullptr ? own_wall_torque_[w] : wall.torque;
       if (force_time_s_ > time_s_) {
-        energy_.wall_work -= 0.5 * ((f_then + f).dot(wall.velocity) + (tq_then + tq).dot(wall.omega)) * options_.dt_s;
+        energy_.wall_work -= 0.5 * ((f_then + f).dot(wall.velocity) + (tq_then + tq).dot(wall.omega)) * step_s_;
       }
       if (halo_ != nullptr) {
         own_wall_force_[w] = f;
@@ -490,7 +490,7 @@ std::string System::blow_up_fix() const {
   return fmt::format("the run blew up at a time step of {:.4g} s; lower it (time.step_fraction: the critical step is one contact's "
                      "or bond's, and a sphere held by several is stiffer) or the stiffness, and continue from the last checkpoint "
                      "with --resume --new-time-step",
-                     options_.dt_s);
+                     step_s_);
 }
 
 void System::report_deep_overlap() const {

@@ -33,7 +33,7 @@ std::string System::save_state() const {
   w.put(kStateVersion);
   w.put<std::uint64_t>(particles_.size());
   w.put<std::uint64_t>(walls_.size());
-  w.put(options_.dt_s);
+  w.put(time_step_at(options_, time_s_));  // the step the run takes next
   w.put(time_s_);
   w.put(step_);
   const Particles& p = particles_;
@@ -92,8 +92,9 @@ void System::restore_state(std::string_view bytes, const std::string& name) {
                                  "use the scene it was written for",
                                  name, n, nw, particles_.size(), walls_.size()));
   }
-  check_checkpoint_step(dt, options_.dt_s, options_.accept_other_step, name);
   time_s_ = r.get<double>();
+  check_checkpoint_step(dt, time_step_at(options_, time_s_), options_.accept_other_step, name);
+  step_s_ = time_step_at(options_, time_s_);
   step_ = r.get<long long>();
   Particles& p = particles_;
   r.get(p.x);

@@ -55,7 +55,7 @@ Limit bond_limit(double E_Pa, double poisson, double mass_kg, double radius_m, d
 }  // namespace
 
 CriticalStep critical_time_step(const Particles& p, const ContactModel& model, const std::vector<Wall>& walls,
-                                const Clumps& clumps) {
+                                const Clumps& clumps, bool before_bonds) {
   CriticalStep out{std::numeric_limits<double>::infinity(), "nothing (no particles)"};
   const auto& mats = model.materials();
   std::set<std::uint16_t> partners(p.material.begin(), p.material.end());
@@ -71,13 +71,15 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
   std::vector<double> rmin(nm, std::numeric_limits<double>::infinity()), rho(nm, 0.0), rkey(nm, std::numeric_limits<double>::infinity());
   std::vector<double> fines_factor(nm, 1.0);
   std::vector<double> mmin(nm, std::numeric_limits<double>::infinity()), r_of_mmin(nm, 0.0);
-  std::vector<bool> coated(nm, false);
+  std::vector<bool> coated(nm, false), bare(nm, false);  // any sphere with a mortar coat or core; any without
   double rmax = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto m = p.material[i];
     rmax = std::max(rmax, p.radius[i]);
     if (p.prescribed(i)) continue;  // a prescribed sphere does not respond: its partners set the step
-    coated[m] = coated[m] || p.core(i) < p.radius[i] || mats[m].mortar_core;
+    const bool mortar = p.core(i) < p.radius[i] || mats[m].mortar_core;
+    coated[m] = coated[m] || mortar;
+    bare[m] = bare[m] || !mortar;
     const double own = 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
     // Above 1 for the fines of fines_mass_scale (exactly 1 otherwise).
     const double scaled = p.mass[i] / p.gravity_mass(i);
@@ -135,13 +137,15 @@ CriticalStep critical_time_step(const Particles& p, const ContactModel& model, c
         consider(rayleigh_against(b));
       } else if (law.normal == NormalLaw::evcm) {
         consider(rayleigh_against(b));
-        // The elastic core contact E_eq A_b / L_b (eq. 9) of the lightest sphere on the longest bond.
-        if (!mats[a].mortar_core && !mats[b].mortar_core) {
+        // The elastic core contact E_eq A_b / L_b (eq. 9) of the lightest sphere on the longest bond;
+        // before the bonds form only between bare spheres (coated cores meet inside a bond).
+        const bool cores_meet = !before_bonds || (bare[a] && bare[b]);
+        if (!mats[a].mortar_core && !mats[b].mortar_core && cores_meet) {
           const double k_core = law.evcm.core_E_eq_Pa * std::numbers::pi * (rmin[a] + rmax) / 4.0;
           consider({std::sqrt(mmin[a] / k_core),
                     fmt::format("sqrt(m/k) of the elastic core contact of the lightest '{}' sphere", mats[a].name)});
         }
-        if (coated[a] || coated[b]) {
+        if (!before_bonds && (coated[a] || coated[b])) {
           // Mortar bonds: E1 between coats, eq. 25's E_eq against bare aggregate; the stiffer.
           const double E = std::max(law.evcm.mortar.E1_Pa, law.evcm.maxwell_E_eq_Pa);
           consider(bond_limit(E, law.evcm.mortar.poisson, mmin[a], r_of_mmin[a], rmax, mats[a].name));

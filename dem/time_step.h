@@ -29,8 +29,12 @@ struct CriticalStep {
 // Rayleigh wave step pi r sqrt(rho / G) / (0.1631 nu + 0.8766) [s].
 double rayleigh_time_step(double radius_m, double density_kg_m3, const Material& m);
 
+// With `before_bonds`, the step of the physics in force before the EVCM bonds form (the first
+// bond_start, ContactModel::first_bond_start_s): the mortar bonds' springs and the elastic core
+// contact of coated spheres (which acts only inside a bond) are left out; bare aggregate's elastic
+// contact, which forms whenever two bare spheres touch, stays.
 CriticalStep critical_time_step(const Particles& p, const ContactModel& model, const std::vector<Wall>& walls,
-                                const Clumps& clumps = {});
+                                const Clumps& clumps = {}, bool before_bonds = false);
 
 // Throws InputError naming both numbers when dt > critical, unless `force` (then warns); warns above
 // half of it (a sphere held by several contacts or bonds is stiffer than the one the estimate sees);

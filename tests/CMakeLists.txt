@@ -18,6 +18,7 @@ add_executable(pavetwin_tests
   test_dem_fines.cpp
   test_dem_packing.cpp
   test_dem_scene.cpp
+  test_dem_step_before_bonds.cpp
   test_domain_grid.cpp
   test_dem_scene_inputs.cpp
   test_dem_clumps.cpp

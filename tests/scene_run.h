@@ -1,10 +1,12 @@
-// Runs a scene given as text (its relative paths taken from `dir`) into dir/out, for the tests.
+// Runs a scene given as text (its relative paths taken from `dir`) into dir/out, or reads one for its
+// error, for the tests.
 #pragma once
 
 #include <filesystem>
 #include <string>
 
 #include "common/config.h"
+#include "common/errors.h"
 #include "dem/scene.h"
 #include "dem/simulation.h"
 
@@ -19,6 +21,16 @@ inline dem::RunSummary run_scene_text(const std::string& text, const std::filesy
   ro.max_steps = max_steps;
   ro.resume = resume;
   return dem::run_scene(dem::read_scene(doc), doc, ro);
+}
+
+// The message of the InputError that reading a scene's text (as the file `file`) raises, or "no error".
+inline std::string scene_error(const std::string& text, const std::string& file = "scene.yaml") {
+  try {
+    dem::read_scene(config::Document::parse(text, file));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 }  // namespace pavetwin::test

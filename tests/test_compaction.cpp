@@ -44,14 +44,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 std::string bundled(const std::string& name) { return read_file(paper::data_dir() / "scenes" / name); }
 
-std::string scene_error(const std::string& text) {
-  try {
-    read_scene(config::Document::parse(text, (paper::data_dir() / "scenes" / "x.yaml").string()));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::string scene_error(const std::string& text) { return test::scene_error(text, (paper::data_dir() / "scenes" / "x.yaml").string()); }
 
 }  // namespace
 

@@ -174,7 +174,7 @@ TEST_CASE("clumps: the portable state (a decomposed run's checkpoint) carries th
   s.run(30000);  // the lowest dumbbell rocks on the floor, the others are still falling
   INFO(s.contact_count() << " contacts, " << s.wall_contact_count() << " with the floor");
   REQUIRE(s.wall_contact_count() > 0);  // their frictional springs with the floor travel with them
-  const PortableState st = read_portable_state(portable_state(s), {floor}, o.dt_s, false, "memory");
+  const PortableState st = read_portable_state(portable_state(s), {floor}, o, "memory");
   REQUIRE(st.clumps.size() == 3);
   // Each sphere names its body as the running system does (by the body's id).
   bool members = true;

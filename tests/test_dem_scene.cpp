@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "dem_fixtures.h"
+#include "scene_run.h"
 #include "temp_dir.h"
 
 #include "common/atomic_file.h"
@@ -18,6 +19,7 @@
 
 using namespace pavetwin;
 using namespace pavetwin::dem;
+using test::scene_error;
 using Catch::Matchers::Contains;
 using pavetwin::test::fresh_dir;
 
@@ -52,15 +54,6 @@ stages:
     walls: [{wall: lid, servo: {pressure: 10 kPa, area: 1600 mm^2, max_speed: 0.5 m/s}}]
 )" + extra_stage + R"(output: {history_every: 1 ms, snapshot_every: 0.1 s, checkpoint_every: 0.05 s}
 )";
-}
-
-std::string scene_error(const std::string& text) {
-  try {
-    read_scene(config::Document::parse(text, "scene.yaml"));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {
@@ -221,9 +214,11 @@ TEST_CASE("checkpoint: a corrupt or foreign checkpoint is refused", "[dem][check
   CHECK(accepted.time_s() == a.time_s());
   // The same for a decomposed run's (portable) checkpoint.
   const std::string portable = portable_state(a);
-  CHECK_THROWS_WITH(read_portable_state(portable, sc.walls, stepped.options.dt_s, false, "p.bin"),
+  SystemOptions refusing = stepped.options;
+  refusing.accept_other_step = false;
+  CHECK_THROWS_WITH(read_portable_state(portable, sc.walls, refusing, "p.bin"),
                     Contains("p.bin") && Contains("--resume --new-time-step"));
-  CHECK(read_portable_state(portable, sc.walls, stepped.options.dt_s, true, "p.bin").time_s == a.time_s());
+  CHECK(read_portable_state(portable, sc.walls, stepped.options, "p.bin").time_s == a.time_s());
   Scene rounded = sc;
   rounded.options.dt_s = std::nextafter(sc.options.dt_s, 1.0);
   System d(rounded.model, rounded.particles, rounded.walls, rounded.options);
