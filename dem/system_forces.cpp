@@ -487,10 +487,12 @@ std::string System::blow_up_fix() const {
   // The critical step is one contact's or bond's; a sphere held by several at once is stiffer (on the
   // small roller with its fines kept, 0.8 of the critical step blew up and 0.5 did not:
   // bench/results/tradeoff.md).
-  return fmt::format("the run blew up at a time step of {:.4g} s; lower it (time.step_fraction: the critical step is one contact's "
-                     "or bond's, and a sphere held by several is stiffer) or the stiffness, and continue from the last checkpoint "
-                     "with --resume --new-time-step",
-                     step_s_);
+  const bool before_bonds = options_.dt_before_bonds_s > 0.0 && step_s_ == options_.dt_before_bonds_s && step_s_ != options_.dt_s;
+  return fmt::format("the run blew up at a time step of {:.4g} s{}; lower it ({}: the critical step is one contact's or bond's, and a "
+                     "sphere held by several is stiffer) or the stiffness, and continue from the last checkpoint with --resume "
+                     "--new-time-step",
+                     step_s_, before_bonds ? " (the step before the bonds form)" : "",
+                     before_bonds ? "time.before_bonds.step_fraction" : "time.step_fraction");
 }
 
 void System::report_deep_overlap() const {

@@ -127,6 +127,14 @@ TEST_CASE("before_bonds: bad settings name the key and the fix", "[dem][scene][e
   CHECK_THAT(scene_error(hertz), Contains("no evcm interaction") && Contains("remove before_bonds"));
 }
 
+TEST_CASE("before_bonds: a blow-up at the step before the bonds names its setting", "[dem][scene][evcm]") {
+  // Forced to 8x the unbonded critical step, the falling spheres land far too deep.
+  const auto dir = test::fresh_dir("before_bonds_blow_up");
+  const std::string scene = coated_pour("{step_fraction: 0.2, force_time_step: true, before_bonds: {step_fraction: 8}}");
+  CHECK_THROWS_WITH(test::run_scene_text(scene, dir), Contains("blew up") && Contains("the step before the bonds form") &&
+                                                          Contains("time.before_bonds.step_fraction"));
+}
+
 TEST_CASE("stages: a stage resumed at another time step still ends at its length", "[dem][scene][checkpoint]") {
   // The stage counts its length in time: continued at half the step (--resume --new-time-step) after
   // 35 ms of 100, it ends at 100 ms, not 30 ms later (the checkpoint's time) than it should.

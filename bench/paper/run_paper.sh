@@ -46,7 +46,7 @@ case $case_ in
   field1) cp data/scenes/roller_field.yaml "$scene.new" ;;
   field2)
     step=()
-    [[ -f $out/case1_time_step_s ]] && step=(-e "s/^time: {step_fraction: 0.2}$/time: {step: $(cat "$out/case1_time_step_s") s}/")
+    [[ -f $out/case1_time_step_s ]] && step=(-e "s/^time: {step_fraction: 0.2\(.*\)}$/time: {step: $(cat "$out/case1_time_step_s") s\1}/")
     sed -e "s/^name: roller_field$/name: roller_field_case2/" "${step[@]}" \
         -e "s/{name: pass 2, pass: backward}/{name: pass 2, pass: backward, temperature: 100 C}/" data/scenes/roller_field.yaml > "$scene.new"
     grep -q "pass: backward, temperature: 100 C}" "$scene.new" || { echo "run_paper: roller_field.yaml changed; update the edits above" >&2; exit 1; }
