@@ -487,7 +487,7 @@ std::string System::blow_up_fix() const {
   // The critical step is one contact's or bond's; a sphere held by several at once is stiffer (on the
   // small roller with its fines kept, 0.8 of the critical step blew up and 0.5 did not:
   // bench/results/tradeoff.md).
-  const bool before_bonds = options_.dt_before_bonds_s > 0.0 && step_s_ == options_.dt_before_bonds_s && step_s_ != options_.dt_s;
+  const bool before_bonds = step_s_ != options_.dt_s;  // time_step_at: the step before the bonds, or dt_s
   return fmt::format("the run blew up at a time step of {:.4g} s{}; lower it ({}: the critical step is one contact's or bond's, and a "
                      "sphere held by several is stiffer) or the stiffness, and continue from the last checkpoint with --resume "
                      "--new-time-step",

@@ -3,8 +3,11 @@
 # wide over CL and CR, 4.6 kN) rolling without slip at 1 m/s from x = -300 mm to +300 mm and back;
 # the tracked particle of Table 6 (nearest (-62, -2, 87) mm).
 # SPEED-UPS (explicit, repeated in every output): aggregate stiffness x 0.01, density x 10
-# (weights kept), no time compression; the fines kept at their mass. 60-80 minutes a pass on 2
-# cores. `time: {step_fraction: 0.5}` ran the passes in 34 and 31 minutes and left the mat as 0.2 does
+# (weights kept), no time compression; the fines kept at their mass. Until the bonds form at 0.5 s
+# the steps are 0.2 of the critical step without them (time.before_bonds: 7.2 us against 1.2 us; the
+# loose fall in 69 000 steps instead of 413 000; the poured mat within 0.08 points of air void and
+# pass 1 within 0.1 points and 0.6 mm of drum height of a run at 1.2 us throughout;
+# bench/results/paper.md). 40-80 minutes a pass on 2 cores. `time: {step_fraction: 0.5}` ran the passes in 34 and 31 minutes and left the mat as 0.2 does
 # (within 0.03 points of air void and 0.25 mm of drum height), but its stability margin is thin (0.8 blew up
 # on the small roller with its fines kept; bench/results/tradeoff.md): not bundled. `--resume
 # --new-time-step` continues a run at a changed step. `fines_mass_scale: 16, fines_below: 5.6 mm` in
@@ -57,7 +60,7 @@ roller:
   slices: 9
   sectors: [LL, CL, CR, RR]
   track: [-62 mm, -2 mm, 87 mm]
-time: {step_fraction: 0.2}
+time: {step_fraction: 0.2, before_bonds: {step_fraction: 0.2}}
 stages:
   - name: pour
     settle: {kinetic_ratio: 1e-4, min_time: 0.2 s, max_time: 1.5 s}
