@@ -281,8 +281,7 @@ void read_step_before_bonds(const Section& s, Scene& sc) {
   if (s.has("step")) {
     dt = s.quantity("step", dims::time, Range::positive());
   } else {
-    sc.step_fraction_before_bonds = s.number("step_fraction", Range{0.0, 10.0, true, false});
-    dt = *sc.step_fraction_before_bonds * sc.critical_before_bonds.dt_s;
+    dt = s.number("step_fraction", Range{0.0, 10.0, true, false}) * sc.critical_before_bonds.dt_s;
   }
   try {
     check_time_step(dt, sc.critical_before_bonds, sc.force_time_step);

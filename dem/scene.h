@@ -93,10 +93,9 @@ struct Scene {
   // the one `step_fraction` and the checks refer to (dt_s 0 in a Scene not read from a file).
   CriticalStep critical;
   // time.before_bonds: the critical step of the physics before the EVCM bonds form (no bonds, no
-  // coated core contacts) and the fraction of it the steps before them take (options.dt_before_bonds_s,
-  // until options.bonds_start_s); dt_s 0 without the key.
+  // coated core contacts), which the steps before them (options.dt_before_bonds_s, until
+  // options.bonds_start_s) are checked against; dt_s 0 without the key.
   CriticalStep critical_before_bonds;
-  std::optional<double> step_fraction_before_bonds;
   SpeedUp speedup;
   std::optional<double> fines_cutoff_m;  // a sample's cut-off (bands at or below it in the mortar)
   std::optional<SampleInfo> sample;      // when the particles are a Table 5 sample or a mix's
